@@ -1,0 +1,76 @@
+cmake_minimum_required(VERSION 3.25)
+project(unshake VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+option(UNSHAKE_NATIVE "Tune for this machine's CPU (-march=native)" ON)
+option(UNSHAKE_BUILD_TESTS "Build the tests" ON)
+option(UNSHAKE_BUILD_BENCH "Build the benchmarks" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic -Wno-deprecated-enum-enum-conversion)
+if(CMAKE_BUILD_TYPE STREQUAL "Release")
+  add_compile_options(-O3)
+  if(UNSHAKE_NATIVE)
+    add_compile_options(-march=native)
+  endif()
+endif()
+
+find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs videoio video features2d
+             calib3d objdetect optflow)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FFTW3F REQUIRED IMPORTED_TARGET fftw3f)
+find_library(FFTW3F_OMP_LIBRARY NAMES fftw3f_omp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Ceres 2.1 QUIET)
+
+if(UNSHAKE_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+
+# Where tests find ../shared/data; UNSHAKE_DATA in the environment overrides it.
+set(UNSHAKE_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data")
+
+# unshake_add_stage(NAME DEPS ...): one static library per stage from the folder's *.cc,
+# and one test binary from its *_test.cc.
+function(unshake_add_stage name)
+  cmake_parse_arguments(ARG "" "" "DEPS;TEST_DEPS" ${ARGN})
+  file(GLOB srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cc")
+  list(FILTER srcs EXCLUDE REGEX "_test\\.cc$")
+  if(srcs)
+    add_library(unshake_${name} STATIC ${srcs})
+    target_include_directories(unshake_${name} PUBLIC "${PROJECT_SOURCE_DIR}/src")
+    target_link_libraries(unshake_${name} PUBLIC ${ARG_DEPS})
+  else()  # a stage with no code yet
+    add_library(unshake_${name} INTERFACE)
+    target_include_directories(unshake_${name} INTERFACE "${PROJECT_SOURCE_DIR}/src")
+    target_link_libraries(unshake_${name} INTERFACE ${ARG_DEPS})
+  endif()
+  if(UNSHAKE_BUILD_TESTS)
+    file(GLOB tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc")
+    if(tests)
+      add_executable(unshake_${name}_test ${tests})
+      target_link_libraries(unshake_${name}_test PRIVATE unshake_${name} unshake_testing ${ARG_TEST_DEPS}
+                            GTest::gtest_main)
+      gtest_discover_tests(unshake_${name}_test DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+                           PROPERTIES ENVIRONMENT "UNSHAKE_DATA_DEFAULT=${UNSHAKE_DATA_DIR}")
+    endif()
+  endif()
+endfunction()
+
+add_subdirectory(src/unshake)
+if(UNSHAKE_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()
+if(UNSHAKE_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

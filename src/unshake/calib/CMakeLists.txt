@@ -1,0 +1,1 @@
+unshake_add_stage(calib DEPS unshake_restore opencv_features2d opencv_calib3d)

@@ -1,0 +1,65 @@
+// unshake photo: deblur a photo with the gyro log of its exposure.
+#include <cstdio>
+#include <memory>
+
+#include "unshake/exe/commands.h"
+#include "unshake/exe/common.h"
+#include "unshake/image/image_io.h"
+#include "unshake/kernel/kernel_draw.h"
+#include "unshake/pipeline/photo_pipeline.h"
+#include "unshake/sensor/imu_readers.h"
+
+namespace unshake::cli {
+
+namespace {
+struct PhotoArgs {
+  std::string input, output, report, kernels, method = "auto";
+  bool linear = false;
+  double noise = -1;
+  ExposureArgs exposure;
+};
+
+void RunPhoto(const PhotoArgs& a) {
+  CheckOutput(a.output, {a.input, a.exposure.imu, a.exposure.camera});
+  if (!a.report.empty()) CheckOutput(a.report, {a.input, a.exposure.imu, a.exposure.camera});
+  if (!a.kernels.empty()) CheckOutput(a.kernels, {a.input, a.exposure.imu, a.exposure.camera});
+  PhotoOptions options;
+  options.deconv.method = ParseDeconvMethod(a.method);
+  options.deconv.noise_sigma = a.noise;
+  const Camera camera = a.exposure.LoadCamera();
+  options.exposure = a.exposure.MakeExposure(camera);
+  const ImuLog log = ReadImuLog(a.exposure.imu, ParseImuFormat(a.exposure.imu_format));
+  const cv::Mat blurred = ReadImage(a.input, a.linear);
+  std::string scaled;
+  options.camera = CameraForImage(camera, blurred.cols, blurred.rows, &scaled);
+  options.progress = TerminalProgress();
+  PhotoResult result = DeblurPhoto(blurred, log, options);
+  EndProgress();
+  if (!scaled.empty()) result.report["warnings"].push_back(scaled);
+  WriteImage(a.output, result.latent, {.bit_depth = 8, .linear = a.linear});
+  if (!a.kernels.empty()) WriteImage(a.kernels, DrawKernelField(result.field, blurred));
+  if (!a.report.empty()) {
+    result.report["input"] = a.input;
+    result.report["output"] = a.output;
+    WriteJson(a.report, result.report);
+  }
+  for (const auto& w : result.warnings) std::fprintf(stderr, "unshake: warning: %s\n", w.c_str());
+}
+}  // namespace
+
+void AddPhotoCommand(CLI::App& app) {
+  auto args = std::make_shared<PhotoArgs>();
+  CLI::App* cmd = app.add_subcommand("photo", "deblur a photo using the gyro log of its exposure");
+  cmd->add_option("BLURRED", args->input, "the blurred photo (PNG, JPEG, TIFF)")
+      ->required()->check(CLI::ExistingFile);
+  cmd->add_option("-o,--output", args->output, "the deblurred photo")->required();
+  args->exposure.Add(*cmd);
+  cmd->add_option("--method", args->method, "auto, wiener, gauss, rl, hl");
+  cmd->add_option("--noise", args->noise, "noise sigma in linear light (default: estimated)");
+  cmd->add_flag("--linear", args->linear, "the photo holds linear values, not sRGB");
+  cmd->add_option("--report", args->report, "write a JSON report of what was done");
+  cmd->add_option("--kernels", args->kernels, "draw the kernel field over the photo (PNG)");
+  cmd->callback([args] { RunPhoto(*args); });
+}
+
+}  // namespace unshake::cli

@@ -1,0 +1,52 @@
+// unshake simulate: blur a sharp photo with the motion of a gyro log (DESIGN.md's physics).
+#include <memory>
+
+#include "unshake/exe/commands.h"
+#include "unshake/exe/common.h"
+#include "unshake/image/image_io.h"
+#include "unshake/motion/camera_motion.h"
+#include "unshake/pipeline/photo_pipeline.h"
+#include "unshake/sensor/imu_readers.h"
+#include "unshake/sim/simulate.h"
+
+namespace unshake::cli {
+
+namespace {
+struct SimulateArgs {
+  std::string input, output;
+  double noise = 0;
+  uint64_t seed = 0;
+  bool linear = false;
+  ExposureArgs exposure;
+};
+
+void RunSimulate(const SimulateArgs& a) {
+  CheckOutput(a.output, {a.input, a.exposure.imu, a.exposure.camera});
+  const Camera camera = a.exposure.LoadCamera();
+  const Exposure exposure = a.exposure.MakeExposure(camera);
+  const ImuLog log = ReadImuLog(a.exposure.imu, ParseImuFormat(a.exposure.imu_format));
+  const cv::Mat sharp = ReadImage(a.input, a.linear);
+  const Camera cam = CameraForImage(camera, sharp.cols, sharp.rows);
+  const CameraMotion motion = CameraMotion::FromGyro(
+      log, exposure.start_ns, exposure.end_ns(), GyroIntegrationOptions::FromCamera(cam));
+  SimulateOptions options;
+  options.noise_sigma = a.noise;
+  options.seed = a.seed;
+  const cv::Mat blurred = SimulateBlur(sharp, motion, cam, exposure, options);
+  WriteImage(a.output, blurred, {.bit_depth = 8, .linear = a.linear});
+}
+}  // namespace
+
+void AddSimulateCommand(CLI::App& app) {
+  auto args = std::make_shared<SimulateArgs>();
+  CLI::App* cmd = app.add_subcommand("simulate", "blur a sharp photo with the motion of a gyro log");
+  cmd->add_option("SHARP", args->input, "the sharp photo")->required()->check(CLI::ExistingFile);
+  cmd->add_option("-o,--output", args->output, "the blurred photo")->required();
+  args->exposure.Add(*cmd);
+  cmd->add_option("--noise", args->noise, "Gaussian noise sigma in linear light");
+  cmd->add_option("--seed", args->seed, "noise seed");
+  cmd->add_flag("--linear", args->linear, "the images hold linear values, not sRGB");
+  cmd->callback([args] { RunSimulate(*args); });
+}
+
+}  // namespace unshake::cli

@@ -1,0 +1,1 @@
+unshake_add_stage(kernel DEPS unshake_motion)

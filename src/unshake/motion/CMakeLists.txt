@@ -1,0 +1,1 @@
+unshake_add_stage(motion DEPS unshake_sensor opencv_video)

@@ -1,0 +1,1 @@
+unshake_add_stage(pipeline DEPS unshake_guard unshake_sim)

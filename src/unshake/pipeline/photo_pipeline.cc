@@ -1,0 +1,102 @@
+#include "unshake/pipeline/photo_pipeline.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "unshake/kernel/psf.h"
+#include "unshake/motion/camera_motion.h"
+#include "unshake/util/errors.h"
+#include "unshake/util/timer.h"
+
+namespace unshake {
+
+Camera CameraForImage(const Camera& camera, int width, int height, std::string* warning) {
+  if (camera.width == width && camera.height == height) return camera;
+  const double sx = static_cast<double>(width) / camera.width;
+  const double sy = static_cast<double>(height) / camera.height;
+  if (std::fabs(sx / sy - 1) > 0.01) {
+    throw std::invalid_argument("the photo is " + std::to_string(width) + "x" + std::to_string(height) +
+                                " but the camera is " + std::to_string(camera.width) + "x" +
+                                std::to_string(camera.height) + " (different aspect ratio)");
+  }
+  Camera scaled = camera.Scaled(sx);
+  scaled.width = width;
+  scaled.height = height;
+  if (warning) {
+    std::ostringstream s;
+    s << "camera intrinsics scaled by " << sx << " to the photo's " << width << "x" << height;
+    *warning = s.str();
+  }
+  return scaled;
+}
+
+KernelField PhotoKernelField(const ImuLog& log, const PhotoOptions& options) {
+  options.camera.Validate();
+  options.exposure.Validate();
+  GyroIntegrationOptions gyro = GyroIntegrationOptions::FromCamera(options.camera);
+  gyro.gyro_bias_rad_s = options.gyro_bias_rad_s;
+  const CameraMotion motion =
+      CameraMotion::FromGyro(log, options.exposure.start_ns, options.exposure.end_ns(), gyro);
+  return BuildKernelField(motion, options.camera, options.exposure, options.kernels);
+}
+
+nlohmann::json DescribeKernelField(const KernelField& field) {
+  nlohmann::json tiles = nlohmann::json::array();
+  double max_extent = 0;
+  for (int ty = 0; ty < field.tiles_y(); ++ty) {
+    for (int tx = 0; tx < field.tiles_x(); ++tx) {
+      const cv::Mat& k = field.kernel(tx, ty);
+      // Extent: the bounding box of the kernel's support (values above 1% of its peak).
+      double peak;
+      cv::minMaxLoc(k, nullptr, &peak);
+      int x0 = k.cols, x1 = -1, y0 = k.rows, y1 = -1;
+      for (int y = 0; y < k.rows; ++y) {
+        for (int x = 0; x < k.cols; ++x) {
+          if (k.at<float>(y, x) > 0.01 * peak) {
+            x0 = std::min(x0, x); x1 = std::max(x1, x); y0 = std::min(y0, y); y1 = std::max(y1, y);
+          }
+        }
+      }
+      const double extent = std::max(x1 - x0 + 1, y1 - y0 + 1);
+      max_extent = std::max(max_extent, extent);
+      const Eigen::Vector2d c = field.TileCentre(tx, ty), m = KernelCentroid(k);
+      tiles.push_back({{"tile", {tx, ty}}, {"centre_px", {c.x(), c.y()}}, {"size", {k.cols, k.rows}},
+                       {"extent_px", {x1 - x0 + 1, y1 - y0 + 1}}, {"centroid_px", {m.x(), m.y()}}});
+    }
+  }
+  const std::string category = max_extent <= 3 ? "none" : max_extent <= 15 ? "small"
+                               : max_extent <= 50 ? "medium" : "large";
+  return {{"grid", {field.tiles_x(), field.tiles_y()}}, {"max_extent_px", max_extent},
+          {"blur_category", category}, {"tiles", tiles}};
+}
+
+PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOptions& options) {
+  Require(blurred.cols == options.camera.width && blurred.rows == options.camera.height,
+          "photo size differs from the camera's (use CameraForImage)");
+  StageTimer timer;
+  PhotoResult result;
+  timer.Start("kernels");
+  ReportProgress(options.progress, "kernels", 0);
+  result.field = PhotoKernelField(log, options);
+  ReportProgress(options.progress, "kernels", 1);
+  result.warnings = log.Gaps();
+  timer.Start("restore");
+  DeconvOptions deconv = options.deconv;
+  deconv.progress = options.progress;
+  DeconvResult restored = DeconvolveField(blurred, result.field, deconv);
+  result.latent = std::move(restored.latent);
+  result.deconv = restored.summary;
+  timer.Stop();
+  const DeconvSummary& d = result.deconv;
+  result.report = {
+      {"kernels", DescribeKernelField(result.field)},
+      {"method", MethodName(d.method)},
+      {"parameters", {{"noise_sigma", d.noise_sigma}, {"regularization", d.regularization},
+                      {"iterations", d.iterations}, {"windows", d.windows}}},
+      {"guard", {{"decision", "deblurred"}, {"reason", "no guard stage yet"}}},
+      {"seconds", timer.seconds()},
+      {"warnings", result.warnings}};
+  return result;
+}
+
+}  // namespace unshake

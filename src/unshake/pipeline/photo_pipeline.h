@@ -1,0 +1,48 @@
+// The photo job end to end: gyro log -> camera motion -> kernel field -> restored photo,
+// with a report of what was done and how long each stage took.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "unshake/kernel/kernel_field.h"
+#include "unshake/restore/deconvolve.h"
+#include "unshake/sensor/camera.h"
+#include "unshake/sensor/imu_log.h"
+
+namespace unshake {
+
+struct PhotoOptions {
+  Camera camera;          // of the photo's size (see CameraForImage)
+  Exposure exposure;      // on the camera clock
+  Eigen::Vector3d gyro_bias_rad_s = Eigen::Vector3d::Zero();
+  KernelFieldOptions kernels;
+  DeconvOptions deconv;
+  ProgressCallback progress;
+};
+
+struct PhotoResult {
+  cv::Mat latent;  // linear, the input's size and channels
+  KernelField field;
+  DeconvSummary deconv;
+  std::vector<std::string> warnings;
+  nlohmann::json report;  // DESIGN.md's --report content
+};
+
+// The kernel field of the exposure described by `options` (validates coverage of the log).
+KernelField PhotoKernelField(const ImuLog& log, const PhotoOptions& options);
+
+// Deblurs a linear photo. Throws std::invalid_argument for inconsistent inputs (sizes, a log
+// that does not cover the exposure).
+PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOptions& options);
+
+// `camera` for an image of width x height: itself if the sizes match, scaled if the image is a
+// uniformly resized version (aspect within 1%); otherwise std::invalid_argument.
+Camera CameraForImage(const Camera& camera, int width, int height, std::string* warning = nullptr);
+
+// Summary of a kernel field for reports: grid, kernel extents, and a blur category.
+nlohmann::json DescribeKernelField(const KernelField& field);
+
+}  // namespace unshake

@@ -1,0 +1,1 @@
+unshake_add_stage(restore DEPS unshake_kernel)

@@ -1,0 +1,169 @@
+#include "unshake/restore/deconvolve.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <opencv2/imgproc.hpp>
+
+#include "unshake/image/convolve.h"
+#include "unshake/restore/noise.h"
+#include "unshake/restore/partition.h"
+#include "unshake/restore/window_solvers.h"
+#include "unshake/util/errors.h"
+
+namespace unshake {
+
+DeconvMethod ParseDeconvMethod(const std::string& name) {
+  if (name == "auto") return DeconvMethod::kAuto;
+  if (name == "wiener") return DeconvMethod::kWiener;
+  if (name == "gauss") return DeconvMethod::kGauss;
+  if (name == "rl") return DeconvMethod::kRl;
+  if (name == "hl") return DeconvMethod::kHl;
+  throw std::invalid_argument("unknown method \"" + name + "\" (auto, wiener, gauss, rl, hl)");
+}
+
+std::string MethodName(DeconvMethod method) {
+  switch (method) {
+    case DeconvMethod::kAuto: return "auto";
+    case DeconvMethod::kWiener: return "wiener";
+    case DeconvMethod::kGauss: return "gauss";
+    case DeconvMethod::kRl: return "rl";
+    case DeconvMethod::kHl: return "hl";
+  }
+  return "?";
+}
+
+void DeconvOptions::Validate() const {
+  Require(std::isnan(noise_sigma) == false, "deconvolution: noise sigma is NaN");
+  Require(noise_sigma < 0.5, "deconvolution: noise sigma must be below 0.5 (images are in [0,1])");
+  Require(!std::isnan(regularization), "deconvolution: regularization is NaN");
+  Require(iterations >= 0 && iterations <= 10000, "deconvolution: iterations must be in [0, 10000]");
+  Require(hl_alpha > 0 && hl_alpha <= 1, "deconvolution: hyper-Laplacian alpha must be in (0, 1]");
+}
+
+DeconvMethod ChooseMethod(const KernelField& /*field*/, double /*noise_sigma*/) {
+  return DeconvMethod::kWiener;
+}
+
+// λ for the quadratic priors: the noise power over the power of natural-image gradients in
+// linear light, plus a floor for kernel error and quantization (tuned in docs/restore.md).
+static double AutoRegularization(DeconvMethod method, double sigma) {
+  const double floor = method == DeconvMethod::kGauss ? 1.5e-4 : 2e-4;
+  return 80.0 * sigma * sigma + floor;
+}
+
+namespace {
+
+// Copies `rect` of a single-channel image into `out` (rect's size), reflecting outside.
+void ExtractReflected(const cv::Mat& channel, const cv::Rect& rect, float* out) {
+  std::vector<int> xs(rect.width);
+  for (int x = 0; x < rect.width; ++x) {
+    xs[x] = cv::borderInterpolate(rect.x + x, channel.cols, cv::BORDER_REFLECT);
+  }
+  for (int y = 0; y < rect.height; ++y) {
+    const float* src = channel.ptr<float>(cv::borderInterpolate(rect.y + y, channel.rows, cv::BORDER_REFLECT));
+    float* dst = out + static_cast<std::size_t>(y) * rect.width;
+    for (int x = 0; x < rect.width; ++x) dst[x] = src[xs[x]];
+  }
+}
+
+// Fades the outer `taper` pixels of a window towards its mean, so the periodic FFT sees no
+// jump at the window's edges; the margin this disturbs is discarded.
+void TaperToMean(float* w, int rows, int cols, int taper) {
+  double sum = 0;
+  for (int i = 0; i < rows * cols; ++i) sum += w[i];
+  const float mean = static_cast<float>(sum / (rows * cols));
+  auto ramp = [taper](int i, int n) {
+    const int d = std::min(i, n - 1 - i);
+    if (d >= taper) return 1.0f;
+    return static_cast<float>(0.5 - 0.5 * std::cos(std::numbers::pi * (d + 0.5) / taper));
+  };
+  std::vector<float> rx(cols);
+  for (int x = 0; x < cols; ++x) rx[x] = ramp(x, cols);
+  for (int y = 0; y < rows; ++y) {
+    const float ry = ramp(y, rows);
+    float* row = w + static_cast<std::size_t>(y) * cols;
+    for (int x = 0; x < cols; ++x) {
+      const float a = ry * rx[x];
+      row[x] = a * row[x] + (1 - a) * mean;
+    }
+  }
+}
+
+}  // namespace
+
+DeconvResult DeconvolveField(const cv::Mat& blurred, const KernelField& field,
+                             const DeconvOptions& options) {
+  options.Validate();
+  Require(blurred.type() == CV_32FC1 || blurred.type() == CV_32FC3,
+          "deconvolution needs a CV_32FC1 or CV_32FC3 image");
+  Require(blurred.cols == field.width() && blurred.rows == field.height(),
+          "kernel field size differs from the image size");
+  DeconvSummary summary;
+  summary.noise_sigma = options.noise_sigma >= 0 ? options.noise_sigma : EstimateNoiseSigma(blurred);
+  summary.method = options.method == DeconvMethod::kAuto ? ChooseMethod(field, summary.noise_sigma)
+                                                          : options.method;
+  summary.regularization = options.regularization >= 0
+                               ? options.regularization
+                               : AutoRegularization(summary.method, summary.noise_sigma);
+  summary.iterations = options.iterations;
+
+  std::vector<cv::Mat> channels;
+  cv::split(blurred, channels);
+  std::vector<cv::Mat> outputs(channels.size());
+  for (auto& o : outputs) o = cv::Mat::zeros(blurred.size(), CV_32F);
+
+  const Partition partition(field);
+  const int nch = static_cast<int>(channels.size());
+  const int threads = omp_get_max_threads();
+  std::vector<WindowScratch> scratch(threads);
+  int done = 0;
+  // Tiles of one colour class never share pixels, so their channels run in parallel freely.
+  for (int colour = 0; colour < 4; ++colour) {
+    std::vector<int> tiles;
+    for (int ty = colour / 2; ty < field.tiles_y(); ty += 2) {
+      for (int tx = colour % 2; tx < field.tiles_x(); tx += 2) tiles.push_back(ty * field.tiles_x() + tx);
+    }
+    const int items = static_cast<int>(tiles.size()) * nch;
+    const int fft_threads = std::max(1, threads / std::max(items, 1));
+#pragma omp parallel for schedule(dynamic) if (items > 1)
+    for (int item = 0; item < items; ++item) {
+      const int tile = tiles[item / nch], c = item % nch;
+      const int tx = tile % field.tiles_x(), ty = tile / field.tiles_x();
+      const cv::Mat& kernel = field.kernel(tx, ty);
+      const TileWindow win = partition.Window(tx, ty, kernel);
+      const RealFft2d& fft = RealFft2d::Get(win.window.height, win.window.width, fft_threads);
+      // Per-window-size constants; computed per item because windows mostly differ in size.
+      const ComplexBuffer otf = KernelSpectrum(kernel, win.window.height, win.window.width);
+      const RealBuffer gradient = GradientPower(win.window.height, win.window.width);
+      const RealBuffer curvature = summary.method == DeconvMethod::kGauss
+                                       ? CurvaturePower(win.window.height, win.window.width)
+                                       : RealBuffer(gradient.size(), 0.0f);
+      WindowSetup setup{&fft, &otf, &gradient, &curvature, summary.method, summary.regularization,
+                        options.iterations, options.hl_alpha};
+      WindowScratch& s = scratch[omp_get_thread_num()];
+      s.Reserve(static_cast<std::size_t>(win.window.area()), fft.spectrum_size());
+      float* data = s.real[3].data();
+      ExtractReflected(channels[c], win.window, data);
+      TaperToMean(data, win.window.height, win.window.width, win.taper);
+      SolveWindow(setup, data, s);
+      partition.Accumulate(tx, ty, win, data, outputs[c]);
+    }
+    done += static_cast<int>(tiles.size());
+    ReportProgress(options.progress, "restore", static_cast<double>(done) / field.size());
+  }
+  summary.windows = field.size() * nch;
+  DeconvResult result;
+  cv::merge(outputs, result.latent);
+  result.summary = summary;
+  return result;
+}
+
+DeconvResult Deconvolve(const cv::Mat& blurred, const cv::Mat& kernel,
+                        const DeconvOptions& options) {
+  return DeconvolveField(blurred, KernelField::Uniform(blurred.cols, blurred.rows, kernel), options);
+}
+
+}  // namespace unshake

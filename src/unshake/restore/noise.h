@@ -1,0 +1,13 @@
+// Estimating the noise level of an image from the image itself.
+#pragma once
+
+#include <opencv2/core.hpp>
+
+namespace unshake {
+
+// Standard deviation of additive white noise, from the absolute response to a Laplacian-
+// difference mask that cancels smooth structure (Immerkær 1996), over the channels' mean.
+// Edges are excluded by ignoring the strongest 10% of responses, which blurred images need little.
+double EstimateNoiseSigma(const cv::Mat& image);
+
+}  // namespace unshake

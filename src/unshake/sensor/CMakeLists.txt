@@ -1,0 +1,1 @@
+unshake_add_stage(sensor DEPS unshake_image Eigen3::Eigen nlohmann_json::nlohmann_json)

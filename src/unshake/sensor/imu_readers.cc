@@ -1,0 +1,188 @@
+#include "unshake/sensor/imu_readers.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+
+#include "unshake/sensor/gcsv_reader.h"
+#include "unshake/sensor/gpmf_reader.h"
+#include "unshake/sensor/text_table.h"
+#include "unshake/util/errors.h"
+
+namespace unshake {
+
+namespace {
+
+std::string Lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(c));
+  return s;
+}
+
+// Builds the log, turning validation failures into a ParseError naming the row's line.
+ImuLog MakeLog(const std::filesystem::path& path, SensorSeries gyro, SensorSeries accel,
+               SensorSeries mag, const std::vector<int>& gyro_lines) {
+  for (std::size_t i = 1; i < gyro.size(); ++i) {
+    if (gyro.t_ns[i] <= gyro.t_ns[i - 1]) {
+      throw ParseError(path.string(), gyro_lines[i], "timestamps must increase");
+    }
+  }
+  if (gyro.size() < 2) throw ParseError(path.string(), 0, "needs at least two gyro samples");
+  try {
+    return ImuLog(std::move(gyro), std::move(accel), std::move(mag), path.string());
+  } catch (const std::invalid_argument& e) {
+    throw ParseError(path.string(), 0, e.what());
+  }
+}
+
+void RequireColumns(const std::filesystem::path& path, const TableRow& row,
+                    std::initializer_list<std::size_t> allowed, const char* layout) {
+  if (std::find(allowed.begin(), allowed.end(), row.values.size()) == allowed.end()) {
+    throw ParseError(path.string(), row.line,
+                     "expected " + std::string(layout) + ", got " +
+                         std::to_string(row.values.size()) + " columns");
+  }
+}
+
+ImuLog ReadCsv(const std::filesystem::path& path) {
+  const Table table = ReadTable(path);
+  const bool ns = !table.header.empty() &&
+                  (Lower(table.header[0]).find("nanosec") != std::string::npos ||
+                   Lower(table.header[0]).find("[ns]") != std::string::npos ||
+                   Lower(table.header[0]) == "t_ns");
+  SensorSeries gyro, accel, mag;
+  std::vector<int> lines;
+  for (const TableRow& row : table.rows) {
+    RequireColumns(path, row, {4, 7, 10}, "t,gx,gy,gz[,ax,ay,az[,mx,my,mz]]");
+    const int64_t t = ns ? std::llround(row.values[0]) : std::llround(row.values[0] * 1e9);
+    const auto& v = row.values;
+    gyro.t_ns.push_back(t);
+    gyro.values.emplace_back(v[1], v[2], v[3]);
+    lines.push_back(row.line);
+    if (v.size() >= 7) {
+      accel.t_ns.push_back(t);
+      accel.values.emplace_back(v[4], v[5], v[6]);
+    }
+    if (v.size() == 10) {
+      mag.t_ns.push_back(t);
+      mag.values.emplace_back(v[7], v[8], v[9]);
+    }
+  }
+  return MakeLog(path, std::move(gyro), std::move(accel), std::move(mag), lines);
+}
+
+ImuLog ReadAndroid(const std::filesystem::path& path) {
+  const Table table = ReadTable(path);
+  SensorSeries gyro, accel, mag;
+  std::vector<int> lines;
+  for (const TableRow& row : table.rows) {
+    RequireColumns(path, row, {5}, "type t_ns x y z");
+    const auto& v = row.values;
+    const int type = static_cast<int>(v[0]);
+    const int64_t t = std::llround(v[1]);
+    const Eigen::Vector3d value(v[2], v[3], v[4]);
+    SensorSeries* series = type == 4 ? &gyro : type == 1 ? &accel : type == 2 ? &mag : nullptr;
+    if (series == nullptr) continue;  // other Android sensors
+    if (!series->empty() && t <= series->t_ns.back()) {
+      throw ParseError(path.string(), row.line, "timestamps must increase");
+    }
+    series->t_ns.push_back(t);
+    series->values.push_back(value);
+    if (type == 4) lines.push_back(row.line);
+  }
+  return MakeLog(path, std::move(gyro), std::move(accel), std::move(mag), lines);
+}
+
+ImuLog ReadNsTsv(const std::filesystem::path& path) {
+  const Table table = ReadTable(path);
+  SensorSeries gyro;
+  std::vector<int> lines;
+  for (const TableRow& row : table.rows) {
+    RequireColumns(path, row, {4}, "t_ns wx wy wz");
+    gyro.t_ns.push_back(std::llround(row.values[0]));
+    gyro.values.emplace_back(row.values[1], row.values[2], row.values[3]);
+    lines.push_back(row.line);
+  }
+  return MakeLog(path, std::move(gyro), {}, {}, lines);
+}
+
+ImuLog ReadLai(const std::filesystem::path& path) {
+  constexpr double kGravity = 9.80665;
+  const Table table = ReadTable(path);
+  SensorSeries gyro, accel;
+  std::vector<int> lines;
+  for (const TableRow& row : table.rows) {
+    RequireColumns(path, row, {7}, "ax ay az wx wy wz t");
+    const auto& v = row.values;
+    const int64_t t = std::llround(v[6] * 1e9);
+    gyro.t_ns.push_back(t);
+    gyro.values.emplace_back(v[3], v[4], v[5]);
+    accel.t_ns.push_back(t);
+    accel.values.emplace_back(v[0] * kGravity, v[1] * kGravity, v[2] * kGravity);
+    lines.push_back(row.line);
+  }
+  return MakeLog(path, std::move(gyro), std::move(accel), {}, lines);
+}
+
+}  // namespace
+
+ImuFormat DetectImuFormat(const std::filesystem::path& path) {
+  const std::string ext = Lower(path.extension().string());
+  if (ext == ".gcsv") return ImuFormat::kGcsv;
+  if (ext == ".mp4" || ext == ".raw" || ext == ".bin" || ext == ".gpmf") return ImuFormat::kGpmf;
+  std::ifstream in(path);
+  if (!in) throw IoError(path.string(), "cannot open IMU log");
+  std::string line;
+  while (std::getline(in, line)) {
+    const auto start = line.find_first_not_of(" \t\r");
+    if (start == std::string::npos || line[start] == '#') continue;
+    if (line.rfind("GYROFLOW", 0) == 0) return ImuFormat::kGcsv;
+    const bool commas = line.find(',') != std::string::npos;
+    const std::vector<std::string> f = SplitFields(line);
+    if (commas) return ImuFormat::kCsv;
+    if (f.size() == 5) return ImuFormat::kAndroid;
+    if (f.size() == 7) return ImuFormat::kLai;
+    if (f.size() == 4) {
+      // Nanosecond integers are far larger than any plausible time in seconds.
+      return std::fabs(std::atof(f[0].c_str())) > 1e11 ? ImuFormat::kNsTsv : ImuFormat::kCsv;
+    }
+    return ImuFormat::kCsv;  // the CSV reader reports what is wrong
+  }
+  throw ParseError(path.string(), 0, "the IMU log has no data rows");
+}
+
+ImuFormat ParseImuFormat(const std::string& name) {
+  const std::string n = Lower(name);
+  if (n == "auto") return ImuFormat::kAuto;
+  if (n == "csv") return ImuFormat::kCsv;
+  if (n == "android") return ImuFormat::kAndroid;
+  if (n == "tsv") return ImuFormat::kNsTsv;
+  if (n == "lai") return ImuFormat::kLai;
+  if (n == "gcsv") return ImuFormat::kGcsv;
+  if (n == "gpmf") return ImuFormat::kGpmf;
+  throw std::invalid_argument("unknown IMU format \"" + name +
+                              "\" (auto, csv, android, tsv, lai, gcsv, gpmf)");
+}
+
+ImuLog ReadImuLog(const std::filesystem::path& path, ImuFormat format) {
+  if (!std::filesystem::exists(path)) throw IoError(path.string(), "no such file");
+  if (format == ImuFormat::kAuto) format = DetectImuFormat(path);
+  switch (format) {
+    case ImuFormat::kCsv:
+      return ReadCsv(path);
+    case ImuFormat::kAndroid:
+      return ReadAndroid(path);
+    case ImuFormat::kNsTsv:
+      return ReadNsTsv(path);
+    case ImuFormat::kLai:
+      return ReadLai(path);
+    case ImuFormat::kGcsv:
+      return ReadGcsv(path);
+    case ImuFormat::kGpmf:
+      return ReadGpmf(path);
+    case ImuFormat::kAuto:
+      break;
+  }
+  throw std::logic_error("unreachable");
+}
+
+}  // namespace unshake

@@ -1,0 +1,32 @@
+// Readers for the IMU log formats unshake understands. Each throws IoError for a missing
+// file and ParseError naming the file and line for malformed content (NaNs, bad columns,
+// timestamps that do not increase).
+#pragma once
+
+#include <filesystem>
+
+#include "unshake/sensor/imu_log.h"
+
+namespace unshake {
+
+enum class ImuFormat {
+  kAuto,     // from the extension and the first data line
+  kCsv,      // DESIGN.md: t,gx,gy,gz[,ax,ay,az[,mx,my,mz]] in s, rad/s, m/s^2, uT; a header
+             // naming "nanosec"/"[ns]" in its first column switches t to nanoseconds
+  kAndroid,  // "type t_ns x y z" rows, type 1 accel, 2 mag, 4 gyro (DeepGyro's imu.txt)
+  kNsTsv,    // "t_ns wx wy wz", whitespace-separated (GyroDeblurNet's gyro logs)
+  kLai,      // "ax ay az wx wy wz t_s", accelerations in g (Lai et al. 2016 gyro.txt)
+  kGcsv,     // Gyroflow .gcsv
+  kGpmf,     // GoPro GPMF: an .mp4 with a gpmd track or a raw payload (.raw/.bin)
+};
+
+// Reads `path` in `format`.
+ImuLog ReadImuLog(const std::filesystem::path& path, ImuFormat format = ImuFormat::kAuto);
+
+// The format kAuto resolves to for this file.
+ImuFormat DetectImuFormat(const std::filesystem::path& path);
+
+// Parses a format name as the command line spells it: auto, csv, android, tsv, lai, gcsv, gpmf.
+ImuFormat ParseImuFormat(const std::string& name);
+
+}  // namespace unshake

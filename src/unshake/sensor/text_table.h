@@ -1,0 +1,28 @@
+// Line-by-line numeric tables, shared by the text IMU readers.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace unshake {
+
+struct TableRow {
+  int line = 0;  // 1-based line number in the file
+  std::vector<double> values;
+};
+
+struct Table {
+  std::vector<std::string> header;  // names of a non-numeric first line, if any
+  std::vector<TableRow> rows;
+};
+
+// Reads rows of numbers separated by commas, tabs or spaces. Skips blank lines and lines
+// starting with '#'. A first non-comment line that is not numeric is the header. A non-numeric
+// or non-finite field elsewhere is a ParseError with its line.
+Table ReadTable(const std::filesystem::path& path);
+
+// Splits a line at commas, tabs and spaces (runs of blanks count once).
+std::vector<std::string> SplitFields(const std::string& line);
+
+}  // namespace unshake

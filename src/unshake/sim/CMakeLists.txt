@@ -1,0 +1,1 @@
+unshake_add_stage(sim DEPS unshake_restore)

@@ -1,0 +1,1 @@
+unshake_add_stage(util DEPS OpenMP::OpenMP_CXX)
