@@ -72,7 +72,8 @@ TEST_F(CliErrors, HelpExitsZero) {
 }
 
 TEST_F(CliErrors, UnknownOptionAndCommand) {
-  ExpectError("photo --frobnicate", "frobnicate", {});
+  const std::string f = Write("x.png", "not an image").string();
+  ExpectError("eval " + f + " " + f + " --frobnicate", "frobnicate", {});
   ExpectError("frobnicate", "frobnicate", {});
 }
 

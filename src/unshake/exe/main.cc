@@ -7,6 +7,13 @@
 #include "unshake/exe/commands.h"
 #include "unshake/exe/common.h"
 
+static bool IsCommand(const CLI::App& app, const std::string& name) {
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+    if (sub->get_name() == name) return true;
+  }
+  return false;
+}
+
 int main(int argc, char** argv) {
   CLI::App app{"unshake: remove motion blur using the motion itself (gyro logs, adjacent frames)"};
   app.require_subcommand(1);
@@ -18,6 +25,11 @@ int main(int argc, char** argv) {
   unshake::cli::AddSequenceCommand(app);
   unshake::cli::AddCodesCommand(app);
   unshake::cli::AddCalibrateCommand(app);
+  // CLI11 would report a missing subcommand; name the unknown word instead.
+  if (argc > 1 && argv[1][0] != '-' && !IsCommand(app, argv[1])) {
+    std::fprintf(stderr, "unshake: error: unknown command \"%s\" (see unshake --help)\n", argv[1]);
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
