@@ -1,4 +1,5 @@
 // unshake deconvolve: restore an image blurred by one known kernel.
+#include <cstdio>
 #include <memory>
 
 #include "unshake/exe/commands.h"
@@ -12,8 +13,9 @@ namespace unshake::cli {
 namespace {
 struct DeconvolveArgs {
   std::string input, kernel, output, method = "auto";
-  double noise = -1;
-  int iterations = 0;
+  double noise = -1, regularization = -1;
+  int iterations = 0, cg_iterations = -1;
+  bool no_boundary = false, summary = false, no_refill = false;
   bool linear = false;
 };
 
@@ -23,12 +25,24 @@ void RunDeconvolve(const DeconvolveArgs& a) {
   options.method = ParseDeconvMethod(a.method);
   options.noise_sigma = a.noise;
   options.iterations = a.iterations;
+  options.regularization = a.regularization;
+  options.cg_iterations = a.cg_iterations;
+  options.unknown_boundary = !a.no_boundary;
+  options.hl_refill = !a.no_refill;
   options.progress = TerminalProgress();
   const cv::Mat kernel = ReadKernel(a.kernel);
   const cv::Mat blurred = ReadImage(a.input, a.linear);
   const DeconvResult result = Deconvolve(blurred, kernel, options);
   EndProgress();
   WriteImage(a.output, result.latent, {.bit_depth = 8, .linear = a.linear});
+  if (a.summary) {
+    const DeconvSummary& s = result.summary;
+    std::printf("{\"method\": \"%s\", \"noise_sigma\": %.6g, \"regularization\": %.6g, "
+                "\"windows\": %d, \"masked_windows\": %d, \"cg_iterations\": %d, "
+                "\"cg_residual\": %.3g, \"clipped_pixels\": %d}\n",
+                MethodName(s.method).c_str(), s.noise_sigma, s.regularization, s.windows,
+                s.masked_windows, s.cg_iterations, s.cg_residual, s.clipped_pixels);
+  }
 }
 }  // namespace
 
@@ -42,6 +56,14 @@ void AddDeconvolveCommand(CLI::App& app) {
   cmd->add_option("--method", args->method, "auto, wiener, gauss, rl, hl");
   cmd->add_option("--noise", args->noise, "noise sigma in linear light (default: estimated)");
   cmd->add_option("--iterations", args->iterations, "iterations for rl and hl (default: the method's)");
+  cmd->add_option("--regularization", args->regularization,
+                  "prior weight λ (hl: 1/data weight); default: chosen from the noise and kernel");
+  cmd->add_option("--cg-iterations", args->cg_iterations,
+                  "CG iterations of the masked border solve (default: automatic)");
+  cmd->add_flag("--no-boundary", args->no_boundary,
+                "reflect and taper at the frame instead of the masked unknown-boundary model");
+  cmd->add_flag("--no-refill", args->no_refill, "hl: keep the border data of the first solve");
+  cmd->add_flag("--summary", args->summary, "print what the restore did as JSON");
   cmd->add_flag("--linear", args->linear, "the images hold linear values, not sRGB");
   cmd->callback([args] { RunDeconvolve(*args); });
 }

@@ -102,6 +102,12 @@ cv::Mat EncodeForWriting(const cv::Mat& image, const WriteImageOptions& options)
                                 : Encode<uint16_t>(image, options.linear);
 }
 
+cv::Mat QuantizeLikeFile(const cv::Mat& image, const WriteImageOptions& options) {
+  const cv::Mat encoded = EncodeForWriting(image, options);
+  return options.bit_depth == 8 ? Decode<uint8_t>(encoded, options.linear)
+                                : Decode<uint16_t>(encoded, options.linear);
+}
+
 void WriteImage(const std::filesystem::path& path, const cv::Mat& image,
                 const WriteImageOptions& options) {
   const cv::Mat encoded = EncodeForWriting(image, options);

@@ -25,4 +25,7 @@ void WriteImage(const std::filesystem::path& path, const cv::Mat& image,
 // The 8- or 16-bit encoding of a linear image as WriteImage would store it (no file).
 cv::Mat EncodeForWriting(const cv::Mat& image, const WriteImageOptions& options);
 
+// What a linear image becomes after a round trip through an 8-bit sRGB file (simulations).
+cv::Mat QuantizeLikeFile(const cv::Mat& image, const WriteImageOptions& options = {});
+
 }  // namespace unshake

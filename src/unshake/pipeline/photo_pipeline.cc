@@ -30,14 +30,22 @@ Camera CameraForImage(const Camera& camera, int width, int height, std::string* 
   return scaled;
 }
 
-KernelField PhotoKernelField(const ImuLog& log, const PhotoOptions& options) {
+static CameraMotion PhotoMotion(const ImuLog& log, const PhotoOptions& options) {
   options.camera.Validate();
   options.exposure.Validate();
   GyroIntegrationOptions gyro = GyroIntegrationOptions::FromCamera(options.camera);
   gyro.gyro_bias_rad_s = options.gyro_bias_rad_s;
-  const CameraMotion motion =
-      CameraMotion::FromGyro(log, options.exposure.start_ns, options.exposure.end_ns(), gyro);
-  return BuildKernelField(motion, options.camera, options.exposure, options.kernels);
+  return CameraMotion::FromGyro(log, options.exposure.start_ns, options.exposure.end_ns(), gyro);
+}
+
+KernelField PhotoKernelField(const ImuLog& log, const PhotoOptions& options) {
+  return BuildKernelField(PhotoMotion(log, options), options.camera, options.exposure,
+                          options.kernels);
+}
+
+int RestorationTilePx(const KernelField& field) {
+  const int size = 2 * std::max(field.MaxRadiusX(), field.MaxRadiusY()) + 1;
+  return std::max(64, size);
 }
 
 nlohmann::json DescribeKernelField(const KernelField& field) {
@@ -77,13 +85,22 @@ PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOp
   PhotoResult result;
   timer.Start("kernels");
   ReportProgress(options.progress, "kernels", 0);
-  result.field = PhotoKernelField(log, options);
+  const CameraMotion motion = PhotoMotion(log, options);
+  result.field = BuildKernelField(motion, options.camera, options.exposure, options.kernels);
+  // Restoring tiles much smaller than their FFT margins wastes most of the work, and measured
+  // no better (docs/photo.md): restore on a grid of tiles at least twice the kernel size.
+  KernelFieldOptions restore_grid = options.kernels;
+  restore_grid.min_tile_px = std::max(restore_grid.min_tile_px, RestorationTilePx(result.field));
+  const KernelField restore_field =
+      restore_grid.min_tile_px > options.kernels.min_tile_px
+          ? BuildKernelField(motion, options.camera, options.exposure, restore_grid)
+          : result.field;
   ReportProgress(options.progress, "kernels", 1);
   result.warnings = log.Gaps();
   timer.Start("restore");
   DeconvOptions deconv = options.deconv;
   deconv.progress = options.progress;
-  DeconvResult restored = DeconvolveField(blurred, result.field, deconv);
+  DeconvResult restored = DeconvolveField(blurred, restore_field, deconv);
   result.latent = std::move(restored.latent);
   result.deconv = restored.summary;
   timer.Stop();
@@ -91,6 +108,7 @@ PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOp
   result.report = {
       {"kernels", DescribeKernelField(result.field)},
       {"method", MethodName(d.method)},
+      {"restore_grid", {restore_field.tiles_x(), restore_field.tiles_y()}},
       {"parameters", {{"noise_sigma", d.noise_sigma}, {"regularization", d.regularization},
                       {"iterations", d.iterations}, {"windows", d.windows}}},
       {"guard", {{"decision", "deblurred"}, {"reason", "no guard stage yet"}}},

@@ -42,6 +42,10 @@ PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOp
 // uniformly resized version (aspect within 1%); otherwise std::invalid_argument.
 Camera CameraForImage(const Camera& camera, int width, int height, std::string* warning = nullptr);
 
+// The smallest tile the photo pipeline restores on for this field: twice the kernel size, at
+// least 64 px (finer kernel grids are coarsened for restoration).
+int RestorationTilePx(const KernelField& field);
+
 // Summary of a kernel field for reports: grid, kernel extents, and a blur category.
 nlohmann::json DescribeKernelField(const KernelField& field);
 

@@ -41,17 +41,24 @@ void DeconvOptions::Validate() const {
   Require(!std::isnan(regularization), "deconvolution: regularization is NaN");
   Require(iterations >= 0 && iterations <= 10000, "deconvolution: iterations must be in [0, 10000]");
   Require(hl_alpha > 0 && hl_alpha <= 1, "deconvolution: hyper-Laplacian alpha must be in (0, 1]");
+  Require(cg_iterations <= 1000, "deconvolution: CG iterations must be at most 1000");
+  Require(saturation_level > 0, "deconvolution: saturation level must be positive");
+  Require(rl_tv_weight >= 0 && rl_tv_weight < 0.1, "deconvolution: TV weight must be in [0, 0.1)");
 }
 
 DeconvMethod ChooseMethod(const KernelField& /*field*/, double /*noise_sigma*/) {
-  return DeconvMethod::kWiener;
+  return DeconvMethod::kGauss;
 }
 
 // λ for the quadratic priors: the noise power over the power of natural-image gradients in
 // linear light, plus a floor for kernel error and quantization (tuned in docs/restore.md).
-static double AutoRegularization(DeconvMethod method, double sigma) {
+double AutoRegularization(DeconvMethod method, double sigma, const KernelField& /*field*/) {
   const double floor = method == DeconvMethod::kGauss ? 1.5e-4 : 2e-4;
   return 80.0 * sigma * sigma + floor;
+}
+
+double AutoHyperLaplacianWeight(double sigma, const KernelField& /*field*/) {
+  return 1.0 / (20.0 * sigma * sigma + 2e-5);
 }
 
 namespace {
@@ -92,6 +99,23 @@ void TaperToMean(float* w, int rows, int cols, int taper) {
   }
 }
 
+// The data mask of a window: 1 on observed, unclipped frame pixels at least the kernel's
+// radius inside the window's rim (so the periodic blur of the latent never wraps into them).
+void BuildMask(const cv::Mat& clipped, const cv::Rect& window, int rx, int ry, float* mask) {
+  for (int y = 0; y < window.height; ++y) {
+    float* row = mask + static_cast<std::size_t>(y) * window.width;
+    const int fy = window.y + y;
+    const bool y_ok = y >= ry && y < window.height - ry && fy >= 0 && fy < clipped.rows;
+    const unsigned char* c = y_ok ? clipped.ptr<unsigned char>(fy) : nullptr;
+    for (int x = 0; x < window.width; ++x) {
+      const int fx = window.x + x;
+      const bool ok = y_ok && x >= rx && x < window.width - rx && fx >= 0 && fx < clipped.cols &&
+                      c[fx] == 0;
+      row[x] = ok ? 1.0f : 0.0f;
+    }
+  }
+}
+
 }  // namespace
 
 DeconvResult DeconvolveField(const cv::Mat& blurred, const KernelField& field,
@@ -105,10 +129,27 @@ DeconvResult DeconvolveField(const cv::Mat& blurred, const KernelField& field,
   summary.noise_sigma = options.noise_sigma >= 0 ? options.noise_sigma : EstimateNoiseSigma(blurred);
   summary.method = options.method == DeconvMethod::kAuto ? ChooseMethod(field, summary.noise_sigma)
                                                           : options.method;
-  summary.regularization = options.regularization >= 0
-                               ? options.regularization
-                               : AutoRegularization(summary.method, summary.noise_sigma);
+  const bool hl = summary.method == DeconvMethod::kHl;
+  const double hl_weight = options.regularization > 0 && hl
+                               ? 1.0 / options.regularization
+                               : AutoHyperLaplacianWeight(summary.noise_sigma, field);
+  const double lambda = options.regularization >= 0 && !hl
+                            ? options.regularization
+                            : AutoRegularization(hl ? DeconvMethod::kGauss : summary.method,
+                                                 summary.noise_sigma, field);
+  summary.regularization = hl ? 1.0 / hl_weight : lambda;
   summary.iterations = options.iterations;
+  const int cg_iterations = options.cg_iterations >= 0 ? options.cg_iterations : 12;
+
+  // Clipped pixels: the brightest channel at or above the saturation level.
+  cv::Mat clipped;
+  {
+    cv::Mat brightest = blurred.reshape(1, blurred.total());
+    cv::reduce(brightest, brightest, 1, cv::REDUCE_MAX);
+    clipped = brightest.reshape(1, blurred.rows) >= options.saturation_level;
+    summary.clipped_pixels = cv::countNonZero(clipped);
+  }
+  const cv::Rect frame(0, 0, blurred.cols, blurred.rows);
 
   std::vector<cv::Mat> channels;
   cv::split(blurred, channels);
@@ -119,6 +160,9 @@ DeconvResult DeconvolveField(const cv::Mat& blurred, const KernelField& field,
   const int nch = static_cast<int>(channels.size());
   const int threads = omp_get_max_threads();
   std::vector<WindowScratch> scratch(threads);
+  std::vector<RealBuffer> masks(threads);
+  std::vector<WindowStats> stats(field.size());
+  std::vector<char> masked(field.size(), 0);
   int done = 0;
   // Tiles of one colour class never share pixels, so their channels run in parallel freely.
   for (int colour = 0; colour < 4; ++colour) {
@@ -138,23 +182,57 @@ DeconvResult DeconvolveField(const cv::Mat& blurred, const KernelField& field,
       // Per-window-size constants; computed per item because windows mostly differ in size.
       const ComplexBuffer otf = KernelSpectrum(kernel, win.window.height, win.window.width);
       const RealBuffer gradient = GradientPower(win.window.height, win.window.width);
-      const RealBuffer curvature = summary.method == DeconvMethod::kGauss
+      const RealBuffer curvature = summary.method != DeconvMethod::kWiener
                                        ? CurvaturePower(win.window.height, win.window.width)
                                        : RealBuffer(gradient.size(), 0.0f);
-      WindowSetup setup{&fft, &otf, &gradient, &curvature, summary.method, summary.regularization,
-                        options.iterations, options.hl_alpha};
-      WindowScratch& s = scratch[omp_get_thread_num()];
-      s.Reserve(static_cast<std::size_t>(win.window.area()), fft.spectrum_size());
-      float* data = s.real[3].data();
+      WindowSetup setup;
+      setup.fft = &fft;
+      setup.otf = &otf;
+      setup.gradient_power = &gradient;
+      setup.curvature_power = &curvature;
+      setup.method = summary.method;
+      setup.regularization = lambda;
+      setup.hl_weight = hl_weight;
+      setup.iterations = options.iterations;
+      setup.hl_alpha = options.hl_alpha;
+      setup.cg_iterations = cg_iterations;
+      setup.rl_tv = options.rl_tv;
+      setup.hl_refill = options.hl_refill;
+      setup.boundary_regularization_scale = getenv("BSCALE") ? atof(getenv("BSCALE")) : 1.0;
+      setup.rl_tv_weight = options.rl_tv_weight;
+      const int thread = omp_get_thread_num();
+      WindowScratch& s = scratch[thread];
+      const std::size_t npix = static_cast<std::size_t>(win.window.area());
+      s.Reserve(npix, fft.spectrum_size());
+      RealBuffer& data_buffer = masks[thread];
+      data_buffer.resize(2 * npix);
+      float* data = data_buffer.data();
+      float* mask = data + npix;
+      const cv::Rect inside = win.window & frame;
+      const bool needs_mask =
+          options.unknown_boundary &&
+          (inside != win.window || cv::countNonZero(clipped(inside)) > 0);
+      if (needs_mask) {
+        BuildMask(clipped, win.window, kernel.cols / 2, kernel.rows / 2, mask);
+        setup.mask = mask;
+        masked[tile] = 1;
+      }
       ExtractReflected(channels[c], win.window, data);
       TaperToMean(data, win.window.height, win.window.width, win.taper);
-      SolveWindow(setup, data, s);
+      const WindowStats st = SolveWindow(setup, data, s);
+      if (c == 0) stats[tile] = st;
       partition.Accumulate(tx, ty, win, data, outputs[c]);
     }
     done += static_cast<int>(tiles.size());
     ReportProgress(options.progress, "restore", static_cast<double>(done) / field.size());
   }
   summary.windows = field.size() * nch;
+  for (int t = 0; t < field.size(); ++t) {
+    if (!masked[t]) continue;
+    summary.masked_windows += nch;
+    summary.cg_iterations = std::max(summary.cg_iterations, stats[t].cg_iterations);
+    summary.cg_residual = std::max(summary.cg_residual, stats[t].cg_residual);
+  }
   DeconvResult result;
   cv::merge(outputs, result.latent);
   result.summary = summary;

@@ -26,6 +26,17 @@ struct DeconvOptions {
   double regularization = -1;  // < 0: chosen from the noise and the method
   int iterations = 0;          // 0: the method's default (rl, hl)
   double hl_alpha = 2.0 / 3.0;  // exponent of the hyper-Laplacian prior
+  // Windows that reach past the frame (or hold clipped pixels) are solved with a masked data
+  // term: the latent extends past the frame and only observed pixels constrain it. false:
+  // reflect and taper only (the old, faster and worse model).
+  bool unknown_boundary = true;
+  int cg_iterations = -1;  // CG iterations of the masked solve; < 0: automatic
+  // Pixels whose brightest channel reaches this (linear) level are clipped and leave the
+  // data term; > 1 disables.
+  double saturation_level = 0.98;
+  bool hl_refill = true;  // hl: re-estimate the unobserved data from the latent every step
+  bool rl_tv = false;             // total-variation regularized Richardson–Lucy
+  double rl_tv_weight = 0.002;
   ProgressCallback progress;
 
   void Validate() const;
@@ -37,6 +48,10 @@ struct DeconvSummary {
   double regularization = 0;
   int iterations = 0;
   int windows = 0;  // FFT windows solved
+  int masked_windows = 0;  // of those, solved with the masked (unknown-boundary) data term
+  int cg_iterations = 0;   // the most CG iterations any masked window ran
+  double cg_residual = 0;  // the largest final relative CG residual
+  int clipped_pixels = 0;  // pixels left out of the data term as clipped
   std::string note;
 };
 
@@ -54,7 +69,12 @@ DeconvResult DeconvolveField(const cv::Mat& blurred, const KernelField& field,
 DeconvResult Deconvolve(const cv::Mat& blurred, const cv::Mat& kernel,
                         const DeconvOptions& options = {});
 
-// The method kAuto picks for this input and noise level.
+// The method kAuto picks for this input and noise level (docs/restore.md: measured rule).
 DeconvMethod ChooseMethod(const KernelField& field, double noise_sigma);
+
+// The λ (quadratic priors) and hyper-Laplacian data weight chosen from the noise σ
+// (linear light) and the kernel field when the options leave them automatic.
+double AutoRegularization(DeconvMethod method, double noise_sigma, const KernelField& field);
+double AutoHyperLaplacianWeight(double noise_sigma, const KernelField& field);
 
 }  // namespace unshake

@@ -2,7 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <memory>
+#include <mutex>
 #include <numbers>
+#include <utility>
 
 #include "unshake/util/errors.h"
 
@@ -39,40 +43,393 @@ RealBuffer CurvaturePower(int rows, int cols) {
                      [](double x, double y) { return 16 * x * x + 16 * y * y + 2 * 16 * x * y; });
 }
 
+// x(p + e) − x(p) has the transfer function e^{iω} − 1.
+static ComplexBuffer ForwardDifference(int rows, int cols, bool along_x) {
+  const int half = cols / 2 + 1;
+  ComplexBuffer out(static_cast<std::size_t>(rows) * half);
+  for (int v = 0; v < rows; ++v) {
+    for (int u = 0; u < half; ++u) {
+      const double w = along_x ? 2 * std::numbers::pi * u / cols : 2 * std::numbers::pi * v / rows;
+      out[static_cast<std::size_t>(v) * half + u] =
+          Complex(static_cast<float>(std::cos(w) - 1), static_cast<float>(std::sin(w)));
+    }
+  }
+  return out;
+}
+
+ComplexBuffer ForwardDifferenceX(int rows, int cols) { return ForwardDifference(rows, cols, true); }
+ComplexBuffer ForwardDifferenceY(int rows, int cols) { return ForwardDifference(rows, cols, false); }
+
+double HyperLaplacianShrink(double v, double alpha, double beta) {
+  const double a = std::fabs(v);
+  if (a == 0) return 0;
+  if (alpha >= 1) return std::copysign(std::max(a - 1 / beta, 0.0), v);  // soft threshold
+  // f(w) = w^α + β/2 (w − a)² on [0, a]; f' = α w^{α−1} + β (w − a) is convex with its
+  // minimum at w_c, so the local minimizer is f's root right of w_c, when f'(w_c) < 0.
+  const double wc = std::pow(alpha * (1 - alpha) / beta, 1 / (2 - alpha));
+  auto df = [&](double w) { return alpha * std::pow(w, alpha - 1) + beta * (w - a); };
+  if (wc >= a || df(wc) >= 0) return 0;
+  double lo = wc, hi = a;
+  for (int i = 0; i < 60; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (df(mid) < 0 ? lo : hi) = mid;
+  }
+  const double w = 0.5 * (lo + hi);
+  const double fw = std::pow(w, alpha) + 0.5 * beta * (w - a) * (w - a);
+  return fw < 0.5 * beta * a * a ? std::copysign(w, v) : 0.0;
+}
+
 namespace {
 
-// Closed-form Gaussian-prior solve: X = conj(K) Y / (|K|² + λ P), P a prior power spectrum.
-void SolveQuadratic(const WindowSetup& s, float* window, WindowScratch& scratch) {
+// A lookup table of HyperLaplacianShrink over v ∈ [−range, range], shared by all windows.
+class ShrinkTable {
+ public:
+  static constexpr double kRange = 2.0;
+  static constexpr int kSteps = 1 << 15;
+
+  static const ShrinkTable& Get(double alpha, double beta) {
+    static std::mutex mutex;
+    static std::map<std::pair<double, double>, std::unique_ptr<ShrinkTable>> cache;
+    std::lock_guard<std::mutex> lock(mutex);
+    auto& slot = cache[{alpha, beta}];
+    if (!slot) slot = std::make_unique<ShrinkTable>(alpha, beta);
+    return *slot;
+  }
+
+  ShrinkTable(double alpha, double beta) : alpha_(alpha), beta_(beta), table_(kSteps + 2) {
+    for (int i = 0; i <= kSteps + 1; ++i) {
+      table_[i] = static_cast<float>(HyperLaplacianShrink(i * kRange / kSteps, alpha, beta));
+    }
+  }
+
+  float operator()(float v) const {
+    const float a = std::fabs(v) * static_cast<float>(kSteps / kRange);
+    if (a >= kSteps) return static_cast<float>(HyperLaplacianShrink(v, alpha_, beta_));
+    const int i = static_cast<int>(a);
+    const float t = a - i;
+    const float w = table_[i] + t * (table_[i + 1] - table_[i]);
+    return v < 0 ? -w : w;
+  }
+
+ private:
+  double alpha_, beta_;
+  std::vector<float> table_;
+};
+
+// ⟨x, y⟩ of two real images from their half spectra (up to the factor 1/N): the columns
+// other than 0 and cols/2 stand for their mirror images too.
+double SpectralDot(const RealFft2d& fft, const Complex* a, const Complex* b) {
+  const int half = fft.spectrum_cols();
+  const int last = fft.cols() % 2 == 0 ? half - 1 : -1;
+  double total = 0;
+  for (int v = 0; v < fft.rows(); ++v) {
+    const Complex* pa = a + static_cast<std::size_t>(v) * half;
+    const Complex* pb = b + static_cast<std::size_t>(v) * half;
+    double row = 0;
+    for (int u = 0; u < half; ++u) row += pa[u].real() * pb[u].real() + pa[u].imag() * pb[u].imag();
+    double edge = pa[0].real() * pb[0].real() + pa[0].imag() * pb[0].imag();
+    if (last > 0) edge += pa[last].real() * pb[last].real() + pa[last].imag() * pb[last].imag();
+    total += 2 * row - edge;
+  }
+  return total;
+}
+
+float PriorPower(const WindowSetup& s, std::size_t i) {
+  const float second = s.method == DeconvMethod::kGauss ? 0.25f : 0.0f;
+  return (*s.gradient_power)[i] + second * (*s.curvature_power)[i];
+}
+
+// The closed-form quadratic-prior solution's spectrum: X = conj(K) Y / (|K|² + λ P).
+void QuadraticSpectrum(const WindowSetup& s, const float* window, Complex* X) {
+  s.fft->Forward(window, X);
+  const Complex* K = s.otf->data();
+  const float lambda = static_cast<float>(s.regularization);
+  const std::size_t n = s.fft->spectrum_size();
+  for (std::size_t i = 0; i < n; ++i) {
+    X[i] = std::conj(K[i]) * X[i] / (std::norm(K[i]) + lambda * PriorPower(s, i));
+  }
+}
+
+// Q = (Kᵀ M K + λ DᵀD) X in the Fourier domain: one inverse and one forward transform.
+void ApplyMaskedNormal(const WindowSetup& s, const Complex* X, Complex* Q, Complex* tmp,
+                       float* real) {
   const RealFft2d& fft = *s.fft;
-  ComplexBuffer& Y = scratch.spectrum[0];
-  fft.Forward(window, Y.data());
+  const Complex* K = s.otf->data();
+  const std::size_t n = fft.spectrum_size(), npix = static_cast<std::size_t>(fft.rows()) * fft.cols();
+  for (std::size_t i = 0; i < n; ++i) tmp[i] = K[i] * X[i];
+  fft.Inverse(tmp, real);
+  const float scale = 1.0f / static_cast<float>(npix);
+  for (std::size_t i = 0; i < npix; ++i) real[i] *= s.mask[i] * scale;
+  fft.Forward(real, Q);
+  const float lambda = static_cast<float>(s.regularization);
+  for (std::size_t i = 0; i < n; ++i) Q[i] = std::conj(K[i]) * Q[i] + lambda * PriorPower(s, i) * X[i];
+}
+
+// Refines X (a spectrum) towards the minimizer of ‖M(k⊛x − d)‖² + λ‖Dx‖² by conjugate
+// gradients preconditioned with the periodic solve (|K|² + λP)⁻¹ (Reeves 2005's idea).
+WindowStats MaskedCg(const WindowSetup& s, const float* data, Complex* X, WindowScratch& scratch) {
+  const RealFft2d& fft = *s.fft;
+  const std::size_t n = fft.spectrum_size(), npix = static_cast<std::size_t>(fft.rows()) * fft.cols();
+  const Complex* K = s.otf->data();
+  const float lambda = static_cast<float>(s.regularization);
+  Complex* R = scratch.spectrum[1].data();
+  Complex* P = scratch.spectrum[2].data();
+  Complex* Q = scratch.spectrum[3].data();
+  Complex* tmp = scratch.spectrum[4].data();
+  float* real = scratch.real[1].data();
+  // R = Kᵀ M d − A X.
+  for (std::size_t i = 0; i < npix; ++i) real[i] = s.mask[i] * data[i];
+  fft.Forward(real, R);
+  ApplyMaskedNormal(s, X, Q, tmp, real);
+  for (std::size_t i = 0; i < n; ++i) R[i] = std::conj(K[i]) * R[i] - Q[i];
+  auto precondition = [&](std::size_t i) { return 1.0f / (std::norm(K[i]) + lambda * PriorPower(s, i)); };
+  for (std::size_t i = 0; i < n; ++i) P[i] = R[i] * precondition(i);
+  double rz = SpectralDot(fft, R, P);
+  const double rz0 = rz;
+  WindowStats stats;
+  for (int it = 0; it < s.cg_iterations && rz > 1e-12 * rz0 && rz > 0; ++it) {
+    ApplyMaskedNormal(s, P, Q, tmp, real);
+    const double pq = SpectralDot(fft, P, Q);
+    if (!(pq > 0)) break;
+    const float a = static_cast<float>(rz / pq);
+    for (std::size_t i = 0; i < n; ++i) {
+      X[i] += a * P[i];
+      R[i] -= a * Q[i];
+      tmp[i] = R[i] * precondition(i);  // Z
+    }
+    const double rz_new = SpectralDot(fft, R, tmp);
+    const float b = static_cast<float>(rz_new / rz);
+    for (std::size_t i = 0; i < n; ++i) P[i] = tmp[i] + b * P[i];
+    rz = rz_new;
+    ++stats.cg_iterations;
+  }
+  stats.cg_residual = rz0 > 0 ? std::sqrt(std::max(rz, 0.0) / rz0) : 0;
+  return stats;
+}
+
+// The image of a spectrum (normalized inverse); overwrites `X`.
+void ToImage(const RealFft2d& fft, Complex* X, float* out) {
+  fft.Inverse(X, out);
+  const std::size_t npix = static_cast<std::size_t>(fft.rows()) * fft.cols();
+  const float scale = 1.0f / static_cast<float>(npix);
+  for (std::size_t i = 0; i < npix; ++i) out[i] *= scale;
+}
+
+// The quadratic-prior solve of a window: closed form, refined by masked CG when a mask is set.
+// Leaves the solution's spectrum in scratch.spectrum[0] and its image in `out`.
+WindowStats SolveQuadratic(const WindowSetup& s, const float* window, float* out,
+                           WindowScratch& scratch) {
+  Complex* X = scratch.spectrum[0].data();
+  QuadraticSpectrum(s, window, X);
+  WindowStats stats;
+  if (s.mask != nullptr) stats = MaskedCg(s, window, X, scratch);
+  std::copy(X, X + s.fft->spectrum_size(), scratch.spectrum[5].data());
+  ToImage(*s.fft, scratch.spectrum[5].data(), out);
+  return stats;
+}
+
+// Replaces the unobserved pixels of `window` (mask 0) by the blur of the solution whose
+// spectrum is X, so the periodic solvers see data consistent with the masked model.
+void ExtendData(const WindowSetup& s, const Complex* X, float* window, WindowScratch& scratch) {
+  const RealFft2d& fft = *s.fft;
+  const std::size_t n = fft.spectrum_size(), npix = static_cast<std::size_t>(fft.rows()) * fft.cols();
+  Complex* tmp = scratch.spectrum[4].data();
+  float* real = scratch.real[1].data();
+  for (std::size_t i = 0; i < n; ++i) tmp[i] = (*s.otf)[i] * X[i];
+  ToImage(fft, tmp, real);
+  for (std::size_t i = 0; i < npix; ++i) window[i] = s.mask[i] * window[i] + (1 - s.mask[i]) * real[i];
+}
+
+// Krishnan & Fergus 2009: min weight/2 ‖k⊛x − y‖² + Σ |∇x|^α by half-quadratic splitting,
+// β from 1 to 256 by factors of 2√2, one x- and one w-step per β; `x` holds the start.
+void SolveHyperLaplacian(const WindowSetup& s, float* y, float* x, WindowScratch& scratch) {
+  const RealFft2d& fft = *s.fft;
+  const int rows = fft.rows(), cols = fft.cols();
+  const std::size_t n = fft.spectrum_size(), npix = static_cast<std::size_t>(rows) * cols;
   const Complex* K = s.otf->data();
   const float* G = s.gradient_power->data();
-  const float* C = s.curvature_power->data();
-  const float lambda = static_cast<float>(s.regularization);
-  // Levin's second-order filters weigh 1/4 against the first-order ones.
-  const float second = s.method == DeconvMethod::kGauss ? 0.25f : 0.0f;
-  const float scale = 1.0f / (static_cast<float>(fft.rows()) * fft.cols());
-  const std::size_t n = fft.spectrum_size();
-  for (std::size_t i = 0; i < n; ++i) {
-    const float power = std::norm(K[i]) + lambda * (G[i] + second * C[i]);
-    Y[i] = std::conj(K[i]) * Y[i] * (scale / power);
+  Complex* KtY = scratch.spectrum[1].data();
+  Complex* W = scratch.spectrum[2].data();
+  Complex* tmp = scratch.spectrum[3].data();
+  float* div = scratch.real[1].data();
+  float* blur = scratch.real[2].data();
+  const float weight = static_cast<float>(s.hl_weight);
+  const float scale = 1.0f / static_cast<float>(npix);
+  auto data_spectrum = [&] {
+    fft.Forward(y, KtY);
+    for (std::size_t i = 0; i < n; ++i) KtY[i] = weight * std::conj(K[i]) * KtY[i];
+  };
+  data_spectrum();
+  const int steps = s.iterations > 0 ? s.iterations : 7;
+  double beta = 1;
+  for (int step = 0; step < steps; ++step, beta *= 2 * std::numbers::sqrt2) {
+    if (s.mask != nullptr && s.hl_refill && step > 0) {
+      // The unobserved data follow the latent: y = M d + (1 − M) k⊛x (an exact u-step of
+      // the masked model with the observed pixels held fixed).
+      fft.Forward(x, tmp);
+      for (std::size_t i = 0; i < n; ++i) tmp[i] *= K[i] * scale;
+      fft.Inverse(tmp, blur);
+      for (std::size_t i = 0; i < npix; ++i) y[i] = s.mask[i] * y[i] + (1 - s.mask[i]) * blur[i];
+      data_spectrum();
+    }
+    const ShrinkTable& shrink = ShrinkTable::Get(s.hl_alpha, beta);
+    // w = shrink(∇x); div = Dxᵀ wx + Dyᵀ wy, with Dᵀ w (p) = w(p − e) − w(p), periodic.
+    std::fill(div, div + npix, 0.0f);
+    for (int r = 0; r < rows; ++r) {
+      const float* xr = x + static_cast<std::size_t>(r) * cols;
+      const float* xd = x + static_cast<std::size_t>((r + 1) % rows) * cols;
+      float* dr = div + static_cast<std::size_t>(r) * cols;
+      float* dd = div + static_cast<std::size_t>((r + 1) % rows) * cols;
+      for (int c = 0; c < cols; ++c) {
+        const int c1 = c + 1 == cols ? 0 : c + 1;
+        const float wx = shrink(xr[c1] - xr[c]);
+        const float wy = shrink(xd[c] - xr[c]);
+        dr[c] -= wx + wy;
+        dr[c1] += wx;
+        dd[c] += wy;
+      }
+    }
+    fft.Forward(div, W);
+    const float b = static_cast<float>(beta);
+    for (std::size_t i = 0; i < n; ++i) {
+      W[i] = (KtY[i] + b * W[i]) / (weight * std::norm(K[i]) + b * G[i]);
+    }
+    ToImage(fft, W, x);
   }
-  fft.Inverse(Y.data(), window);
+}
+
+// Richardson–Lucy with Biggs–Andrews vector extrapolation (1997), periodic, on y ≥ 0; `x`
+// holds the start. Optional total-variation regularization (Dey et al. 2006).
+void SolveRichardsonLucy(const WindowSetup& s, const float* y, float* x, WindowScratch& scratch) {
+  const RealFft2d& fft = *s.fft;
+  const int rows = fft.rows(), cols = fft.cols();
+  const std::size_t n = fft.spectrum_size(), npix = static_cast<std::size_t>(rows) * cols;
+  const Complex* K = s.otf->data();
+  Complex* S = scratch.spectrum[1].data();
+  float* prev = scratch.real[1].data();   // x_{k-1}
+  float* g1 = scratch.real[2].data();     // g_{k-1}
+  float* g2 = scratch.real[3].data();     // g_{k-2}
+  float* ext = scratch.real[4].data();    // the extrapolated point
+  float* tmp = scratch.real[5].data();
+  const float scale = 1.0f / static_cast<float>(npix);
+  for (std::size_t i = 0; i < npix; ++i) x[i] = std::max(x[i], 0.0f);
+  std::copy(x, x + npix, prev);
+  std::fill(g1, g1 + npix, 0.0f);
+  std::fill(g2, g2 + npix, 0.0f);
+  const int iterations = s.iterations > 0 ? s.iterations : 20;
+  for (int it = 0; it < iterations; ++it) {
+    double num = 0, den = 0;
+    if (it >= 2) {
+      for (std::size_t i = 0; i < npix; ++i) {
+        num += static_cast<double>(g1[i]) * g2[i];
+        den += static_cast<double>(g2[i]) * g2[i];
+      }
+    }
+    const float a = den > 0 ? static_cast<float>(std::clamp(num / den, 0.0, 0.95)) : 0.0f;
+    for (std::size_t i = 0; i < npix; ++i) ext[i] = std::max(x[i] + a * (x[i] - prev[i]), 0.0f);
+    // x_{k+1} = ext · Kᵀ(y / K ext).
+    fft.Forward(ext, S);
+    for (std::size_t i = 0; i < n; ++i) S[i] *= K[i] * scale;
+    fft.Inverse(S, tmp);
+    for (std::size_t i = 0; i < npix; ++i) tmp[i] = std::max(y[i], 0.0f) / std::max(tmp[i], 1e-6f);
+    fft.Forward(tmp, S);
+    for (std::size_t i = 0; i < n; ++i) S[i] *= std::conj(K[i]) * scale;
+    fft.Inverse(S, tmp);
+    std::swap(g1, g2);
+    std::copy(x, x + npix, prev);
+    const float tv = static_cast<float>(s.rl_tv_weight);
+    for (int r = 0; r < rows; ++r) {
+      for (int c = 0; c < cols; ++c) {
+        const std::size_t i = static_cast<std::size_t>(r) * cols + c;
+        float v = ext[i] * tmp[i];
+        if (s.rl_tv) {
+          // div(∇x/|∇x|) by central differences; the update divides by 1 − λ_TV div.
+          auto at = [&](int rr, int cc) {
+            return ext[static_cast<std::size_t>((rr + rows) % rows) * cols + (cc + cols) % cols];
+          };
+          const float gxp = at(r, c + 1) - at(r, c), gxm = at(r, c) - at(r, c - 1);
+          const float gyp = at(r + 1, c) - at(r, c), gym = at(r, c) - at(r - 1, c);
+          const float e = 1e-3f;
+          const float d = gxp / std::sqrt(gxp * gxp + e * e) - gxm / std::sqrt(gxm * gxm + e * e) +
+                          gyp / std::sqrt(gyp * gyp + e * e) - gym / std::sqrt(gym * gym + e * e);
+          v /= std::max(1 - tv * d, 0.1f);
+        }
+        g1[i] = v - ext[i];
+        x[i] = v;
+      }
+    }
+  }
 }
 
 }  // namespace
 
-void SolveWindow(const WindowSetup& setup, float* window, WindowScratch& scratch) {
+WindowStats SolveWindow(const WindowSetup& setup, float* window, WindowScratch& scratch) {
+  float* solution = scratch.real[0].data();
+  const std::size_t npix = static_cast<std::size_t>(setup.fft->rows()) * setup.fft->cols();
   switch (setup.method) {
     case DeconvMethod::kWiener:
-    case DeconvMethod::kGauss:
-      SolveQuadratic(setup, window, scratch);
-      return;
+    case DeconvMethod::kGauss: {
+      if (setup.mask == nullptr) {
+        SolveQuadratic(setup, window, solution, scratch);
+        std::copy(solution, solution + npix, window);
+        return {};
+      }
+      // The border data come from a smoother masked solve (they are blurred values, and a
+      // larger λ converges much faster); the closed form then runs on the extended data.
+      WindowSetup border = setup;
+      border.regularization = setup.regularization * setup.boundary_regularization_scale;
+      const WindowStats stats = SolveQuadratic(border, window, solution, scratch);
+      ExtendData(setup, scratch.spectrum[0].data(), window, scratch);
+      WindowSetup plain = setup;
+      plain.mask = nullptr;
+      SolveQuadratic(plain, window, solution, scratch);
+      std::copy(solution, solution + npix, window);
+      return stats;
+    }
+    case DeconvMethod::kHl:
+    case DeconvMethod::kRl: {
+      // The Gaussian-prior solve starts both, and with a mask it also fills in the data the
+      // periodic iterations need outside the observed pixels.
+      WindowSetup quadratic = setup;
+      quadratic.method = DeconvMethod::kGauss;
+      quadratic.regularization = setup.regularization * setup.boundary_regularization_scale;
+      const WindowStats stats = SolveQuadratic(quadratic, window, solution, scratch);
+      if (setup.mask != nullptr) ExtendData(setup, scratch.spectrum[0].data(), window, scratch);
+      if (setup.method == DeconvMethod::kHl) {
+        SolveHyperLaplacian(setup, window, solution, scratch);
+      } else {
+        std::copy(window, window + npix, solution);  // RL starts from the (extended) data
+        SolveRichardsonLucy(setup, window, solution, scratch);
+      }
+      std::copy(solution, solution + npix, window);
+      return stats;
+    }
     default:
       throw std::invalid_argument("deconvolution method " + MethodName(setup.method) +
-                                  " is not implemented yet");
+                                  " has no window solver");
   }
+}
+
+double HyperLaplacianEnergy(const RealFft2d& fft, const ComplexBuffer& otf, const float* x,
+                            const float* y, double weight, double alpha) {
+  const int rows = fft.rows(), cols = fft.cols();
+  const std::size_t npix = static_cast<std::size_t>(rows) * cols;
+  RealBuffer buf(x, x + npix);
+  ComplexBuffer S(fft.spectrum_size());
+  fft.Forward(buf.data(), S.data());
+  for (std::size_t i = 0; i < S.size(); ++i) S[i] *= otf[i] / static_cast<float>(npix);
+  fft.Inverse(S.data(), buf.data());
+  double data = 0, prior = 0;
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < cols; ++c) {
+      const std::size_t i = static_cast<std::size_t>(r) * cols + c;
+      data += (buf[i] - y[i]) * static_cast<double>(buf[i] - y[i]);
+      const float gx = x[static_cast<std::size_t>(r) * cols + (c + 1) % cols] - x[i];
+      const float gy = x[static_cast<std::size_t>((r + 1) % rows) * cols + c] - x[i];
+      prior += std::pow(std::fabs(gx), alpha) + std::pow(std::fabs(gy), alpha);
+    }
+  }
+  return 0.5 * weight * data + prior;
 }
 
 }  // namespace unshake

@@ -13,24 +13,54 @@ struct WindowSetup {
   const ComplexBuffer* otf = nullptr;       // kernel transfer function
   const RealBuffer* gradient_power = nullptr;  // |Dx|²+|Dy|² on the half spectrum
   const RealBuffer* curvature_power = nullptr;  // |Dxx|²+|Dyy|²+2|Dxy|²
+  const ComplexBuffer* dx = nullptr;  // transfer functions of the forward differences (hl)
+  const ComplexBuffer* dy = nullptr;
   DeconvMethod method = DeconvMethod::kWiener;
-  double regularization = 0;
-  int iterations = 0;
+  double regularization = 0;  // λ of the quadratic priors (and of the masked pre-solve)
+  double hl_weight = 0;       // the data weight of the hyper-Laplacian energy (1/λ form)
+  int iterations = 0;         // rl iterations, hl continuation steps; 0: the method's default
   double hl_alpha = 2.0 / 3.0;
+  // Masked (unknown-boundary) data term: `mask` is window-sized, 1 where the blurred pixel is
+  // observed and trustworthy, 0 outside the frame, near the window's rim and at clipped pixels.
+  // nullptr: every pixel is observed (the periodic, closed-form model).
+  const float* mask = nullptr;
+  int cg_iterations = 12;  // preconditioned CG iterations of the masked solve
+  double boundary_regularization_scale = 1;  // λ of the masked border solve, over λ
+  bool hl_refill = true;  // hl: refill the unobserved data from the latent every step
+  bool rl_tv = false;
+  double rl_tv_weight = 0.002;
 };
 
 // Per-thread scratch, reused across windows so the inner loops do not allocate.
 struct WindowScratch {
-  RealBuffer real[4];
-  ComplexBuffer spectrum[4];
+  RealBuffer real[6];
+  ComplexBuffer spectrum[6];
   void Reserve(std::size_t real_size, std::size_t spectrum_size);
 };
 
+// What one window solve did.
+struct WindowStats {
+  int cg_iterations = 0;
+  double cg_residual = 0;  // final preconditioned residual relative to the initial one
+};
+
 // Restores `window` (fft->rows() x fft->cols(), row-major, FFT-aligned) in place.
-void SolveWindow(const WindowSetup& setup, float* window, WindowScratch& scratch);
+WindowStats SolveWindow(const WindowSetup& setup, float* window, WindowScratch& scratch);
 
 // |Dx|²+|Dy|² and |Dxx|²+|Dyy|²+2|Dxy|² on the half spectrum of a rows x cols grid.
 RealBuffer GradientPower(int rows, int cols);
 RealBuffer CurvaturePower(int rows, int cols);
+// The transfer functions of the periodic forward differences x(p + e) − x(p) along x and y.
+ComplexBuffer ForwardDifferenceX(int rows, int cols);
+ComplexBuffer ForwardDifferenceY(int rows, int cols);
+
+// The hyper-Laplacian shrinkage w* = argmin_w |w|^α + β/2 (w − v)², exact (bisection on the
+// stationarity condition, then the comparison with w = 0).
+double HyperLaplacianShrink(double v, double alpha, double beta);
+
+// The hyper-Laplacian energy the hl solver decreases, of a periodic rows x cols image x with
+// blurred data y and transfer function otf: weight/2 ‖k⊛x − y‖² + Σ |∇x|^α.
+double HyperLaplacianEnergy(const RealFft2d& fft, const ComplexBuffer& otf, const float* x,
+                            const float* y, double weight, double alpha);
 
 }  // namespace unshake

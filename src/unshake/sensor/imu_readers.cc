@@ -135,7 +135,10 @@ ImuFormat DetectImuFormat(const std::filesystem::path& path) {
   while (std::getline(in, line)) {
     const auto start = line.find_first_not_of(" \t\r");
     if (start == std::string::npos || line[start] == '#') continue;
-    if (line.rfind("GYROFLOW", 0) == 0) return ImuFormat::kGcsv;
+    // Gyroflow's spec allows either magic line.
+    if (line.rfind("GYROFLOW", 0) == 0 || line.rfind("CAMERA IMU LOG", 0) == 0) {
+      return ImuFormat::kGcsv;
+    }
     const bool commas = line.find(',') != std::string::npos;
     const std::vector<std::string> f = SplitFields(line);
     if (commas) return ImuFormat::kCsv;

@@ -1,0 +1,38 @@
+# unshake: `make demo` and `make test` are all a fresh Debian 12 machine needs.
+BUILD ?= build
+JOBS ?= $(shell nproc)
+# Everything the build, the tests and the demo use, from Debian.
+DEBIAN_PACKAGES := cmake g++ make pkg-config libopencv-dev libopencv-contrib-dev libfftw3-dev \
+  libeigen3-dev libceres-dev libcli11-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev \
+  tesseract-ocr tesseract-ocr-eng
+SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
+
+.PHONY: deps build test demo bench format clean
+
+deps:
+	@missing=$$(for p in $(DEBIAN_PACKAGES); do \
+	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q "ok installed" || echo $$p; done); \
+	if [ -n "$$missing" ]; then \
+	  echo "installing:" $$missing; \
+	  $(SUDO) apt-get update -qq && \
+	  DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq --no-install-recommends $$missing; \
+	fi
+
+build: deps
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
+	cmake --build $(BUILD) -j $(JOBS)
+
+test: build
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+demo: build
+	./demo/run.sh $(BUILD)/src/unshake/exe/unshake
+
+bench: build
+	./bench/run_all.sh $(BUILD)
+
+format:
+	find src tests bench -name '*.h' -o -name '*.cc' | xargs clang-format -i
+
+clean:
+	rm -rf $(BUILD) demo/out

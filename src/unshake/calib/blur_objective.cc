@@ -1,0 +1,374 @@
+#include "unshake/calib/blur_objective.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <optional>
+#include <opencv2/imgproc.hpp>
+#include <stdexcept>
+
+#include "unshake/image/convolve.h"
+#include "unshake/image/fft.h"
+#include "unshake/kernel/psf.h"
+#include "unshake/kernel/trajectory.h"
+#include "unshake/motion/camera_motion.h"
+#include "unshake/restore/noise.h"
+#include "unshake/util/errors.h"
+
+namespace unshake {
+
+std::string BlurMeasureName(BlurMeasure measure) {
+  switch (measure) {
+    case BlurMeasure::kSpectralLikelihood: return "spectral";
+    case BlurMeasure::kDeconvSparsity: return "sparsity";
+    case BlurMeasure::kAutocorrelationPeak: return "autocorrelation";
+  }
+  return "?";
+}
+
+BlurMeasure ParseBlurMeasure(const std::string& name) {
+  if (name == "spectral") return BlurMeasure::kSpectralLikelihood;
+  if (name == "sparsity") return BlurMeasure::kDeconvSparsity;
+  if (name == "autocorrelation") return BlurMeasure::kAutocorrelationPeak;
+  throw std::invalid_argument("unknown blur measure '" + name +
+                              "' (expected spectral, sparsity or autocorrelation)");
+}
+
+void BlurObjectiveOptions::Validate() const {
+  Require(max_long_side_px >= 32, "max_long_side_px must be at least 32");
+  Require(patches >= 1, "patches must be at least 1");
+  Require(patch_px == 0 || patch_px >= 32, "patch_px must be 0 (auto) or at least 32");
+  Require(spectrum_bands >= 1, "spectrum_bands must be at least 1");
+  Require(expected_blur_px >= 0, "expected_blur_px must not be negative");
+  Require(max_saturated_fraction >= 0 && max_saturated_fraction <= 1,
+          "max_saturated_fraction must be in [0, 1]");
+}
+
+namespace {
+
+struct Patch {
+  cv::Rect rect;              // at the working scale
+  Eigen::Vector2d centre;     // working-scale pixel coordinates
+  std::vector<float> power;   // spectral: |FFT(w ∇x B)|² + |FFT(w ∇y B)|²
+  ComplexBuffer spectrum;     // deconvolution measures: FFT of the tapered patch
+  double texture = 0;
+};
+
+// Separable window: Hann over the whole side (tukey = 0) or flat over the centre.
+cv::Mat Window(int n, double flat_fraction) {
+  cv::Mat w1(1, n, CV_32F);
+  const double flat = flat_fraction * n, edge = (n - flat) / 2;
+  for (int i = 0; i < n; ++i) {
+    const double x = i + 0.5;
+    double v = 1;
+    if (x < edge) v = 0.5 - 0.5 * std::cos(M_PI * x / edge);
+    else if (x > n - edge) v = 0.5 - 0.5 * std::cos(M_PI * (n - x) / edge);
+    w1.at<float>(0, i) = static_cast<float>(v);
+  }
+  cv::Mat w = w1.t() * w1;
+  return w;
+}
+
+}  // namespace
+
+struct BlurObjective::Impl {
+  const ImuLog* log;
+  Camera camera;        // at the working scale
+  Exposure exposure;
+  BlurObjectiveOptions options;
+  double scale = 1;
+  int n = 64;
+  double sigma = 0;
+  double texture = 0;
+  std::vector<Patch> patches;
+  std::vector<float> d2;  // |D(ω)|² of the forward differences, on the half spectrum
+  std::vector<int> band;  // radial band of each frequency
+  double window_energy = 0;
+
+  double PatchCost(const Patch& patch, const cv::Mat& kernel) const;
+};
+
+BlurObjective::BlurObjective(const cv::Mat& blurred, const ImuLog& log, const Camera& camera,
+                             const Exposure& exposure, const BlurObjectiveOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  options.Validate();
+  camera.Validate();
+  exposure.Validate();
+  Require(blurred.type() == CV_32FC1 || blurred.type() == CV_32FC3,
+          "calibration needs a linear CV_32FC1 or CV_32FC3 photo");
+  Require(blurred.cols == camera.width && blurred.rows == camera.height,
+          "photo size differs from the camera's");
+  Impl& m = *impl_;
+  m.log = &log;
+  m.exposure = exposure;
+  m.options = options;
+  cv::Mat gray;
+  if (blurred.channels() == 3) {
+    cv::cvtColor(blurred, gray, cv::COLOR_BGR2GRAY);
+  } else {
+    gray = blurred;
+  }
+  const int long_side = std::max(blurred.cols, blurred.rows);
+  m.scale = std::min(1.0, static_cast<double>(options.max_long_side_px) / long_side);
+  cv::Mat work;
+  if (m.scale < 1) {
+    cv::resize(gray, work, cv::Size(), m.scale, m.scale, cv::INTER_AREA);
+    m.scale = static_cast<double>(work.cols) / blurred.cols;
+  } else {
+    work = gray.clone();
+  }
+  m.camera = camera.Scaled(m.scale);
+  m.camera.width = work.cols;
+  m.camera.height = work.rows;
+  m.sigma = std::max(1e-4, EstimateNoiseSigma(work));
+
+  int n = options.patch_px;
+  if (n == 0) {
+    const double blur = options.expected_blur_px * m.scale;
+    n = std::clamp(FastFftSize(static_cast<int>(std::ceil(3 * blur))), 128, 256);
+  }
+  n = std::min({n, work.cols, work.rows});
+  if (n % 2) --n;
+  m.n = n;
+
+  // Gradients and the structure tensor's smallest eigenvalue, averaged over windows.
+  cv::Mat gx, gy;
+  cv::Mat kx = (cv::Mat_<float>(1, 2) << -1, 1), ky = (cv::Mat_<float>(2, 1) << -1, 1);
+  cv::filter2D(work, gx, CV_32F, kx, cv::Point(0, 0), 0, cv::BORDER_REPLICATE);
+  cv::filter2D(work, gy, CV_32F, ky, cv::Point(0, 0), 0, cv::BORDER_REPLICATE);
+  cv::Mat saturated = work > 0.98f;
+  struct Candidate { cv::Rect rect; double score; };
+  std::vector<Candidate> candidates;
+  const int stride = std::max(8, n / 4);
+  for (int y = 0; y + n <= work.rows; y += stride) {
+    for (int x = 0; x + n <= work.cols; x += stride) {
+      const cv::Rect r(x, y, n, n);
+      if (cv::countNonZero(saturated(r)) > options.max_saturated_fraction * n * n) continue;
+      const double a = cv::sum(gx(r).mul(gx(r)))[0] / (n * n);
+      const double b = cv::sum(gx(r).mul(gy(r)))[0] / (n * n);
+      const double c = cv::sum(gy(r).mul(gy(r)))[0] / (n * n);
+      const double lmin = 0.5 * (a + c) - std::sqrt(0.25 * (a - c) * (a - c) + b * b);
+      candidates.push_back({r, lmin});
+    }
+  }
+  std::sort(candidates.begin(), candidates.end(),
+            [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
+  std::vector<cv::Rect> chosen;
+  for (const Candidate& c : candidates) {
+    if (static_cast<int>(chosen.size()) >= options.patches) break;
+    bool overlaps = false;
+    for (const cv::Rect& r : chosen) overlaps |= (r & c.rect).area() > 0.5 * n * n;
+    if (overlaps) continue;
+    chosen.push_back(c.rect);
+    Patch p;
+    p.rect = c.rect;
+    p.centre = Eigen::Vector2d(c.rect.x + (n - 1) / 2.0, c.rect.y + (n - 1) / 2.0);
+    p.texture = c.score;
+    m.patches.push_back(std::move(p));
+  }
+  Require(!m.patches.empty(), "the photo is too small to calibrate from");
+  for (const Patch& p : m.patches) m.texture += p.texture / m.patches.size();
+
+  const RealFft2d& fft = RealFft2d::Get(n, n);
+  const int hc = fft.spectrum_cols();
+  m.d2.resize(fft.spectrum_size());
+  m.band.resize(fft.spectrum_size());
+  for (int v = 0; v < n; ++v) {
+    for (int u = 0; u < hc; ++u) {
+      m.d2[v * hc + u] = static_cast<float>(4 - 2 * std::cos(2 * M_PI * u / n) -
+                                            2 * std::cos(2 * M_PI * v / n));
+      const double fu = static_cast<double>(u) / n, fv = static_cast<double>(std::min(v, n - v)) / n;
+      const double r = std::min(0.5, std::sqrt(fu * fu + fv * fv)) / 0.5;  // 0..1
+      m.band[v * hc + u] = std::min(options.spectrum_bands - 1, static_cast<int>(r * options.spectrum_bands));
+    }
+  }
+  const cv::Mat hann = Window(n, 0.0), tukey = Window(n, 0.5);
+  m.window_energy = cv::sum(hann.mul(hann))[0];
+  RealBuffer scratch;
+  ComplexBuffer sx, sy;
+  for (Patch& p : m.patches) {
+    if (options.measure == BlurMeasure::kSpectralLikelihood) {
+      ForwardFft(fft, cv::Mat(gx(p.rect).mul(hann)), scratch, sx);
+      ForwardFft(fft, cv::Mat(gy(p.rect).mul(hann)), scratch, sy);
+      p.power.resize(sx.size());
+      for (std::size_t i = 0; i < sx.size(); ++i) p.power[i] = std::norm(sx[i]) + std::norm(sy[i]);
+    } else {
+      cv::Mat patch = work(p.rect).clone();
+      const double mean = cv::mean(patch)[0];
+      patch = (patch - mean).mul(tukey) + mean;
+      ForwardFft(fft, patch, scratch, p.spectrum);
+    }
+  }
+}
+
+BlurObjective::~BlurObjective() = default;
+
+double BlurObjective::Impl::PatchCost(const Patch& patch, const cv::Mat& kernel) const {
+  const RealFft2d& fft = RealFft2d::Get(n, n);
+  const ComplexBuffer k = KernelSpectrum(kernel, n, n);
+  const std::size_t size = k.size();
+  if (options.measure == BlurMeasure::kSpectralLikelihood) {
+    const double noise = sigma * sigma * window_energy;
+    // The Hann window smooths the power spectrum by its own: taps [1, 4, 1] / 6 per axis.
+    const int hc = n / 2 + 1;
+    std::vector<double> raw(size), across(size), k2(size);
+    for (std::size_t i = 0; i < size; ++i) raw[i] = std::norm(k[i]);
+    for (int v = 0; v < n; ++v) {
+      for (int u = 0; u < hc; ++u) {
+        // |K|² at (v, u - 1) and (v, u + 1), using |K(v, -u)| = |K(-v, u)|.
+        const double left = u > 0 ? raw[v * hc + u - 1] : raw[((n - v) % n) * hc + 1];
+        const double right = u + 1 < hc ? raw[v * hc + u + 1] : raw[((n - v) % n) * hc + u - 1];
+        across[v * hc + u] = (left + 4 * raw[v * hc + u] + right) / 6;
+      }
+    }
+    for (int v = 0; v < n; ++v) {
+      const int up = (v + n - 1) % n, down = (v + 1) % n;
+      for (int u = 0; u < hc; ++u) {
+        k2[v * hc + u] = (across[up * hc + u] + 4 * across[v * hc + u] + across[down * hc + u]) / 6;
+      }
+    }
+    // The sharp image's gradient spectrum: flat within each radial band (options.bands), its
+    // level per band fitted by maximum likelihood (fixed point; EM-like, monotone).
+    const int bands = options.spectrum_bands;
+    std::vector<double> s2(bands, 0.0), sum_p(bands, 0.0), sum_k2(bands, 0.0), sum_n(bands, 0.0);
+    for (std::size_t i = 1; i < size; ++i) {
+      sum_p[band[i]] += patch.power[i];
+      sum_k2[band[i]] += k2[i];
+      sum_n[band[i]] += noise * d2[i];
+    }
+    for (int b = 0; b < bands; ++b) s2[b] = std::max(1e-12, (sum_p[b] - sum_n[b]) / std::max(1e-12, sum_k2[b]));
+    std::vector<double> num(bands), den(bands);
+    for (int iteration = 0; iteration < 6; ++iteration) {
+      std::fill(num.begin(), num.end(), 0.0);
+      std::fill(den.begin(), den.end(), 0.0);
+      for (std::size_t i = 1; i < size; ++i) {
+        const int b = band[i];
+        const double d = s2[b] * k2[i] + noise * d2[i];
+        num[b] += k2[i] * patch.power[i] / (d * d);
+        den[b] += k2[i] / d;
+      }
+      for (int b = 0; b < bands; ++b) s2[b] = std::max(1e-12, s2[b] * num[b] / std::max(1e-300, den[b]));
+    }
+    double nll = 0, total_p = 0;
+    for (std::size_t i = 1; i < size; ++i) {
+      const double d = s2[band[i]] * k2[i] + noise * d2[i];
+      nll += patch.power[i] / d + std::log(d);
+      total_p += patch.power[i];
+    }
+    // Relative to the data's own scale so that patches of different contrast weigh alike.
+    return nll / static_cast<double>(size - 1) - std::log(total_p / static_cast<double>(size - 1));
+  }
+  // Wiener deconvolution with a gradient prior, then a measure over the central half.
+  const double lambda = std::max(2e-3, 30 * sigma * sigma);
+  ComplexBuffer x(size);
+  for (std::size_t i = 0; i < size; ++i) {
+    x[i] = std::conj(k[i]) * patch.spectrum[i] /
+           static_cast<float>((std::norm(k[i]) + lambda * d2[i]) * n * n);
+  }
+  RealBuffer latent(static_cast<std::size_t>(n) * n);
+  fft.Inverse(x.data(), latent.data());
+  const int lo = n / 4, hi = n - n / 4;
+  if (options.measure == BlurMeasure::kDeconvSparsity) {
+    double l1 = 0, l2 = 0;
+    for (int y = lo; y < hi; ++y) {
+      for (int xx = lo; xx < hi; ++xx) {
+        const float c = latent[y * n + xx];
+        const float dx = latent[y * n + xx + 1] - c, dy = latent[(y + 1) * n + xx] - c;
+        l1 += std::fabs(dx) + std::fabs(dy);
+        l2 += dx * dx + dy * dy;
+      }
+    }
+    const double count = 2.0 * (hi - lo) * (hi - lo);
+    return l1 / std::sqrt(std::max(1e-30, l2 * count));
+  }
+  // Autocorrelation of the derivatives of the central region (zero-padded to the grid).
+  double cost = 0;
+  for (int axis = 0; axis < 2; ++axis) {
+    RealBuffer g(static_cast<std::size_t>(n) * n, 0.0f);
+    for (int y = lo; y < hi; ++y) {
+      for (int xx = lo; xx < hi; ++xx) {
+        const float c = latent[y * n + xx];
+        g[y * n + xx] = (axis == 0 ? latent[y * n + xx + 1] : latent[(y + 1) * n + xx]) - c;
+      }
+    }
+    ComplexBuffer s(size);
+    fft.Forward(g.data(), s.data());
+    for (auto& v : s) v = Complex(std::norm(v), 0);
+    RealBuffer ac(static_cast<std::size_t>(n) * n);
+    fft.Inverse(s.data(), ac.data());
+    const double peak = std::max(1e-30f, ac[0]);
+    double side = 0;
+    int count = 0;
+    const int reach = n / 4;
+    for (int dy = -reach; dy <= reach; ++dy) {
+      for (int dx = -reach; dx <= reach; ++dx) {
+        if (std::abs(dx) <= 1 && std::abs(dy) <= 1) continue;
+        const float v = ac[((dy + n) % n) * n + (dx + n) % n];
+        side += (v / peak) * (v / peak);
+        ++count;
+      }
+    }
+    cost += side / count;
+  }
+  return cost;
+}
+
+std::vector<double> BlurObjective::PatchCosts(const MotionParameters& parameters) const {
+  const Impl& m = *impl_;
+  std::vector<double> costs(m.patches.size(), std::numeric_limits<double>::infinity());
+  if (parameters.time_offset_ns < MinOffsetNs() || parameters.time_offset_ns > MaxOffsetNs()) {
+    return costs;
+  }
+  Exposure exposure = m.exposure;
+  exposure.readout_ns = std::max<int64_t>(0, parameters.readout_ns);
+  GyroIntegrationOptions gyro;
+  gyro.cam_from_imu = parameters.cam_from_imu;
+  gyro.time_offset_ns = parameters.time_offset_ns;
+  gyro.gyro_bias_rad_s = parameters.gyro_bias_rad_s;
+  std::optional<CameraMotion> motion;
+  try {
+    motion.emplace(CameraMotion::FromGyro(*m.log, exposure.start_ns, exposure.end_ns(), gyro));
+  } catch (const std::invalid_argument&) {
+    return costs;  // not covered, or a gap inside the exposure
+  }
+#pragma omp parallel for schedule(dynamic) num_threads(2)
+  for (std::size_t i = 0; i < m.patches.size(); ++i) {
+    Trajectory trajectory =
+        DenseTrajectory(*motion, m.camera, exposure, m.patches[i].centre, 0.25);
+    // None of the measures sees a shift, so the kernel is centred to keep it small.
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    for (const auto& d : trajectory.displacement_px) mean += d;
+    mean /= static_cast<double>(trajectory.displacement_px.size());
+    for (auto& d : trajectory.displacement_px) d -= mean;
+    const cv::Mat kernel = RasterizePsf(trajectory);
+    if (kernel.rows > m.n || kernel.cols > m.n) continue;  // infinite: blur beyond the patch
+    costs[i] = m.PatchCost(m.patches[i], kernel);
+  }
+  return costs;
+}
+
+double BlurObjective::Cost(const MotionParameters& parameters) const {
+  const std::vector<double> costs = PatchCosts(parameters);
+  return std::accumulate(costs.begin(), costs.end(), 0.0) / costs.size();
+}
+
+int64_t BlurObjective::MinOffsetNs() const {
+  const Exposure& e = impl_->exposure;
+  return e.start_ns + e.duration_ns + e.readout_ns - impl_->log->end_ns();
+}
+int64_t BlurObjective::MaxOffsetNs() const {
+  return impl_->exposure.start_ns - impl_->log->begin_ns();
+}
+double BlurObjective::scale() const { return impl_->scale; }
+int BlurObjective::patch_px() const { return impl_->n; }
+int BlurObjective::patches() const { return static_cast<int>(impl_->patches.size()); }
+double BlurObjective::texture() const { return impl_->texture; }
+double BlurObjective::noise_sigma() const { return impl_->sigma; }
+std::vector<cv::Rect> BlurObjective::patch_rects() const {
+  std::vector<cv::Rect> rects;
+  for (const auto& p : impl_->patches) rects.push_back(p.rect);
+  return rects;
+}
+
+}  // namespace unshake

@@ -1,0 +1,98 @@
+// How well a candidate set of motion parameters explains a blurred photo, from the photo alone.
+//
+// A few edge-rich patches are taken from a (downscaled) grey version of the photo. For a
+// candidate time offset, gyro bias, readout time and IMU-to-camera rotation, the kernel at each
+// patch centre is rasterized from the gyro and scored against the patch by one of the measures
+// below (lower cost = the candidate explains the blur better). docs/calibration.md compares them.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "unshake/sensor/camera.h"
+#include "unshake/sensor/imu_log.h"
+
+namespace unshake {
+
+enum class BlurMeasure {
+  // Gaussian marginal likelihood of the patch's gradient power spectrum given the kernel:
+  // gradients of sharp images are close to white, so E|∇B(ω)|² = s²|K(ω)|² + σ²|D(ω)|² per
+  // patch (s² fitted). Phase-blind, no deconvolution; the log-determinant term keeps it from
+  // preferring the least blur (unlike MAP scores).
+  kSpectralLikelihood,
+  // Wiener-deconvolve the patch with the kernel, then the normalized sparsity ‖∇x‖₁/‖∇x‖₂ of the
+  // result (Krishnan et al. 2011): residual blur and ringing both make gradients denser.
+  kDeconvSparsity,
+  // Wiener-deconvolve, then Hu et al.'s residual-blur cue: the energy of the autocorrelation of
+  // the result's derivatives away from its central peak, relative to the peak.
+  kAutocorrelationPeak,
+};
+
+std::string BlurMeasureName(BlurMeasure measure);
+BlurMeasure ParseBlurMeasure(const std::string& name);
+
+// The parameters a candidate varies.
+struct MotionParameters {
+  int64_t time_offset_ns = 0;  // camera_time = imu_time + offset
+  Eigen::Vector3d gyro_bias_rad_s = Eigen::Vector3d::Zero();
+  int64_t readout_ns = 0;
+  Eigen::Matrix3d cam_from_imu = Eigen::Matrix3d::Identity();
+};
+
+struct BlurObjectiveOptions {
+  BlurMeasure measure = BlurMeasure::kSpectralLikelihood;
+  // The photo is downscaled so that its long side is at most this (1 = never upscaled).
+  int max_long_side_px = 1024;
+  int patches = 8;
+  // Patch side at the working scale; 0 = chosen from the blur (about 4x its extent, 64..256).
+  int patch_px = 0;
+  // Blur extent (px at full resolution) used to size patches when patch_px = 0.
+  double expected_blur_px = 32;
+  // kSpectralLikelihood: the sharp gradient spectrum is flat within this many radial bands (its
+  // level fitted per band), so that the image's own spectral fall-off is not taken for blur.
+  int spectrum_bands = 1;
+  // Patches with more than this fraction of saturated pixels are not used.
+  double max_saturated_fraction = 0.01;
+
+  void Validate() const;
+};
+
+class BlurObjective {
+ public:
+  // `blurred` is the linear photo (CV_32FC1/3) of `camera`'s size. Throws std::invalid_argument
+  // for inconsistent sizes.
+  BlurObjective(const cv::Mat& blurred, const ImuLog& log, const Camera& camera,
+                const Exposure& exposure, const BlurObjectiveOptions& options = {});
+  ~BlurObjective();
+  BlurObjective(const BlurObjective&) = delete;
+  BlurObjective& operator=(const BlurObjective&) = delete;
+
+  // The cost (mean over patches; lower is better). +infinity where the log does not cover the
+  // exposure under these parameters.
+  double Cost(const MotionParameters& parameters) const;
+  // Per-patch costs (same units), for diagnostics.
+  std::vector<double> PatchCosts(const MotionParameters& parameters) const;
+
+  // Offsets for which the log covers the whole exposure: [min, max].
+  int64_t MinOffsetNs() const;
+  int64_t MaxOffsetNs() const;
+
+  double scale() const;          // working scale relative to the photo
+  int patch_px() const;
+  int patches() const;
+  // Mean texture score of the chosen patches (smallest structure-tensor eigenvalue of the
+  // gradients, per pixel, in linear units²); ~0 for a textureless photo.
+  double texture() const;
+  double noise_sigma() const;  // estimated at the working scale
+  std::vector<cv::Rect> patch_rects() const;  // at the working scale
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace unshake

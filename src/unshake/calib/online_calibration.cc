@@ -1,0 +1,364 @@
+#include "unshake/calib/online_calibration.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <sstream>
+
+#include "unshake/kernel/trajectory.h"
+#include "unshake/motion/camera_motion.h"
+#include "unshake/util/errors.h"
+
+namespace unshake {
+
+CalibrationTargets CalibrationTargets::Parse(const std::string& list) {
+  CalibrationTargets t;
+  if (list.empty()) return t;
+  t.time_offset = t.gyro_bias = t.readout = t.rotation_centre = false;
+  std::stringstream in(list);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    if (item == "time-offset") t.time_offset = true;
+    else if (item == "gyro-bias") t.gyro_bias = true;
+    else if (item == "readout") t.readout = true;
+    else if (item == "rotation-centre" || item == "rotation-center") t.rotation_centre = true;
+    else if (!item.empty()) {
+      throw std::invalid_argument("--calibrate: unknown parameter '" + item +
+                                  "' (expected time-offset, gyro-bias, readout, rotation-centre)");
+    }
+  }
+  return t;
+}
+
+std::string CalibrationTargets::ToString() const {
+  std::string s;
+  auto add = [&s](bool on, const char* name) {
+    if (!on) return;
+    if (!s.empty()) s += ",";
+    s += name;
+  };
+  add(time_offset, "time-offset");
+  add(gyro_bias, "gyro-bias");
+  add(readout, "readout");
+  add(rotation_centre, "rotation-centre");
+  return s;
+}
+
+void OnlineCalibrationOptions::Validate() const {
+  Require(offset_range_ns >= 0, "offset_range_ns must not be negative");
+  Require(coarse_step_ns >= 0, "coarse_step_ns must not be negative");
+  Require(coarse_long_side_px >= 64 && fine_long_side_px >= 64,
+          "calibration working sizes must be at least 64 px");
+  Require(patches >= 1, "patches must be at least 1");
+  Require(refine_starts >= 1, "refine_starts must be at least 1");
+  Require(max_refine_evaluations >= 1, "max_refine_evaluations must be at least 1");
+  Require(max_bias_rad_s > 0, "max_bias_rad_s must be positive");
+  Require(max_readout_change >= 0, "max_readout_change must not be negative");
+  Require(min_confidence >= 0 && min_confidence <= 1, "min_confidence must be in [0, 1]");
+  Require(min_texture >= 0, "min_texture must not be negative");
+}
+
+std::string OnlineCalibrationSummary::BriefReport() const {
+  std::ostringstream s;
+  s << "online calibration: " << decision << ", " << evaluations << " evaluations on " << patches
+    << " patches, cost " << cost_given << " -> " << cost_best << ", margin over runner-up "
+    << margin_runner_up << ", " << seconds << " s";
+  return s.str();
+}
+
+std::vector<Eigen::Matrix3d> SignedAxisPermutations() {
+  std::vector<Eigen::Matrix3d> out;
+  int perm[3] = {0, 1, 2};
+  do {
+    for (int signs = 0; signs < 8; ++signs) {
+      Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
+      for (int r = 0; r < 3; ++r) m(r, perm[r]) = (signs >> r) & 1 ? -1 : 1;
+      if (m.determinant() > 0) out.push_back(m);
+    }
+  } while (std::next_permutation(perm, perm + 3));
+  return out;
+}
+
+namespace {
+
+// Minimizes f over x with the Nelder–Mead simplex (standard coefficients).
+std::vector<double> NelderMead(const std::function<double(const std::vector<double>&)>& f,
+                               std::vector<double> x0, const std::vector<double>& step,
+                               int max_evaluations, double* best_value, int* evaluations) {
+  const std::size_t n = x0.size();
+  std::vector<std::vector<double>> simplex(n + 1, x0);
+  std::vector<double> value(n + 1);
+  for (std::size_t i = 0; i < n; ++i) simplex[i + 1][i] += step[i];
+  int used = 0;
+  auto eval = [&](const std::vector<double>& x) { ++used; return f(x); };
+  for (std::size_t i = 0; i <= n; ++i) value[i] = eval(simplex[i]);
+  while (used < max_evaluations) {
+    std::vector<std::size_t> order(n + 1);
+    for (std::size_t i = 0; i <= n; ++i) order[i] = i;
+    std::sort(order.begin(), order.end(), [&](auto a, auto b) { return value[a] < value[b]; });
+    const std::size_t best = order[0], worst = order[n], second = order[n - 1];
+    if (std::isfinite(value[worst]) && value[worst] - value[best] < 1e-7 * (1 + std::fabs(value[best]))) break;
+    std::vector<double> centroid(n, 0.0);
+    for (std::size_t i = 0; i <= n; ++i) {
+      if (i == worst) continue;
+      for (std::size_t j = 0; j < n; ++j) centroid[j] += simplex[i][j] / n;
+    }
+    auto along = [&](double t) {
+      std::vector<double> x(n);
+      for (std::size_t j = 0; j < n; ++j) x[j] = centroid[j] + t * (simplex[worst][j] - centroid[j]);
+      return x;
+    };
+    const std::vector<double> xr = along(-1);
+    const double fr = eval(xr);
+    if (fr < value[best]) {
+      const std::vector<double> xe = along(-2);
+      const double fe = eval(xe);
+      if (fe < fr) { simplex[worst] = xe; value[worst] = fe; }
+      else { simplex[worst] = xr; value[worst] = fr; }
+    } else if (fr < value[second]) {
+      simplex[worst] = xr; value[worst] = fr;
+    } else {
+      const bool outside = fr < value[worst];
+      const std::vector<double> xc = along(outside ? -0.5 : 0.5);
+      const double fc = eval(xc);
+      if (fc < std::min(fr, value[worst])) {
+        simplex[worst] = xc; value[worst] = fc;
+      } else {  // shrink toward the best
+        for (std::size_t i = 0; i <= n; ++i) {
+          if (i == best) continue;
+          for (std::size_t j = 0; j < n; ++j) simplex[i][j] = simplex[best][j] + 0.5 * (simplex[i][j] - simplex[best][j]);
+          value[i] = eval(simplex[i]);
+        }
+      }
+    }
+  }
+  std::size_t best = 0;
+  for (std::size_t i = 1; i <= n; ++i) if (value[i] < value[best]) best = i;
+  *best_value = value[best];
+  *evaluations += used;
+  return simplex[best];
+}
+
+// The largest blur (px at full resolution) over the frame for these parameters, or 0.
+double BlurExtentPx(const ImuLog& log, const Camera& camera, const Exposure& exposure,
+                    const MotionParameters& p) {
+  GyroIntegrationOptions gyro;
+  gyro.cam_from_imu = p.cam_from_imu;
+  gyro.time_offset_ns = p.time_offset_ns;
+  gyro.gyro_bias_rad_s = p.gyro_bias_rad_s;
+  try {
+    const CameraMotion motion = CameraMotion::FromGyro(log, exposure.start_ns, exposure.end_ns(), gyro);
+    double extent = 0;
+    for (double fy : {0.1, 0.5, 0.9}) {
+      for (double fx : {0.1, 0.5, 0.9}) {
+        const Eigen::Vector2d q(fx * (camera.width - 1), fy * (camera.height - 1));
+        const Trajectory t = PixelTrajectory(motion, camera, exposure, q, 32);
+        double lo_x = 1e30, hi_x = -1e30, lo_y = 1e30, hi_y = -1e30;
+        for (const auto& d : t.displacement_px) {
+          lo_x = std::min(lo_x, d.x()); hi_x = std::max(hi_x, d.x());
+          lo_y = std::min(lo_y, d.y()); hi_y = std::max(hi_y, d.y());
+        }
+        extent = std::max({extent, hi_x - lo_x, hi_y - lo_y});
+      }
+    }
+    return extent;
+  } catch (const std::invalid_argument&) {
+    return 0;
+  }
+}
+
+}  // namespace
+
+OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& log,
+                                        const Camera& camera, const Exposure& exposure,
+                                        const Eigen::Vector3d& gyro_bias_rad_s,
+                                        const OnlineCalibrationOptions& options) {
+  options.Validate();
+  camera.Validate();
+  exposure.Validate();
+  const auto started = std::chrono::steady_clock::now();
+  OnlineCalibrationResult result;
+  result.camera = camera;
+  result.exposure = exposure;
+  result.gyro_bias_rad_s = gyro_bias_rad_s;
+  result.estimated_time_offset_ns = camera.time_offset_ns;
+  result.estimated_gyro_bias_rad_s = gyro_bias_rad_s;
+  result.estimated_readout_ns = exposure.readout_ns;
+  OnlineCalibrationSummary& summary = result.summary;
+  auto finish = [&](const std::string& decision) {
+    summary.decision = decision;
+    summary.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    return result;
+  };
+  if (!options.targets.any()) return finish("nothing to calibrate");
+
+  MotionParameters given;
+  given.time_offset_ns = camera.time_offset_ns;
+  given.gyro_bias_rad_s = gyro_bias_rad_s;
+  given.readout_ns = exposure.readout_ns;
+  given.cam_from_imu = camera.cam_from_imu;
+
+  // Offsets to try, and the blur they imply (for patch sizes and working scales).
+  const int64_t step = options.coarse_step_ns > 0
+                           ? options.coarse_step_ns
+                           : std::clamp<int64_t>(exposure.duration_ns / 8, 1'000'000, 4'000'000);
+  const int64_t range = options.targets.time_offset ? options.offset_range_ns : 0;
+  double blur_px = 0;
+  for (int64_t d = -range; d <= range; d += std::max<int64_t>(step, 10'000'000)) {
+    MotionParameters p = given;
+    p.time_offset_ns += d;
+    blur_px = std::max(blur_px, BlurExtentPx(log, camera, exposure, p));
+  }
+  blur_px = std::max(blur_px, BlurExtentPx(log, camera, exposure, given));
+  const int long_side = std::max(camera.width, camera.height);
+  // Enough resolution that the blur stays visible at the coarse scale.
+  const int coarse_side = std::min(
+      long_side, std::max(options.coarse_long_side_px,
+                          static_cast<int>(long_side * std::min(1.0, 10.0 / std::max(1.0, blur_px)))));
+  const int fine_side = std::min(long_side, std::max(options.fine_long_side_px, coarse_side));
+
+  BlurObjectiveOptions objective_options;
+  objective_options.measure = options.measure;
+  objective_options.patches = options.patches;
+  objective_options.spectrum_bands = options.spectrum_bands;
+  objective_options.expected_blur_px = blur_px;
+  objective_options.max_long_side_px = coarse_side;
+  const BlurObjective coarse(blurred, log, camera, exposure, objective_options);
+  objective_options.max_long_side_px = fine_side;
+  std::unique_ptr<BlurObjective> fine_storage;
+  if (fine_side != coarse_side) {
+    fine_storage = std::make_unique<BlurObjective>(blurred, log, camera, exposure, objective_options);
+  }
+  const BlurObjective& fine = fine_storage ? *fine_storage : coarse;
+  summary.patches = fine.patches();
+  summary.coarse_scale = coarse.scale();
+  summary.fine_scale = fine.scale();
+  summary.coarse_patch_px = coarse.patch_px();
+  summary.fine_patch_px = fine.patch_px();
+  summary.texture = fine.texture();
+  summary.blur_px = blur_px;
+  if (fine.texture() < options.min_texture) return finish("kept the given values: textureless photo");
+  if (blur_px < 1.5) return finish("kept the given values: the gyro shows almost no motion");
+
+  // Coarse: the offset alone on a grid.
+  std::vector<int64_t> offsets;
+  std::vector<double> costs;
+  const int64_t lo = std::max(given.time_offset_ns - range, coarse.MinOffsetNs());
+  const int64_t hi = std::min(given.time_offset_ns + range, coarse.MaxOffsetNs());
+  for (int64_t d = lo; d <= hi; d += step) {
+    MotionParameters p = given;
+    p.time_offset_ns = d;
+    offsets.push_back(d);
+    costs.push_back(coarse.Cost(p));
+    ++summary.evaluations;
+    summary.coarse_curve.emplace_back(d * 1e-9, costs.back());
+  }
+  if (offsets.empty() || !std::isfinite(*std::min_element(costs.begin(), costs.end()))) {
+    return finish("kept the given values: the log does not cover the exposure around the given offset");
+  }
+  // Local minima, best first, at least a few steps apart.
+  std::vector<std::size_t> minima;
+  for (std::size_t i = 0; i < costs.size(); ++i) {
+    if (!std::isfinite(costs[i])) continue;
+    const bool left = i == 0 || costs[i] <= costs[i - 1];
+    const bool right = i + 1 == costs.size() || costs[i] <= costs[i + 1];
+    if (left && right) minima.push_back(i);
+  }
+  std::sort(minima.begin(), minima.end(), [&](auto a, auto b) { return costs[a] < costs[b]; });
+  const int64_t separation = std::max<int64_t>(3 * step, exposure.duration_ns / 2);
+  std::vector<std::size_t> starts;
+  for (std::size_t i : minima) {
+    bool near = false;
+    for (std::size_t j : starts) near |= std::llabs(offsets[i] - offsets[j]) < separation;
+    if (!near) starts.push_back(i);
+  }
+  // Runner-up basin at the coarse scale: relative to the curve's spread.
+  {
+    std::vector<double> finite;
+    for (double c : costs) if (std::isfinite(c)) finite.push_back(c);
+    std::sort(finite.begin(), finite.end());
+    const double median = finite[finite.size() / 2];
+    const double best = costs[starts[0]];
+    const double runner = starts.size() > 1 ? costs[starts[1]] : median;
+    summary.margin_runner_up = runner - best;
+    const double spread = std::max(1e-12, median - best);
+    // 1 when the runner-up basin is as bad as the typical offset, 0 when it ties.
+    result.confidence = std::clamp((runner - best) / spread, 0.0, 1.0);
+  }
+  if (static_cast<int>(starts.size()) > options.refine_starts) starts.resize(options.refine_starts);
+
+  // Fine: all the asked parameters jointly, from each start.
+  const bool fit_offset = options.targets.time_offset, fit_bias = options.targets.gyro_bias,
+             fit_readout = options.targets.readout;
+  const double readout_reach_ms = options.max_readout_change > 0 && exposure.readout_ns > 0
+                                      ? options.max_readout_change * exposure.readout_ns * 1e-6
+                                      : 20.0;
+  auto unpack = [&](const std::vector<double>& x, int64_t base_offset) {
+    MotionParameters p = given;
+    std::size_t k = 0;
+    p.time_offset_ns = base_offset;
+    if (fit_offset) p.time_offset_ns = base_offset + std::llround(x[k++] * 1e6);
+    if (fit_bias) {
+      for (int a = 0; a < 3; ++a) p.gyro_bias_rad_s[a] = given.gyro_bias_rad_s[a] + x[k++] * 0.01;
+    }
+    if (fit_readout) p.readout_ns = given.readout_ns + std::llround(x[k++] * 1e6);
+    return p;
+  };
+  auto in_bounds = [&](const MotionParameters& p) {
+    if ((p.gyro_bias_rad_s - given.gyro_bias_rad_s).cwiseAbs().maxCoeff() > options.max_bias_rad_s) return false;
+    if (std::llabs(p.time_offset_ns - given.time_offset_ns) > range + step) return false;
+    if (p.readout_ns < 0 || std::fabs((p.readout_ns - given.readout_ns) * 1e-6) > readout_reach_ms) return false;
+    return true;
+  };
+  std::vector<double> x0, steps;
+  if (fit_offset) { x0.push_back(0); steps.push_back(std::max(1.0, step * 1e-6)); }
+  if (fit_bias) for (int a = 0; a < 3; ++a) { x0.push_back(0); steps.push_back(1.0); }
+  if (fit_readout) { x0.push_back(0); steps.push_back(std::max(1.0, 0.2 * readout_reach_ms)); }
+
+  MotionParameters best = given;
+  double best_cost = std::numeric_limits<double>::infinity();
+  for (std::size_t s : starts) {
+    const int64_t base = fit_offset ? offsets[s] : given.time_offset_ns;
+    auto f = [&](const std::vector<double>& x) {
+      const MotionParameters p = unpack(x, base);
+      if (!in_bounds(p)) return std::numeric_limits<double>::infinity();
+      return fine.Cost(p);
+    };
+    double value = 0;
+    const int budget = options.max_refine_evaluations / static_cast<int>(starts.size());
+    std::vector<double> x = NelderMead(f, x0, steps, budget, &value, &summary.evaluations);
+    // A second, smaller simplex from the result: NM stalls on the small kernel-raster ripples.
+    std::vector<double> small = steps;
+    for (double& v : small) v *= 0.3;
+    x = NelderMead(f, x, small, budget / 2, &value, &summary.evaluations);
+    if (value < best_cost) {
+      best_cost = value;
+      best = unpack(x, base);
+    }
+  }
+  summary.cost_best = best_cost;
+  summary.cost_given = fine.Cost(given);
+  ++summary.evaluations;
+  summary.margin_given = summary.cost_given - best_cost;
+  result.estimated_time_offset_ns = best.time_offset_ns;
+  result.estimated_gyro_bias_rad_s = best.gyro_bias_rad_s;
+  result.estimated_readout_ns = best.readout_ns;
+  if (!std::isfinite(best_cost)) return finish("kept the given values: no candidate could be evaluated");
+  if (!(best_cost < summary.cost_given)) {
+    return finish("kept the given values: they explain the blur at least as well");
+  }
+  if (result.confidence < options.min_confidence) {
+    return finish("kept the given values: low confidence");
+  }
+  result.applied = true;
+  result.camera.time_offset_ns = best.time_offset_ns;
+  result.gyro_bias_rad_s = best.gyro_bias_rad_s;
+  result.exposure.readout_ns = best.readout_ns;
+  result.camera.readout_ns = best.readout_ns;
+  return finish("applied");
+}
+
+}  // namespace unshake

@@ -1,0 +1,102 @@
+// Online calibration from the blurred photo itself (Hu et al., CVPR 2016): the IMU-to-camera
+// time offset, the gyro bias and optionally the readout time are chosen so that the kernels
+// they imply explain the photo's blur best (BlurObjective). A coarse grid over the offset at a
+// low resolution, then a joint Nelder–Mead refinement of all parameters at a finer one.
+// docs/calibration.md describes the method and its measured accuracy.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "unshake/calib/blur_objective.h"
+#include "unshake/sensor/camera.h"
+#include "unshake/sensor/imu_log.h"
+
+namespace unshake {
+
+// What to calibrate. The command line spells it "time-offset,gyro-bias,readout,rotation-centre".
+struct CalibrationTargets {
+  bool time_offset = true;
+  bool gyro_bias = true;
+  bool readout = false;
+  bool rotation_centre = false;  // accepted; not estimated yet (needs translation, see docs)
+
+  // Parses a comma-separated list; "" means the default (time offset and gyro bias).
+  static CalibrationTargets Parse(const std::string& list);
+  std::string ToString() const;
+  bool any() const { return time_offset || gyro_bias || readout; }
+};
+
+struct OnlineCalibrationOptions {
+  CalibrationTargets targets;
+  // The offset is searched over given ± range (clipped to where the log covers the exposure).
+  int64_t offset_range_ns = 150'000'000;
+  // Coarse grid step; 0 = from the exposure (duration / 8, within 1..4 ms).
+  int64_t coarse_step_ns = 0;
+  // Long side of the image for the coarse search and for the refinement.
+  int coarse_long_side_px = 640;
+  int fine_long_side_px = 1600;
+  int patches = 8;
+  int refine_starts = 3;          // the best coarse minima refined
+  int max_refine_evaluations = 160;
+  double max_bias_rad_s = 0.2;    // per component, around the given bias
+  double max_readout_change = 0.5;  // readout searched within ± this fraction (or ±20 ms if 0)
+  BlurMeasure measure = BlurMeasure::kSpectralLikelihood;
+  int spectrum_bands = 4;  // see BlurObjectiveOptions
+  // Below this confidence the given values are kept.
+  double min_confidence = 0.2;
+  // Patches whose mean texture is below this (linear gradient², smallest eigenvalue of the
+  // structure tensor) make the photo "textureless".
+  double min_texture = 1e-6;
+
+  void Validate() const;
+};
+
+struct OnlineCalibrationSummary {
+  int evaluations = 0;
+  int patches = 0;
+  double coarse_scale = 1, fine_scale = 1;
+  int coarse_patch_px = 0, fine_patch_px = 0;
+  double texture = 0;
+  double blur_px = 0;  // the largest blur over the searched offsets (full resolution)
+  double cost_given = 0;  // at the fine scale
+  double cost_best = 0;
+  // How much better the best basin is than the runner-up basin and than the given values, in
+  // cost units (per-frequency log-likelihood for the spectral measure).
+  double margin_runner_up = 0;
+  double margin_given = 0;
+  std::vector<std::pair<double, double>> coarse_curve;  // (offset s, cost)
+  double seconds = 0;
+  std::string decision;  // "applied", or why the given values were kept
+
+  std::string BriefReport() const;
+};
+
+struct OnlineCalibrationResult {
+  Camera camera;      // the given camera with time_offset_ns (and readout_ns) calibrated
+  Exposure exposure;  // with readout_ns calibrated when asked
+  Eigen::Vector3d gyro_bias_rad_s = Eigen::Vector3d::Zero();
+  double confidence = 0;  // 0..1
+  bool applied = false;   // false: the given values were kept
+  // The estimate even when it was not applied.
+  int64_t estimated_time_offset_ns = 0;
+  Eigen::Vector3d estimated_gyro_bias_rad_s = Eigen::Vector3d::Zero();
+  int64_t estimated_readout_ns = 0;
+  OnlineCalibrationSummary summary;
+};
+
+// Calibrates from a linear photo (of `camera`'s size) and the gyro log of its exposure.
+// `gyro_bias_rad_s` is the bias given (the search starts there).
+OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& log,
+                                        const Camera& camera, const Exposure& exposure,
+                                        const Eigen::Vector3d& gyro_bias_rad_s,
+                                        const OnlineCalibrationOptions& options = {});
+
+// The 24 proper rotations that permute and sign-flip the axes (signed permutation matrices with
+// determinant +1).
+std::vector<Eigen::Matrix3d> SignedAxisPermutations();
+
+}  // namespace unshake

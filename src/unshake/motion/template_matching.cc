@@ -1,0 +1,279 @@
+#include "unshake/motion/template_matching.h"
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/video/tracking.hpp>
+#include <random>
+#include <sstream>
+
+#include "unshake/util/errors.h"
+
+namespace unshake {
+
+void TemplateMatchOptions::Validate() const {
+  Require(patch_size_px >= 8, "template matching: patch size must be at least 8 px");
+  Require(candidates >= 1 && patches >= 1, "template matching: need candidates and patches");
+  Require(max_shift_px >= 0 && vertical_search_px >= 0, "template matching: ranges must be >= 0");
+  Require(min_ncc > -1 && min_ncc < 1, "template matching: min NCC must be in (-1, 1)");
+  Require(min_peak_ratio >= 1, "template matching: min peak ratio must be >= 1");
+  Require(min_texture >= 0, "template matching: min texture must be >= 0");
+}
+
+void VelocityOptions::Validate() const {
+  matching.Validate();
+  Require(max_gap >= 1 && max_gap <= 8, "velocity: max gap must be in [1, 8]");
+  Require(outlier_px > 0, "velocity: outlier threshold must be positive");
+}
+
+namespace {
+
+cv::Mat Gray(const cv::Mat& image) {
+  Require(!image.empty(), "template matching: empty frame");
+  cv::Mat g = image;
+  if (g.channels() == 3) cv::cvtColor(g, g, cv::COLOR_BGR2GRAY);
+  Require(g.channels() == 1, "template matching: frames must be gray or BGR");
+  cv::Mat f;
+  if (g.depth() == CV_8U) {
+    g.convertTo(f, CV_32F, 1.0 / 255);
+  } else if (g.depth() == CV_16U) {
+    g.convertTo(f, CV_32F, 1.0 / 65535);
+  } else {
+    g.convertTo(f, CV_32F);
+  }
+  return f;
+}
+
+// Vertex of the parabola through (-1, a), (0, b), (1, c), in [-0.5, 0.5].
+double ParabolaPeak(double a, double b, double c) {
+  const double d = a - 2 * b + c;
+  if (d >= 0) return 0;
+  return std::clamp(0.5 * (a - c) / d, -0.5, 0.5);
+}
+
+struct Candidate {
+  cv::Point origin;
+  double score;
+};
+
+}  // namespace
+
+PairDisplacement MatchFramePair(const cv::Mat& frame_a, const cv::Mat& frame_b,
+                                const TemplateMatchOptions& options) {
+  options.Validate();
+  Require(frame_a.size() == frame_b.size(), "template matching: frames differ in size");
+  const cv::Mat a = Gray(frame_a), b = Gray(frame_b);
+  const int P = options.patch_size_px, W = a.cols, H = a.rows;
+  const int r = options.vertical_search_px;
+  Require(W >= 2 * P && H >= P + 2 * r + 2, "template matching: frames too small for the patch");
+
+  // Texture: summed Sobel gradient magnitude over each candidate, from an integral image.
+  cv::Mat gx, gy, mag, integral;
+  cv::Sobel(a, gx, CV_32F, 1, 0, 3);
+  cv::Sobel(a, gy, CV_32F, 0, 1, 3);
+  cv::magnitude(gx, gy, mag);
+  cv::integral(mag, integral, CV_64F);
+  auto patch_sum = [&](cv::Point o) {
+    return integral.at<double>(o.y + P, o.x + P) - integral.at<double>(o.y, o.x + P) -
+           integral.at<double>(o.y + P, o.x) + integral.at<double>(o.y, o.x);
+  };
+  // Candidates in the middle of the frame, so content moving either way stays in view.
+  const int x_lo = std::max(0, W / 5), x_hi = std::max(x_lo, W - W / 5 - P);
+  const int y_lo = r + 1, y_hi = std::max(y_lo, H - P - r - 1);
+  std::mt19937_64 rng(options.seed);
+  std::uniform_int_distribution<int> ux(x_lo, x_hi), uy(y_lo, y_hi);
+  std::vector<Candidate> candidates;
+  for (int i = 0; i < options.candidates; ++i) {
+    const cv::Point o(ux(rng), uy(rng));
+    candidates.push_back({o, patch_sum(o)});
+  }
+  std::sort(candidates.begin(), candidates.end(),
+            [](const Candidate& p, const Candidate& q) { return p.score > q.score; });
+  std::vector<Candidate> chosen;  // the most textured, not overlapping each other much
+  for (const Candidate& c : candidates) {
+    bool near = false;
+    for (const Candidate& s : chosen) {
+      near = near || (std::abs(c.origin.x - s.origin.x) < P / 2 && std::abs(c.origin.y - s.origin.y) < P / 2);
+    }
+    if (!near) chosen.push_back(c);
+    if (static_cast<int>(chosen.size()) == options.patches) break;
+  }
+
+  PairDisplacement out;
+  const int max_shift = options.max_shift_px > 0 ? options.max_shift_px : W;
+  for (const Candidate& c : chosen) {
+    PatchMatch m;
+    m.origin_px = c.origin;
+    m.texture = c.score / (static_cast<double>(P) * P);
+    const cv::Mat templ = a(cv::Rect(c.origin.x, c.origin.y, P, P));
+    if (m.texture < options.min_texture) {
+      m.reason = "low texture";
+      out.matches.push_back(m);
+      continue;
+    }
+    // 1. Along the horizontal: the template's rows of frame b.
+    const int sx0 = std::max(0, c.origin.x - max_shift);
+    const int sx1 = std::min(W, c.origin.x + P + max_shift);
+    cv::Mat ncc_row;
+    cv::matchTemplate(b(cv::Rect(sx0, c.origin.y, sx1 - sx0, P)), templ, ncc_row,
+                      cv::TM_CCOEFF_NORMED);
+    cv::Point best;
+    double best_ncc = 0;
+    cv::minMaxLoc(ncc_row, nullptr, &best_ncc, nullptr, &best);
+    // The best peak away from the main lobe measures ambiguity (repeated texture).
+    double second = -1;
+    const float* row = ncc_row.ptr<float>(0);
+    for (int i = 1; i + 1 < ncc_row.cols; ++i) {
+      if (std::abs(i - best.x) <= P / 4) continue;
+      if (row[i] >= row[i - 1] && row[i] >= row[i + 1]) second = std::max(second, double(row[i]));
+    }
+    const int dx0 = sx0 + best.x - c.origin.x;
+    // 2. A local 2-D search around it.
+    const int lx0 = std::clamp(c.origin.x + dx0 - r, 0, W - P);
+    const int lx1 = std::clamp(c.origin.x + dx0 + r + P, lx0 + P, W);
+    const int ly0 = std::max(0, c.origin.y - r), ly1 = std::min(H, c.origin.y + P + r);
+    cv::Mat ncc;
+    cv::matchTemplate(b(cv::Rect(lx0, ly0, lx1 - lx0, ly1 - ly0)), templ, ncc, cv::TM_CCOEFF_NORMED);
+    cv::Point peak;
+    double peak_ncc = 0;
+    cv::minMaxLoc(ncc, nullptr, &peak_ncc, nullptr, &peak);
+    m.ncc = peak_ncc;
+    m.peak_ratio = second > 0 ? std::max(peak_ncc, best_ncc) / second : 1e9;
+    // 3. Sub-pixel: a parabola through the peak and its neighbours, per axis.
+    double fx = 0, fy = 0;
+    if (peak.x > 0 && peak.x + 1 < ncc.cols) {
+      fx = ParabolaPeak(ncc.at<float>(peak.y, peak.x - 1), ncc.at<float>(peak),
+                        ncc.at<float>(peak.y, peak.x + 1));
+    }
+    if (peak.y > 0 && peak.y + 1 < ncc.rows) {
+      fy = ParabolaPeak(ncc.at<float>(peak.y - 1, peak.x), ncc.at<float>(peak),
+                        ncc.at<float>(peak.y + 1, peak.x));
+    }
+    m.displacement_px = {lx0 + peak.x + fx - c.origin.x, ly0 + peak.y + fy - c.origin.y};
+    if (peak_ncc < options.min_ncc) {
+      m.reason = "weak correlation";
+    } else if (m.peak_ratio < options.min_peak_ratio) {
+      m.reason = "ambiguous peak";
+    } else if (peak.x == 0 || peak.x + 1 == ncc.cols || peak.y == 0 || peak.y + 1 == ncc.rows) {
+      m.reason = "peak on the search border";
+    } else {
+      m.accepted = true;
+    }
+    // 4. Refinement by ECC alignment of the template (accurate to a few hundredths of a pixel).
+    if (m.accepted && options.refine) {
+      cv::Mat warp = (cv::Mat_<float>(2, 3) << 1, 0, c.origin.x + m.displacement_px.x(), 0, 1,
+                      c.origin.y + m.displacement_px.y());
+      try {
+        cv::findTransformECC(templ, b, warp, cv::MOTION_TRANSLATION,
+                             cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 30, 1e-4),
+                             cv::noArray(), 1);
+        const Eigen::Vector2d refined(warp.at<float>(0, 2) - c.origin.x, warp.at<float>(1, 2) - c.origin.y);
+        // Keep the refinement only where it stayed near the NCC peak.
+        if ((refined - m.displacement_px).norm() < 1.5) m.displacement_px = refined;
+      } catch (const cv::Exception&) {
+        // ECC did not converge: keep the parabola fit.
+      }
+    }
+    out.matches.push_back(m);
+  }
+  // The accepted matches that agree with the most others (within 1 px), averaged.
+  std::vector<const PatchMatch*> accepted;
+  for (const auto& m : out.matches) {
+    if (m.accepted) accepted.push_back(&m);
+  }
+  std::size_t best_support = 0;
+  Eigen::Vector2d best_mean(0, 0);
+  for (const PatchMatch* p : accepted) {
+    Eigen::Vector2d sum(0, 0);
+    std::size_t n = 0;
+    for (const PatchMatch* q : accepted) {
+      if ((q->displacement_px - p->displacement_px).norm() < 1.0) {
+        sum += q->displacement_px;
+        ++n;
+      }
+    }
+    if (n > best_support) {
+      best_support = n;
+      best_mean = sum / n;
+    }
+  }
+  for (auto& m : out.matches) {
+    if (m.accepted && (m.displacement_px - best_mean).norm() >= 1.0) {
+      m.accepted = false;
+      m.reason = "disagrees with the other patches";
+    }
+  }
+  out.accepted = static_cast<int>(best_support);
+  out.displacement_px = best_mean;
+  std::ostringstream s;
+  s << out.accepted << " of " << out.matches.size() << " patches agree on (" << best_mean.x() << ", "
+    << best_mean.y() << ") px";
+  out.summary = s.str();
+  return out;
+}
+
+VelocityEstimate EstimateSequenceVelocity(const std::vector<cv::Mat>& frames,
+                                          double frame_interval_s, const VelocityOptions& options) {
+  options.Validate();
+  Require(frames.size() >= 2, "velocity needs at least two frames");
+  Require(std::isfinite(frame_interval_s) && frame_interval_s > 0,
+          "frame interval must be positive");
+  VelocityEstimate est;
+  const int n = static_cast<int>(frames.size());
+  for (int gap = 1; gap <= options.max_gap; ++gap) {
+    for (int k = 0; k + gap < n; ++k) {
+      VelocityEstimate::Pair p;
+      p.first = k;
+      p.second = k + gap;
+      TemplateMatchOptions m = options.matching;
+      m.seed = options.matching.seed + 7919 * k;  // different candidates per frame
+      p.match = MatchFramePair(frames[k], frames[k + gap], m);
+      est.pairs.push_back(p);
+    }
+  }
+  // Robust constant-velocity fit: the median per-frame displacement, then least squares over
+  // the pairs within the outlier threshold of it.
+  std::vector<double> ux, uy;
+  for (const auto& p : est.pairs) {
+    if (!p.match.valid()) continue;
+    const double g = p.second - p.first;
+    ux.push_back(p.match.displacement_px.x() / g);
+    uy.push_back(p.match.displacement_px.y() / g);
+  }
+  Require(!ux.empty(), "velocity: no frame pair could be matched (too little texture, or the "
+                       "motion is larger than the frame)");
+  auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  Eigen::Vector2d u(median(ux), median(uy));
+  for (int iter = 0; iter < 2; ++iter) {
+    Eigen::Vector2d num(0, 0);
+    double den = 0;
+    est.inliers = 0;
+    for (auto& p : est.pairs) {
+      const double g = p.second - p.first;
+      p.inlier = p.match.valid() && (p.match.displacement_px - g * u).norm() < options.outlier_px * g;
+      if (!p.inlier) continue;
+      num += g * p.match.displacement_px;
+      den += g * g;
+      ++est.inliers;
+    }
+    if (den > 0) u = num / den;
+  }
+  double sse = 0;
+  for (const auto& p : est.pairs) {
+    if (p.inlier) sse += (p.match.displacement_px - (p.second - p.first) * u).squaredNorm();
+  }
+  est.rms_residual_px = est.inliers > 0 ? std::sqrt(sse / est.inliers) : 0;
+  est.displacement_per_frame_px = u;
+  est.velocity_px_s = u / frame_interval_s;
+  std::ostringstream s;
+  s << "velocity (" << est.velocity_px_s.x() << ", " << est.velocity_px_s.y() << ") px/s from "
+    << est.inliers << " of " << est.pairs.size() << " frame pairs, rms residual "
+    << est.rms_residual_px << " px";
+  est.summary = s.str();
+  return est;
+}
+
+}  // namespace unshake

@@ -1,0 +1,147 @@
+#include "unshake/sensor/gcsv_reader.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "unshake/sensor/imu_readers.h"
+#include "unshake/util/errors.h"
+
+namespace unshake {
+namespace {
+
+std::filesystem::path Write(const std::string& name, const std::string& text) {
+  const auto dir = std::filesystem::temp_directory_path() / "unshake_gcsv_test";
+  std::filesystem::create_directories(dir);
+  const auto path = dir / name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+// Expects a ParseError on `line` whose message contains `needle`.
+void ExpectParseError(const std::filesystem::path& path, int line, const std::string& needle) {
+  try {
+    ReadGcsv(path);
+    ADD_FAILURE() << "no ParseError for " << path;
+  } catch (const ParseError& e) {
+    EXPECT_EQ(e.line(), line) << e.what();
+    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(path.string()), std::string::npos) << e.what();
+  }
+}
+
+const char kHeader[] =
+    "GYROFLOW IMU LOG\n"
+    "version,1.3\n"
+    "id,custom_logger_name\n"
+    "orientation,XYZ\n"
+    "note,a note, with a comma\n"
+    "tscale,0.001\n"
+    "gscale,0.5\n"
+    "ascale,0.25\n";
+
+TEST(GcsvReader, ScalesTimeGyroAndAccel) {
+  const auto path = Write("basic.gcsv", std::string(kHeader) +
+                                            "t,gx,gy,gz,ax,ay,az\n"
+                                            "0,2,4,6,4,8,12\n"
+                                            "1,-2,0,2,0,0,40\n"
+                                            "3,1,1,1,1,1,1\n");
+  const ImuLog log = ReadGcsv(path);
+  ASSERT_EQ(log.gyro_rad_s().size(), 3u);
+  EXPECT_EQ(log.gyro_rad_s().t_ns[0], 0);
+  EXPECT_EQ(log.gyro_rad_s().t_ns[1], 1000000);
+  EXPECT_EQ(log.gyro_rad_s().t_ns[2], 3000000);
+  EXPECT_EQ(log.gyro_rad_s().values[0], Eigen::Vector3d(1, 2, 3));
+  EXPECT_EQ(log.gyro_rad_s().values[1], Eigen::Vector3d(-1, 0, 1));
+  ASSERT_EQ(log.accel_m_s2().size(), 3u);
+  EXPECT_EQ(log.accel_m_s2().values[1], Eigen::Vector3d(0, 0, 10));
+  EXPECT_TRUE(log.mag_ut().empty());
+  // ReadImuLog dispatches on the extension and on the magic line.
+  EXPECT_EQ(DetectImuFormat(path), ImuFormat::kGcsv);
+  const auto renamed = Write("basic.log", std::string(kHeader) + "t,gx,gy,gz\n0,1,1,1\n1,1,1,1\n");
+  EXPECT_EQ(DetectImuFormat(renamed), ImuFormat::kGcsv);
+  EXPECT_EQ(ReadImuLog(renamed).gyro_rad_s().size(), 2u);
+  const auto neutral = Write("neutral.csv", "CAMERA IMU LOG\ntscale,1\ngscale,1\nt,gx,gy,gz\n"
+                                            "0,1,1,1\n1,1,1,1\n");
+  EXPECT_EQ(DetectImuFormat(neutral), ImuFormat::kGcsv);
+}
+
+TEST(GcsvReader, GyroOnlyAndMagnetometer) {
+  const auto gyro_only = Write("gyro.gcsv",
+                               "CAMERA IMU LOG\ntscale,1e-6\ngscale,1\nt,gx,gy,gz\n"
+                               "1000000,1,2,3\n1002000,4,5,6\n");
+  const ImuLog g = ReadGcsv(gyro_only);
+  EXPECT_EQ(g.gyro_rad_s().t_ns[0], 1000000000);
+  EXPECT_EQ(g.gyro_rad_s().t_ns[1], 1002000000);
+  EXPECT_TRUE(g.accel_m_s2().empty());
+
+  const auto with_mag = Write("mag.gcsv", std::string(kHeader) +
+                                              "mscale,0.1\n"
+                                              "t,gx,gy,gz,ax,ay,az,mx,my,mz\n"
+                                              "0,0,0,0,0,0,0,10,20,30\n"
+                                              "1,0,0,0,0,0,0,10,20,30\n");
+  const ImuLog m = ReadGcsv(with_mag);
+  ASSERT_EQ(m.mag_ut().size(), 2u);
+  EXPECT_TRUE(m.mag_ut().values[0].isApprox(Eigen::Vector3d(1, 2, 3)));
+}
+
+TEST(GcsvReader, OrientationPermutesAndNegatesAxes) {
+  auto read = [](const std::string& orientation) {
+    const auto path = Write("orient_" + orientation + ".gcsv",
+                            "GYROFLOW IMU LOG\norientation," + orientation +
+                                "\ntscale,1\ngscale,1\nascale,1\nt,gx,gy,gz,ax,ay,az\n"
+                                "0,1,2,3,10,20,30\n1,1,2,3,10,20,30\n");
+    return ReadGcsv(path);
+  };
+  // Output axis i is the input axis named by letter i; lowercase negates (Gyroflow's orient()).
+  EXPECT_EQ(read("XYZ").gyro_rad_s().values[0], Eigen::Vector3d(1, 2, 3));
+  EXPECT_EQ(read("YxZ").gyro_rad_s().values[0], Eigen::Vector3d(2, -1, 3));
+  EXPECT_EQ(read("zXy").gyro_rad_s().values[0], Eigen::Vector3d(-3, 1, -2));
+  EXPECT_EQ(read("xyz").gyro_rad_s().values[0], Eigen::Vector3d(-1, -2, -3));
+  // The accelerometer turns with the gyro.
+  EXPECT_EQ(read("YxZ").accel_m_s2().values[0], Eigen::Vector3d(20, -10, 30));
+  // Not a permutation.
+  for (const std::string bad : {"XXZ", "XY", "ABC", "XYZW"}) {
+    const auto path = Write("orient_bad.gcsv", "GYROFLOW IMU LOG\norientation," + bad +
+                                                   "\ntscale,1\ngscale,1\nt,gx,gy,gz\n0,1,2,3\n"
+                                                   "1,1,2,3\n");
+    ExpectParseError(path, 2, "orientation");
+  }
+}
+
+TEST(GcsvReader, MalformedContentNamesTheLine) {
+  ExpectParseError(Write("magic.gcsv", "t,gx,gy,gz\n0,1,2,3\n"), 1, "GYROFLOW IMU LOG");
+  ExpectParseError(Write("notscale.gcsv", "GYROFLOW IMU LOG\ngscale,1\nt,gx,gy,gz\n0,1,2,3\n"), 3,
+                   "tscale");
+  ExpectParseError(Write("noascale.gcsv",
+                         "GYROFLOW IMU LOG\ntscale,1\ngscale,1\nt,gx,gy,gz,ax,ay,az\n0,1,2,3,4,5,6\n"),
+                   4, "ascale");
+  ExpectParseError(Write("badscale.gcsv",
+                         "GYROFLOW IMU LOG\ntscale,fast\ngscale,1\nt,gx,gy,gz\n0,1,2,3\n"),
+                   2, "tscale");
+  ExpectParseError(Write("nan.gcsv", "GYROFLOW IMU LOG\ntscale,1\ngscale,1\nt,gx,gy,gz\n"
+                                     "0,1,2,3\n1,nan,2,3\n2,1,2,3\n"),
+                   6, "not finite");
+  ExpectParseError(Write("order.gcsv", "GYROFLOW IMU LOG\ntscale,1\ngscale,1\nt,gx,gy,gz\n"
+                                       "0,1,2,3\n2,1,2,3\n2,1,2,3\n"),
+                   7, "increase");
+  ExpectParseError(Write("cols.gcsv", "GYROFLOW IMU LOG\ntscale,1\ngscale,1\nt,gx,gy,gz\n"
+                                      "0,1,2,3\n1,1,2\n"),
+                   6, "columns");
+  ExpectParseError(Write("word.gcsv", "GYROFLOW IMU LOG\ntscale,1\ngscale,1\nt,gx,gy,gz\n"
+                                      "0,1,2,3\n1,1,x2,3\n"),
+                   6, "not a number");
+  ExpectParseError(Write("noheader.gcsv", "GYROFLOW IMU LOG\ntscale,1\ngscale,1\n"), 3,
+                   "column header");
+  ExpectParseError(Write("nogyro.gcsv", "GYROFLOW IMU LOG\ntscale,1\ngscale,1\nt,ax,ay,az\n"
+                                        "0,1,2,3\n"),
+                   4, "gx,gy,gz");
+  ExpectParseError(Write("one.gcsv", "GYROFLOW IMU LOG\ntscale,1\ngscale,1\nt,gx,gy,gz\n0,1,2,3\n"),
+                   0, "two gyro samples");
+  EXPECT_THROW(ReadGcsv("/nonexistent/log.gcsv"), IoError);
+}
+
+}  // namespace
+}  // namespace unshake
