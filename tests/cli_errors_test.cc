@@ -52,7 +52,8 @@ class CliErrors : public ::testing::Test {
     EXPECT_NE(r.err.find(needle), std::string::npos) << "expected \"" << needle << "\" in: " << r.err;
     if (!output.empty()) EXPECT_FALSE(fs::exists(output)) << output;
     // No temporaries either.
-    for (const auto& e : fs::directory_iterator(output.empty() ? dir_ : output.parent_path())) {
+    const fs::path folder = output.empty() || !fs::exists(output.parent_path()) ? dir_ : output.parent_path();
+    for (const auto& e : fs::directory_iterator(folder)) {
       EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
     }
   }
@@ -75,6 +76,99 @@ TEST_F(CliErrors, UnknownOptionAndCommand) {
   const std::string f = Write("x.png", "not an image").string();
   ExpectError("eval " + f + " " + f + " --frobnicate", "frobnicate", {});
   ExpectError("frobnicate", "frobnicate", {});
+}
+
+// A small valid set-up: a 64x48 photo, a 200 Hz log over 1 s, a camera.
+class CliPhotoErrors : public CliErrors {
+ protected:
+  void SetUp() override {
+    CliErrors::SetUp();
+    std::string log = "t,gx,gy,gz\n";
+    for (int i = 0; i <= 200; ++i) log += std::to_string(10.0 + i * 0.005) + ",0.1,0.2,0.05\n";
+    imu_ = Write("imu.csv", log).string();
+    camera_ = Write("camera.json", R"({"width": 64, "height": 48, "fx": 60})").string();
+    photo_ = (dir_ / "photo.png").string();
+    // A real PNG, made with the tool's own writer through `simulate` of a generated image.
+    std::ofstream pgm(dir_ / "sharp.pgm");
+    pgm << "P2 64 48 255\n";
+    for (int i = 0; i < 64 * 48; ++i) pgm << (i * 37 % 256) << " ";
+    pgm.close();
+    const ToolRun r = RunTool("simulate " + (dir_ / "sharp.pgm").string() + " -o " + photo_ + Motion());
+    ASSERT_EQ(r.status, 0) << r.err;
+  }
+  std::string Motion(const std::string& start = "10.2", const std::string& imu = "") const {
+    return " --imu " + (imu.empty() ? imu_ : imu) + " --camera " + camera_ + " --exposure-start " +
+           start + " --exposure 0.05";
+  }
+  std::string imu_, camera_, photo_;
+};
+
+TEST_F(CliPhotoErrors, TheValidSetUpWorks) {
+  const fs::path out = dir_ / "out.png";
+  const ToolRun r = RunTool("photo " + photo_ + " -o " + out.string() + Motion());
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::exists(out));
+}
+
+TEST_F(CliPhotoErrors, MissingInputFile) {
+  const fs::path out = dir_ / "out.png";
+  ExpectError("photo " + (dir_ / "nope.png").string() + " -o " + out.string() + Motion(), "nope.png", out);
+}
+
+TEST_F(CliPhotoErrors, LogDoesNotCoverTheExposure) {
+  const fs::path out = dir_ / "out.png";
+  ExpectError("photo " + photo_ + " -o " + out.string() + Motion("10.99"), "does not cover", out);
+  ExpectError("photo " + photo_ + " -o " + out.string() + Motion("9.0"), "imu.csv", out);
+}
+
+TEST_F(CliPhotoErrors, NanInTheLogNamesFileAndLine) {
+  std::string log = "t,gx,gy,gz\n";
+  for (int i = 0; i <= 200; ++i) log += std::to_string(10.0 + i * 0.005) + (i == 7 ? ",nan,0,0\n" : ",0.1,0.2,0.05\n");
+  const std::string bad = Write("nan.csv", log).string();
+  const fs::path out = dir_ / "out.png";
+  ExpectError("photo " + photo_ + " -o " + out.string() + Motion("10.2", bad), "nan.csv:9", out);
+}
+
+TEST_F(CliPhotoErrors, TimestampsThatGoBackNameTheLine) {
+  const std::string bad = Write("back.csv", "10.0,0,0,0\n10.1,0,0,0\n10.05,0,0,0\n10.2,0,0,0\n").string();
+  const fs::path out = dir_ / "out.png";
+  ExpectError("photo " + photo_ + " -o " + out.string() + Motion("10.0", bad), "back.csv:3", out);
+}
+
+TEST_F(CliPhotoErrors, WrongPhotoSize) {
+  camera_ = Write("camera43.json", R"({"width": 64, "height": 64, "fx": 60})").string();
+  const fs::path out = dir_ / "out.png";
+  ExpectError("photo " + photo_ + " -o " + out.string() + Motion(), "64x48", out);
+}
+
+TEST_F(CliPhotoErrors, BadCameraFieldIsNamed) {
+  camera_ = Write("refl.json", R"({"width": 64, "height": 48, "fx": 60, "imu_to_camera": [[0,1,0],[1,0,0],[0,0,1]]})").string();
+  const fs::path out = dir_ / "out.png";
+  ExpectError("photo " + photo_ + " -o " + out.string() + Motion(), "imu_to_camera", out);
+  camera_ = Write("nofx.json", R"({"width": 64, "height": 48})").string();
+  ExpectError("photo " + photo_ + " -o " + out.string() + Motion(), "fx", out);
+}
+
+TEST_F(CliPhotoErrors, NeverOverwritesTheInput) {
+  const auto before = fs::file_size(photo_);
+  ExpectError("photo " + photo_ + " -o " + photo_ + Motion(), "overwrite the input", {});
+  EXPECT_EQ(fs::file_size(photo_), before);
+}
+
+TEST_F(CliPhotoErrors, OutputFolderMustExist) {
+  const fs::path out = dir_ / "no_such_dir" / "out.png";
+  ExpectError("photo " + photo_ + " -o " + out.string() + Motion(), "folder does not exist", out);
+}
+
+TEST_F(CliPhotoErrors, EvenKernelIsRejected) {
+  const std::string kernel = Write("even.csv", "0.25,0.25\n0.25,0.25\n").string();
+  const fs::path out = dir_ / "out.png";
+  ExpectError("deconvolve " + photo_ + " --kernel " + kernel + " -o " + out.string(), "odd", out);
+}
+
+TEST_F(CliPhotoErrors, UnknownMethodIsRejected) {
+  const fs::path out = dir_ / "out.png";
+  ExpectError("photo " + photo_ + " -o " + out.string() + Motion() + " --method magic", "magic", out);
 }
 
 }  // namespace

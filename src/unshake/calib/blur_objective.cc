@@ -126,7 +126,7 @@ BlurObjective::BlurObjective(const cv::Mat& blurred, const ImuLog& log, const Ca
   int n = options.patch_px;
   if (n == 0) {
     const double blur = options.expected_blur_px * m.scale;
-    n = std::clamp(FastFftSize(static_cast<int>(std::ceil(3 * blur))), 128, 256);
+    n = std::clamp(FastFftSize(static_cast<int>(std::ceil(2.5 * blur))), 64, 256);
   }
   n = std::min({n, work.cols, work.rows});
   if (n % 2) --n;

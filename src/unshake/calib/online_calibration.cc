@@ -227,6 +227,13 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
   objective_options.expected_blur_px = blur_px;
   objective_options.max_long_side_px = coarse_side;
   const BlurObjective coarse(blurred, log, camera, exposure, objective_options);
+  // The second opinion for choosing the basin (see docs/calibration.md): phase-aware.
+  std::unique_ptr<BlurObjective> second;
+  if (options.hybrid_basins && options.measure != BlurMeasure::kDeconvSparsity) {
+    BlurObjectiveOptions o = objective_options;
+    o.measure = BlurMeasure::kDeconvSparsity;
+    second = std::make_unique<BlurObjective>(blurred, log, camera, exposure, o);
+  }
   objective_options.max_long_side_px = fine_side;
   std::unique_ptr<BlurObjective> fine_storage;
   if (fine_side != coarse_side) {
@@ -245,16 +252,39 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
 
   // Coarse: the offset alone on a grid.
   std::vector<int64_t> offsets;
-  std::vector<double> costs;
+  std::vector<double> first_costs, second_costs;
   const int64_t lo = std::max(given.time_offset_ns - range, coarse.MinOffsetNs());
   const int64_t hi = std::min(given.time_offset_ns + range, coarse.MaxOffsetNs());
   for (int64_t d = lo; d <= hi; d += step) {
     MotionParameters p = given;
     p.time_offset_ns = d;
     offsets.push_back(d);
-    costs.push_back(coarse.Cost(p));
+    first_costs.push_back(coarse.Cost(p));
+    if (second) second_costs.push_back(second->Cost(p));
     ++summary.evaluations;
-    summary.coarse_curve.emplace_back(d * 1e-9, costs.back());
+  }
+  // Each curve normalized by its own spread: median -> 0, minimum -> -1; then summed.
+  struct Normalizer { double median = 0, spread = 1; };
+  auto normalizer = [](const std::vector<double>& c) {
+    std::vector<double> finite;
+    for (double v : c) if (std::isfinite(v)) finite.push_back(v);
+    Normalizer n;
+    if (finite.empty()) return n;
+    std::sort(finite.begin(), finite.end());
+    n.median = finite[finite.size() / 2];
+    n.spread = std::max(1e-12, n.median - finite.front());
+    return n;
+  };
+  const Normalizer n1 = normalizer(first_costs), n2 = normalizer(second_costs);
+  auto combined = [&](double c1, double c2) {
+    double v = (c1 - n1.median) / n1.spread;
+    if (second) v += (c2 - n2.median) / n2.spread;
+    return v;
+  };
+  std::vector<double> costs(offsets.size());
+  for (std::size_t i = 0; i < offsets.size(); ++i) {
+    costs[i] = combined(first_costs[i], second ? second_costs[i] : 0.0);
+    summary.coarse_curve.emplace_back(offsets[i] * 1e-9, costs[i]);
   }
   if (offsets.empty() || !std::isfinite(*std::min_element(costs.begin(), costs.end()))) {
     return finish("kept the given values: the log does not cover the exposure around the given offset");
@@ -307,7 +337,9 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
     if (fit_readout) p.readout_ns = given.readout_ns + std::llround(x[k++] * 1e6);
     return p;
   };
+  int64_t start_offset = 0;
   auto in_bounds = [&](const MotionParameters& p) {
+    if (fit_offset && std::llabs(p.time_offset_ns - start_offset) > separation) return false;
     if ((p.gyro_bias_rad_s - given.gyro_bias_rad_s).cwiseAbs().maxCoeff() > options.max_bias_rad_s) return false;
     if (std::llabs(p.time_offset_ns - given.time_offset_ns) > range + step) return false;
     if (p.readout_ns < 0 || std::fabs((p.readout_ns - given.readout_ns) * 1e-6) > readout_reach_ms) return false;
@@ -320,8 +352,10 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
 
   MotionParameters best = given;
   double best_cost = std::numeric_limits<double>::infinity();
+  double best_score = std::numeric_limits<double>::infinity();
   for (std::size_t s : starts) {
     const int64_t base = fit_offset ? offsets[s] : given.time_offset_ns;
+    start_offset = base;
     auto f = [&](const std::vector<double>& x) {
       const MotionParameters p = unpack(x, base);
       if (!in_bounds(p)) return std::numeric_limits<double>::infinity();
@@ -334,9 +368,17 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
     std::vector<double> small = steps;
     for (double& v : small) v *= 0.3;
     x = NelderMead(f, x, small, budget / 2, &value, &summary.evaluations);
-    if (value < best_cost) {
+    // Basins compete on the coarse scale's combined score; the fine measure only refines.
+    const MotionParameters refined = unpack(x, base);
+    double score = value;
+    if (starts.size() > 1) {
+      score = combined(coarse.Cost(refined), second ? second->Cost(refined) : 0.0);
+      summary.evaluations += 1;
+    }
+    if (std::isfinite(value) && score < best_score) {
+      best_score = score;
       best_cost = value;
-      best = unpack(x, base);
+      best = refined;
     }
   }
   summary.cost_best = best_cost;
@@ -347,7 +389,10 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
   result.estimated_gyro_bias_rad_s = best.gyro_bias_rad_s;
   result.estimated_readout_ns = best.readout_ns;
   if (!std::isfinite(best_cost)) return finish("kept the given values: no candidate could be evaluated");
-  if (!(best_cost < summary.cost_given)) {
+  const double score_given =
+      starts.size() > 1 ? combined(coarse.Cost(given), second ? second->Cost(given) : 0.0)
+                        : summary.cost_given;
+  if (!(best_score < score_given)) {
     return finish("kept the given values: they explain the blur at least as well");
   }
   if (result.confidence < options.min_confidence) {

@@ -46,8 +46,11 @@ struct OnlineCalibrationOptions {
   double max_readout_change = 0.5;  // readout searched within ± this fraction (or ±20 ms if 0)
   BlurMeasure measure = BlurMeasure::kSpectralLikelihood;
   int spectrum_bands = 4;  // see BlurObjectiveOptions
+  // Choose among offset basins by the sum of `measure` and kDeconvSparsity (each normalized by
+  // its own spread over the coarse grid): they fail on different photos.
+  bool hybrid_basins = true;
   // Below this confidence the given values are kept.
-  double min_confidence = 0.2;
+  double min_confidence = 0.1;
   // Patches whose mean texture is below this (linear gradient², smallest eigenvalue of the
   // structure tensor) make the photo "textureless".
   double min_texture = 1e-6;

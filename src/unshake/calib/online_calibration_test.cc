@@ -5,8 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
+#include <limits>
 
 #include "unshake/image/image_io.h"
 #include "unshake/image/metrics.h"
@@ -200,6 +203,111 @@ TEST(OnlineCalibration, TypicalPhotosWithin1dBOfTheTrueLog) {
     gain += (psnr_cal - psnr_none) / setups.size();
   }
   EXPECT_GE(gain, 3.0);
+}
+
+}  // namespace
+}  // namespace unshake
+
+namespace unshake {
+namespace {
+
+// The real capture in deepgyro/raw_shield_tablet (1920x1080, 20 ms exposures, 24.49 ms readout).
+// Its calibration.txt states td = 22 ms in DeepGyro's convention, which on the shared clock is
+// camera = imu + (frame0 - gyro0) + td = imu + 17.55 ms. Its IMU->camera matrix is a reflection,
+// so first the proper rotation is chosen among the 24 signed axis permutations by the blur
+// measure, then the offset is calibrated per frame. The frames must agree with each other.
+TEST(OnlineCalibration, DeepGyroCaptureOffsetAndAxes) {
+  UNSHAKE_REQUIRE_DATA(dir, "deepgyro/raw_shield_tablet");
+  const ImuLog log = ReadImuLog(dir / "imu/imu.txt");
+  std::ifstream frames_file(dir / "images/images.txt");
+  std::vector<std::pair<int64_t, int64_t>> frames;
+  int64_t t, e;
+  while (frames_file >> t >> e) frames.emplace_back(t, e);
+  ASSERT_EQ(frames.size(), 7u);
+  Camera cam;
+  cam.width = 1920;
+  cam.height = 1080;
+  cam.fx = cam.fy = 1558.6899;
+  cam.cx = 939.6533;
+  cam.cy = 518.4131;
+  cam.readout_ns = 24494400;
+  const int64_t stated_ns = frames.front().first - log.begin_ns() + 22000000;
+  const auto axes = SignedAxisPermutations();
+  struct FrameData { std::string name; cv::Mat blurred; Exposure exposure; };
+  std::vector<FrameData> data;
+  for (int i : {2, 3}) {  // frames the log covers over a wide range of offsets
+    char name[32];
+    std::snprintf(name, sizeof name, "images/%04d.jpg", i + 1);
+    FrameData f{name, ReadImage(dir / name), {}};
+    f.exposure.start_ns = frames[i].first;
+    f.exposure.duration_ns = frames[i].second;
+    f.exposure.readout_ns = cam.readout_ns;
+    data.push_back(f);
+  }
+  // Axes: summed over the frames, each at its own best offset. The spectral measure cannot tell
+  // a kernel from its mirror image (axes that differ by a half turn about z), so it shortlists
+  // and the phase-aware sparsity measure decides.
+  std::vector<double> spectral(axes.size(), 0.0), sparse(axes.size(), 0.0);
+  std::vector<std::vector<MotionParameters>> best_p(axes.size());
+  for (const FrameData& f : data) {
+    BlurObjectiveOptions oo;
+    oo.max_long_side_px = 480;
+    oo.expected_blur_px = 120;
+    const BlurObjective objective(f.blurred, log, cam, f.exposure, oo);
+    for (std::size_t a = 0; a < axes.size(); ++a) {
+      MotionParameters p, bp;
+      p.cam_from_imu = axes[a];
+      p.readout_ns = cam.readout_ns;
+      double best = std::numeric_limits<double>::infinity();
+      for (int64_t d = std::max(objective.MinOffsetNs(), stated_ns - 45'000'000);
+           d <= std::min(objective.MaxOffsetNs(), stated_ns + 45'000'000); d += 3'000'000) {
+        p.time_offset_ns = d;
+        const double c = objective.Cost(p);
+        if (c < best) { best = c; bp = p; }
+      }
+      spectral[a] += best;
+      best_p[a].push_back(bp);
+    }
+  }
+  std::vector<int> order(axes.size());
+  for (std::size_t a = 0; a < axes.size(); ++a) order[a] = static_cast<int>(a);
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return spectral[a] < spectral[b]; });
+  int best_axes = -1;
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < data.size(); ++k) {
+    BlurObjectiveOptions oo;
+    oo.max_long_side_px = 480;
+    oo.expected_blur_px = 120;
+    oo.measure = BlurMeasure::kDeconvSparsity;
+    const BlurObjective sparsity(data[k].blurred, log, cam, data[k].exposure, oo);
+    for (int r = 0; r < 4; ++r) sparse[order[r]] += sparsity.Cost(best_p[order[r]][k]);
+  }
+  for (int r = 0; r < 4; ++r) {
+    if (sparse[order[r]] < best) { best = sparse[order[r]]; best_axes = order[r]; }
+  }
+  ASSERT_GE(best_axes, 0);
+  Camera c = cam;
+  c.cam_from_imu = axes[best_axes];
+  c.time_offset_ns = stated_ns;
+  std::printf("axes [%g %g %g; %g %g %g; %g %g %g] (spectral rank %d)\n", c.cam_from_imu(0, 0),
+              c.cam_from_imu(0, 1), c.cam_from_imu(0, 2), c.cam_from_imu(1, 0), c.cam_from_imu(1, 1),
+              c.cam_from_imu(1, 2), c.cam_from_imu(2, 0), c.cam_from_imu(2, 1), c.cam_from_imu(2, 2),
+              static_cast<int>(std::find(order.begin(), order.end(), best_axes) - order.begin()));
+  std::vector<int64_t> found;
+  for (const FrameData& f : data) {
+    OnlineCalibrationOptions options;
+    options.offset_range_ns = 45'000'000;
+    const OnlineCalibrationResult r = CalibrateOnline(f.blurred, log, c, f.exposure, Eigen::Vector3d::Zero(), options);
+    std::printf("%s: offset %.2f ms (stated %.2f ms), bias [%.4f %.4f %.4f], confidence %.2f, %s\n",
+                f.name.c_str(), r.estimated_time_offset_ns * 1e-6, stated_ns * 1e-6,
+                r.estimated_gyro_bias_rad_s.x(), r.estimated_gyro_bias_rad_s.y(),
+                r.estimated_gyro_bias_rad_s.z(), r.confidence, r.summary.decision.c_str());
+    found.push_back(r.estimated_time_offset_ns);
+  }
+  // A proper rotation agreeing with the stated reflection on the x/y swap.
+  EXPECT_NEAR(std::fabs(c.cam_from_imu(0, 1)), 1.0, 1e-12);
+  EXPECT_NEAR(std::fabs(c.cam_from_imu(1, 0)), 1.0, 1e-12);
+  EXPECT_NEAR(found[0] * 1e-6, found[1] * 1e-6, 3.0) << "the frames disagree on the offset";
 }
 
 }  // namespace

@@ -13,7 +13,7 @@ namespace unshake::cli {
 namespace {
 struct DeconvolveArgs {
   std::string input, kernel, output, method = "auto";
-  double noise = -1, regularization = -1;
+  double noise = -1, regularization = -1, alpha = 2.0 / 3.0;
   int iterations = 0, cg_iterations = -1;
   bool no_boundary = false, summary = false, no_refill = false;
   bool linear = false;
@@ -26,6 +26,7 @@ void RunDeconvolve(const DeconvolveArgs& a) {
   options.noise_sigma = a.noise;
   options.iterations = a.iterations;
   options.regularization = a.regularization;
+  options.hl_alpha = a.alpha;
   options.cg_iterations = a.cg_iterations;
   options.unknown_boundary = !a.no_boundary;
   options.hl_refill = !a.no_refill;
@@ -58,6 +59,7 @@ void AddDeconvolveCommand(CLI::App& app) {
   cmd->add_option("--iterations", args->iterations, "iterations for rl and hl (default: the method's)");
   cmd->add_option("--regularization", args->regularization,
                   "prior weight λ (hl: 1/data weight); default: chosen from the noise and kernel");
+  cmd->add_option("--alpha", args->alpha, "hl: exponent of the hyper-Laplacian prior (default 2/3)");
   cmd->add_option("--cg-iterations", args->cg_iterations,
                   "CG iterations of the masked border solve (default: automatic)");
   cmd->add_flag("--no-boundary", args->no_boundary,

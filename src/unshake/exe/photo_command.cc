@@ -5,6 +5,7 @@
 #include "unshake/exe/commands.h"
 #include "unshake/exe/common.h"
 #include "unshake/image/image_io.h"
+#include "unshake/image/montage.h"
 #include "unshake/kernel/kernel_draw.h"
 #include "unshake/pipeline/photo_pipeline.h"
 #include "unshake/sensor/imu_readers.h"
@@ -13,16 +14,19 @@ namespace unshake::cli {
 
 namespace {
 struct PhotoArgs {
-  std::string input, output, report, kernels, method = "auto";
+  std::string input, output, report, kernels, compare, method = "auto";
   bool linear = false;
   double noise = -1;
   ExposureArgs exposure;
+  bool calibrate = false;         // --calibrate given
+  std::string calibrate_targets;  // its optional list
 };
 
 void RunPhoto(const PhotoArgs& a) {
   CheckOutput(a.output, {a.input, a.exposure.imu, a.exposure.camera});
   if (!a.report.empty()) CheckOutput(a.report, {a.input, a.exposure.imu, a.exposure.camera});
   if (!a.kernels.empty()) CheckOutput(a.kernels, {a.input, a.exposure.imu, a.exposure.camera});
+  if (!a.compare.empty()) CheckOutput(a.compare, {a.input, a.exposure.imu, a.exposure.camera});
   PhotoOptions options;
   options.deconv.method = ParseDeconvMethod(a.method);
   options.deconv.noise_sigma = a.noise;
@@ -32,12 +36,18 @@ void RunPhoto(const PhotoArgs& a) {
   const cv::Mat blurred = ReadImage(a.input, a.linear);
   std::string scaled;
   options.camera = CameraForImage(camera, blurred.cols, blurred.rows, &scaled);
+  options.calibrate = a.calibrate;
+  if (a.calibrate) options.calibration.targets = CalibrationTargets::Parse(a.calibrate_targets);
   options.progress = TerminalProgress();
   PhotoResult result = DeblurPhoto(blurred, log, options);
   EndProgress();
   if (!scaled.empty()) result.report["warnings"].push_back(scaled);
   WriteImage(a.output, result.latent, {.bit_depth = 8, .linear = a.linear});
-  if (!a.kernels.empty()) WriteImage(a.kernels, DrawKernelField(result.field, blurred));
+  if (!a.kernels.empty() || !a.compare.empty()) {
+    const cv::Mat drawn = DrawKernelField(result.field, blurred);
+    if (!a.kernels.empty()) WriteImage(a.kernels, drawn);
+    if (!a.compare.empty()) WriteImage(a.compare, SideBySide({blurred, result.latent, drawn}));
+  }
   if (!a.report.empty()) {
     result.report["input"] = a.input;
     result.report["output"] = a.output;
@@ -59,7 +69,16 @@ void AddPhotoCommand(CLI::App& app) {
   cmd->add_flag("--linear", args->linear, "the photo holds linear values, not sRGB");
   cmd->add_option("--report", args->report, "write a JSON report of what was done");
   cmd->add_option("--kernels", args->kernels, "draw the kernel field over the photo (PNG)");
-  cmd->callback([args] { RunPhoto(*args); });
+  cmd->add_option("--compare", args->compare, "write blurred | deblurred | kernel field side by side");
+  CLI::Option* calibrate =
+      cmd->add_option("--calibrate", args->calibrate_targets,
+                      "calibrate from the photo first: time-offset,gyro-bias,readout,rotation-centre "
+                      "(bare: time-offset,gyro-bias)")
+          ->expected(0, 1);
+  cmd->callback([args, calibrate] {
+    args->calibrate = calibrate->count() > 0;
+    RunPhoto(*args);
+  });
 }
 
 }  // namespace unshake::cli

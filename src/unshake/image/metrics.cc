@@ -19,15 +19,14 @@ static void Trim(const cv::Mat& a, const cv::Mat& b, int border, cv::Mat& ta, cv
 double Psnr(const cv::Mat& reference, const cv::Mat& image, int border) {
   cv::Mat a, b;
   Trim(reference, image, border, a, b);
-  const cv::Mat d = a - b;
+  const cv::Mat d = a.reshape(1) - b.reshape(1);
   const cv::Scalar sq = cv::sum(d.mul(d));
   const double mse = (sq[0] + sq[1] + sq[2] + sq[3]) / (static_cast<double>(d.total()) * d.channels());
   return mse <= 0 ? 99.0 : 10.0 * std::log10(1.0 / mse);
 }
 
-double Ssim(const cv::Mat& reference, const cv::Mat& image, int border) {
-  cv::Mat a, b;
-  Trim(reference, image, border, a, b);
+// SSIM of one channel.
+static double SsimChannel(const cv::Mat& a, const cv::Mat& b) {
   constexpr double c1 = 0.01 * 0.01, c2 = 0.03 * 0.03;
   const cv::Size win(11, 11);
   cv::Mat mu_a, mu_b, aa, bb, ab;
@@ -41,10 +40,18 @@ double Ssim(const cv::Mat& reference, const cv::Mat& image, int border) {
   cv::Mat den = (mu_aa + mu_bb + c1).mul((aa - mu_aa) + (bb - mu_bb) + c2);
   cv::Mat map;
   cv::divide(num, den, map);
-  const cv::Scalar m = cv::mean(map);
+  return cv::mean(map)[0];
+}
+
+double Ssim(const cv::Mat& reference, const cv::Mat& image, int border) {
+  cv::Mat a, b;
+  Trim(reference, image, border, a, b);
+  std::vector<cv::Mat> ca, cb;
+  cv::split(a, ca);
+  cv::split(b, cb);
   double total = 0;
-  for (int c = 0; c < map.channels(); ++c) total += m[c];
-  return total / map.channels();
+  for (std::size_t c = 0; c < ca.size(); ++c) total += SsimChannel(ca[c], cb[c]);
+  return total / ca.size();
 }
 
 }  // namespace unshake

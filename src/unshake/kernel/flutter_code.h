@@ -47,7 +47,7 @@ struct StoredCode {
   FlutterCode code;
   double stored_min_dft = -1;  // BestSeq files: min |DFT(code/k, T)|; < 0 if absent
   int stored_fft_length = 0;   // T of a BestSeq file
-  double stored_raskar_cost = 0;  // jeweler catalog: cost of objective "minimal_variance"
+  double stored_raskar_cost = 0;  // jeweler catalog: "cost" of "minimal_variance" (= raskar_score)
   bool has_raskar_cost = false;
 };
 

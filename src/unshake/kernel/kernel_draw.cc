@@ -8,7 +8,7 @@ namespace unshake {
 cv::Mat DrawKernelField(const KernelField& field, const cv::Mat& background) {
   cv::Mat canvas;
   if (background.empty()) {
-    canvas = cv::Mat::zeros(field.height(), field.width(), CV_32FC3);
+    canvas = cv::Mat(field.height(), field.width(), CV_32FC3, cv::Scalar::all(0));
   } else {
     cv::Mat bg;
     if (background.channels() == 1) cv::cvtColor(background, bg, cv::COLOR_GRAY2BGR);

@@ -112,11 +112,22 @@ KernelField BuildKernelField(const CameraMotion& motion, const Camera& camera,
   // Only the geometry is needed to place tile centres.
   const KernelField layout(camera.width, camera.height, grid.width, grid.height,
                            std::vector<cv::Mat>(grid.area(), cv::Mat::ones(1, 1, CV_32F)));
+  // Tiles of one row share their exposure window, so they share the warps of each sample time.
 #pragma omp parallel for schedule(dynamic)
-  for (int i = 0; i < grid.area(); ++i) {
-    const Eigen::Vector2d c = layout.TileCentre(i % grid.width, i / grid.width);
-    kernels[i] = RasterizePsf(
-        DenseTrajectory(motion, camera, exposure, c, options.max_sample_step_px));
+  for (int ty = 0; ty < grid.height; ++ty) {
+    constexpr int kProbe = 64;
+    const double y = layout.TileCentre(0, ty).y();
+    const std::vector<Eigen::Matrix3d> probe = RowWarps(motion, camera, exposure, y, kProbe);
+    double step = 0;
+    for (int tx = 0; tx < grid.width; ++tx) {
+      step = std::max(step, WarpTrajectory(probe, layout.TileCentre(tx, ty)).MaxStepPx());
+    }
+    const int samples = DenseSampleCount(kProbe, step, options.max_sample_step_px);
+    const std::vector<Eigen::Matrix3d> warps =
+        samples == kProbe ? probe : RowWarps(motion, camera, exposure, y, samples);
+    for (int tx = 0; tx < grid.width; ++tx) {
+      kernels[ty * grid.width + tx] = RasterizePsf(WarpTrajectory(warps, layout.TileCentre(tx, ty)));
+    }
   }
   return KernelField(camera.width, camera.height, grid.width, grid.height, std::move(kernels));
 }

@@ -161,17 +161,28 @@ PairDisplacement MatchFramePair(const cv::Mat& frame_a, const cv::Mat& frame_b,
     }
     // 4. Refinement by ECC alignment of the template (accurate to a few hundredths of a pixel).
     if (m.accepted && options.refine) {
-      cv::Mat warp = (cv::Mat_<float>(2, 3) << 1, 0, c.origin.x + m.displacement_px.x(), 0, 1,
-                      c.origin.y + m.displacement_px.y());
-      try {
-        cv::findTransformECC(templ, b, warp, cv::MOTION_TRANSLATION,
-                             cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 30, 1e-4),
-                             cv::noArray(), 1);
-        const Eigen::Vector2d refined(warp.at<float>(0, 2) - c.origin.x, warp.at<float>(1, 2) - c.origin.y);
-        // Keep the refinement only where it stayed near the NCC peak.
-        if ((refined - m.displacement_px).norm() < 1.5) m.displacement_px = refined;
-      } catch (const cv::Exception&) {
-        // ECC did not converge: keep the parabola fit.
+      // A larger template than the search's, for precision: the patch grown by P/2 per side,
+      // kept where it (and its match) stay inside the frames.
+      const int g = P / 2;
+      const int dx = static_cast<int>(std::lround(m.displacement_px.x()));
+      const int dy = static_cast<int>(std::lround(m.displacement_px.y()));
+      const int x0 = std::max({0, c.origin.x - g, -dx + 2}), y0 = std::max({0, c.origin.y - g, -dy + 2});
+      const int x1 = std::min({W, c.origin.x + P + g, W - dx - 2});
+      const int y1 = std::min({H, c.origin.y + P + g, H - dy - 2});
+      if (x1 - x0 >= P && y1 - y0 >= P) {
+        const cv::Mat big = a(cv::Rect(x0, y0, x1 - x0, y1 - y0));
+        cv::Mat warp = (cv::Mat_<float>(2, 3) << 1, 0, x0 + m.displacement_px.x(), 0, 1,
+                        y0 + m.displacement_px.y());
+        try {
+          cv::findTransformECC(big, b, warp, cv::MOTION_TRANSLATION,
+                               cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 100, 1e-6),
+                               cv::noArray(), 1);
+          const Eigen::Vector2d refined(warp.at<float>(0, 2) - x0, warp.at<float>(1, 2) - y0);
+          // Keep the refinement only where it stayed near the NCC peak.
+          if ((refined - m.displacement_px).norm() < 1.5) m.displacement_px = refined;
+        } catch (const cv::Exception&) {
+          // ECC did not converge: keep the parabola fit.
+        }
       }
     }
     out.matches.push_back(m);

@@ -81,6 +81,35 @@ nlohmann::json DescribeKernelField(const KernelField& field) {
 PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOptions& options) {
   Require(blurred.cols == options.camera.width && blurred.rows == options.camera.height,
           "photo size differs from the camera's (use CameraForImage)");
+  if (options.calibrate) {  // calibrate, then deblur with the calibrated values
+    ReportProgress(options.progress, "calibration", 0);
+    const OnlineCalibrationResult c = CalibrateOnline(blurred, log, options.camera, options.exposure,
+                                                      options.gyro_bias_rad_s, options.calibration);
+    ReportProgress(options.progress, "calibration", 1);
+    PhotoOptions calibrated = options;
+    calibrated.calibrate = false;
+    calibrated.camera = c.camera;
+    calibrated.exposure = c.exposure;
+    calibrated.gyro_bias_rad_s = c.gyro_bias_rad_s;
+    PhotoResult result = DeblurPhoto(blurred, log, calibrated);
+    const Eigen::Vector3d& b = c.gyro_bias_rad_s;
+    const Eigen::Vector3d& eb = c.estimated_gyro_bias_rad_s;
+    result.report["calibration"] = {
+        {"time_offset_s", c.camera.time_offset_ns * 1e-9},
+        {"gyro_bias_rad_s", {b.x(), b.y(), b.z()}},
+        {"readout_s", c.exposure.readout_ns * 1e-9},
+        {"confidence", c.confidence},
+        {"applied", c.applied},
+        {"decision", c.summary.decision},
+        {"calibrated", options.calibration.targets.ToString()},
+        {"estimate", {{"time_offset_s", c.estimated_time_offset_ns * 1e-9},
+                      {"gyro_bias_rad_s", {eb.x(), eb.y(), eb.z()}},
+                      {"readout_s", c.estimated_readout_ns * 1e-9}}},
+        {"evaluations", c.summary.evaluations},
+        {"patches", c.summary.patches}};
+    result.report["seconds"]["calibration"] = c.summary.seconds;
+    return result;
+  }
   StageTimer timer;
   PhotoResult result;
   timer.Start("kernels");

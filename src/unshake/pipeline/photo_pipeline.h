@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "unshake/calib/online_calibration.h"
 #include "unshake/kernel/kernel_field.h"
 #include "unshake/restore/deconvolve.h"
 #include "unshake/sensor/camera.h"
@@ -21,6 +22,10 @@ struct PhotoOptions {
   KernelFieldOptions kernels;
   DeconvOptions deconv;
   ProgressCallback progress;
+  // Online calibration (time offset, gyro bias, ...) from the photo itself before deblurring;
+  // the report then has "calibration" (calib/online_calibration.h).
+  bool calibrate = false;
+  OnlineCalibrationOptions calibration;
 };
 
 struct PhotoResult {

@@ -114,7 +114,8 @@ void BuildCanvas(const std::vector<cv::Mat>& rect, int k, const Eigen::Vector2d&
 
 struct YawTrial {
   double yaw_deg = 0;
-  double energy = 0;
+  double energy = 0;  // gradient energy of the deblurred frame
+  double spread_px = 0;  // how much the patches' displacements differ (0 on a fronto wall)
   Eigen::Vector2d u{0, 0};
   bool valid = false;
 };
@@ -127,8 +128,21 @@ YawTrial TryYaw(const Context& ctx, int k, double yaw_deg) {
   YawTrial t;
   t.yaw_deg = yaw_deg;
   const cv::Mat a = Rectify(frames[k], yaw_deg, ctx), b = Rectify(frames[j], yaw_deg, ctx);
-  const PairDisplacement pd = MatchFramePair(a, b, ctx.options->velocity.matching);
-  if (!pd.valid()) return t;
+  TemplateMatchOptions m = ctx.options->velocity.matching;
+  m.patches = std::max(m.patches, 8);  // spread over the frame: a slant shows as disagreement
+  m.candidates = std::max(m.candidates, 200);
+  const PairDisplacement pd = MatchFramePair(a, b, m);
+  if (pd.accepted < 3) return t;
+  // A slanted wall moves faster on its near side: the patches' horizontal displacements then
+  // grow across the frame. Their slope over the patch positions, times the frame width.
+  double sx = 0, sd = 0, sxx = 0, sxd = 0, cnt = 0;
+  for (const auto& pm : pd.matches) {
+    if (!pm.accepted) continue;
+    const double x = pm.origin_px.x, d = pm.displacement_px.x();
+    sx += x; sd += d; sxx += x * x; sxd += x * d; cnt += 1;
+  }
+  const double var = sxx / cnt - (sx / cnt) * (sx / cnt);
+  t.spread_px = var > 0 ? std::abs((sxd / cnt - sx / cnt * sd / cnt) / var) * ctx.size.width : 0;
   t.u = pd.displacement_px / (j - k);
   const cv::Mat kernel = LinearKernel(t.u / ctx.options->frame_interval_s, ctx.options->shutter);
   LinearDeblurOptions dopt = ctx.options->deblur;
@@ -145,7 +159,10 @@ YawTrial SearchYaw(const Context& ctx, int k, double predicted_deg) {
   auto consider = [&](double yaw) {
     if (std::abs(yaw) >= 45) return;
     const YawTrial t = TryYaw(ctx, k, yaw);
-    if (t.valid && (!best.valid || t.energy < best.energy)) best = t;
+    // The uniform motion of a fronto-parallel view first; ringing (energy) among equals.
+    const bool better = !best.valid || t.spread_px < best.spread_px - 0.05 ||
+                        (std::abs(t.spread_px - best.spread_px) <= 0.05 && t.energy < best.energy);
+    if (t.valid && better) best = t;
   };
   // Coarse: 1° (or the step, if coarser) over the window; then halve around the best.
   double step = std::max(1.0, o.yaw_step_deg);

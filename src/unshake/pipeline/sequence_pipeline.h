@@ -17,7 +17,10 @@ namespace unshake {
 
 enum class YawMode {
   kFixed,  // yaw_deg as given (0: the camera faces the wall)
-  kAuto,   // per frame: predicted from earlier frames, searched, least gradient energy
+  kAuto,   // per frame: predicted from earlier frames (constant rate), searched within
+           // ±yaw_search_deg for the rectification whose patches move uniformly (a slant makes
+           // the near side move faster), ties broken by the least gradient energy (ringing)
+           // of the deblurred frame
 };
 
 struct SequenceOptions {

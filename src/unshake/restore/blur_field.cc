@@ -13,7 +13,7 @@ cv::Mat ApplyKernelField(const cv::Mat& latent, const KernelField& field) {
   Require(latent.cols == field.width() && latent.rows == field.height(),
           "kernel field size differs from the image size");
   const Partition partition(field);
-  cv::Mat out = cv::Mat::zeros(latent.size(), latent.type());
+  cv::Mat out(latent.size(), latent.type(), cv::Scalar::all(0));
   cv::Mat padded;
   const int pad_x = field.MaxRadiusX() + 1, pad_y = field.MaxRadiusY() + 1;
   cv::copyMakeBorder(latent, padded, pad_y, pad_y, pad_x, pad_x, cv::BORDER_REPLICATE);
@@ -34,6 +34,54 @@ cv::Mat ApplyKernelField(const cv::Mat& latent, const KernelField& field) {
           }
         }
       }
+    }
+  }
+  return out;
+}
+
+static cv::Mat TileWeights(const Partition& partition, int tx, int ty, cv::Size size, int channels) {
+  cv::Mat w(size, CV_32FC(channels));
+  for (int y = 0; y < size.height; ++y) {
+    float* row = w.ptr<float>(y);
+    for (int x = 0; x < size.width; ++x) {
+      const float v = partition.Weight(tx, ty, x, y);
+      for (int c = 0; c < channels; ++c) row[x * channels + c] = v;
+    }
+  }
+  return w;
+}
+
+cv::Mat ApplyEff(const cv::Mat& latent, const KernelField& field) {
+  Require(latent.depth() == CV_32F, "ApplyEff needs a CV_32F image");
+  Require(latent.cols == field.width() && latent.rows == field.height(),
+          "kernel field size differs from the image size");
+  const Partition partition(field);
+  cv::Mat out = cv::Mat::zeros(latent.size(), latent.type());
+  for (int ty = 0; ty < field.tiles_y(); ++ty) {
+    for (int tx = 0; tx < field.tiles_x(); ++tx) {
+      const cv::Mat weighted =
+          latent.mul(TileWeights(partition, tx, ty, latent.size(), latent.channels()));
+      cv::Mat flipped, blurred;
+      cv::flip(field.kernel(tx, ty), flipped, -1);  // filter2D correlates
+      cv::filter2D(weighted, blurred, CV_32F, flipped, cv::Point(-1, -1), 0, cv::BORDER_CONSTANT);
+      out += blurred;
+    }
+  }
+  return out;
+}
+
+cv::Mat ApplyEffAdjoint(const cv::Mat& blurred, const KernelField& field) {
+  Require(blurred.depth() == CV_32F, "ApplyEffAdjoint needs a CV_32F image");
+  Require(blurred.cols == field.width() && blurred.rows == field.height(),
+          "kernel field size differs from the image size");
+  const Partition partition(field);
+  cv::Mat out = cv::Mat::zeros(blurred.size(), blurred.type());
+  for (int ty = 0; ty < field.tiles_y(); ++ty) {
+    for (int tx = 0; tx < field.tiles_x(); ++tx) {
+      cv::Mat correlated;
+      cv::filter2D(blurred, correlated, CV_32F, field.kernel(tx, ty), cv::Point(-1, -1), 0,
+                   cv::BORDER_CONSTANT);
+      out += correlated.mul(TileWeights(partition, tx, ty, blurred.size(), blurred.channels()));
     }
   }
   return out;

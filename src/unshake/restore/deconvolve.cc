@@ -42,23 +42,25 @@ void DeconvOptions::Validate() const {
   Require(iterations >= 0 && iterations <= 10000, "deconvolution: iterations must be in [0, 10000]");
   Require(hl_alpha > 0 && hl_alpha <= 1, "deconvolution: hyper-Laplacian alpha must be in (0, 1]");
   Require(cg_iterations <= 1000, "deconvolution: CG iterations must be at most 1000");
+  Require(boundary_regularization_scale >= 1 && boundary_regularization_scale <= 1e6,
+          "deconvolution: boundary regularization scale must be in [1, 1e6]");
   Require(saturation_level > 0, "deconvolution: saturation level must be positive");
   Require(rl_tv_weight >= 0 && rl_tv_weight < 0.1, "deconvolution: TV weight must be in [0, 0.1)");
 }
 
 DeconvMethod ChooseMethod(const KernelField& /*field*/, double /*noise_sigma*/) {
-  return DeconvMethod::kGauss;
+  return DeconvMethod::kHl;
 }
 
 // λ for the quadratic priors: the noise power over the power of natural-image gradients in
 // linear light, plus a floor for kernel error and quantization (tuned in docs/restore.md).
 double AutoRegularization(DeconvMethod method, double sigma, const KernelField& /*field*/) {
-  const double floor = method == DeconvMethod::kGauss ? 1.5e-4 : 2e-4;
-  return 80.0 * sigma * sigma + floor;
+  const double floor = method == DeconvMethod::kGauss ? 5e-4 : 6e-4;
+  return 300.0 * sigma * sigma + floor;
 }
 
 double AutoHyperLaplacianWeight(double sigma, const KernelField& /*field*/) {
-  return 1.0 / (20.0 * sigma * sigma + 2e-5);
+  return 1.0 / (15.0 * sigma * sigma + 2.5e-5);
 }
 
 namespace {
@@ -139,7 +141,7 @@ DeconvResult DeconvolveField(const cv::Mat& blurred, const KernelField& field,
                                                  summary.noise_sigma, field);
   summary.regularization = hl ? 1.0 / hl_weight : lambda;
   summary.iterations = options.iterations;
-  const int cg_iterations = options.cg_iterations >= 0 ? options.cg_iterations : 12;
+  const int cg_iterations = options.cg_iterations >= 0 ? options.cg_iterations : 8;
 
   // Clipped pixels: the brightest channel at or above the saturation level.
   cv::Mat clipped;
@@ -198,7 +200,7 @@ DeconvResult DeconvolveField(const cv::Mat& blurred, const KernelField& field,
       setup.cg_iterations = cg_iterations;
       setup.rl_tv = options.rl_tv;
       setup.hl_refill = options.hl_refill;
-      setup.boundary_regularization_scale = getenv("BSCALE") ? atof(getenv("BSCALE")) : 1.0;
+      setup.boundary_regularization_scale = options.boundary_regularization_scale;
       setup.rl_tv_weight = options.rl_tv_weight;
       const int thread = omp_get_thread_num();
       WindowScratch& s = scratch[thread];

@@ -31,6 +31,9 @@ struct DeconvOptions {
   // reflect and taper only (the old, faster and worse model).
   bool unknown_boundary = true;
   int cg_iterations = -1;  // CG iterations of the masked solve; < 0: automatic
+  // The masked solve only supplies the blurred data beyond the frame, so it runs with this
+  // multiple of the (Gaussian-prior) λ: much faster convergence, measured no loss.
+  double boundary_regularization_scale = 100;
   // Pixels whose brightest channel reaches this (linear) level are clipped and leave the
   // data term; > 1 disables.
   double saturation_level = 0.98;

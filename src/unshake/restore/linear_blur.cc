@@ -22,7 +22,7 @@ void LinearDeblurOptions::Validate() const {
 }
 
 double LinearDeblurRegularization(double noise_sigma) {
-  return 60.0 * noise_sigma * noise_sigma + 2e-4;
+  return 600.0 * noise_sigma * noise_sigma + 5e-4;
 }
 
 namespace {

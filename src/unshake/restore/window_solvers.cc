@@ -260,7 +260,7 @@ void SolveHyperLaplacian(const WindowSetup& s, float* y, float* x, WindowScratch
     for (std::size_t i = 0; i < n; ++i) KtY[i] = weight * std::conj(K[i]) * KtY[i];
   };
   data_spectrum();
-  const int steps = s.iterations > 0 ? s.iterations : 7;
+  const int steps = s.iterations > 0 ? s.iterations : 8;
   double beta = 1;
   for (int step = 0; step < steps; ++step, beta *= 2 * std::numbers::sqrt2) {
     if (s.mask != nullptr && s.hl_refill && step > 0) {

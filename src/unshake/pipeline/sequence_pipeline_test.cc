@@ -1,0 +1,130 @@
+#include "unshake/pipeline/sequence_pipeline.h"
+
+#include <gtest/gtest.h>
+
+#include "unshake/image/color.h"
+#include "unshake/image/image_io.h"
+#include "unshake/image/metrics.h"
+#include "unshake/sim/wall_sequence.h"
+#include "unshake/testing/test_data.h"
+
+namespace unshake {
+namespace {
+
+// PSNR of the 8-bit sRGB files the tool would write, over `border`-trimmed interiors.
+double FilePsnr(const cv::Mat& reference, const cv::Mat& image, int border = 0) {
+  cv::Mat a, b;
+  EncodeForWriting(reference, {}).convertTo(a, CV_32F, 1.0 / 255);
+  EncodeForWriting(image, {}).convertTo(b, CV_32F, 1.0 / 255);
+  return Psnr(a, b, border);
+}
+
+struct Scores {
+  double blurred = 0, deblurred = 0, deblurred_interior = 0;
+};
+
+Scores RunSequence(const cv::Mat& wall, const WallSequenceOptions& sim, SequenceOptions options,
+           SequenceResult* out = nullptr) {
+  const WallSequence seq = SimulateWallSequence(wall, sim);
+  options.frame_interval_s = sim.frame_interval_s;
+  options.shutter = sim.shutter;
+  SequenceResult r = DeblurSequence(seq.blurred, options);
+  Scores s;
+  const int n = static_cast<int>(seq.sharp.size());
+  // The interior: more than the blur's reach from the frame edges.
+  const int reach = static_cast<int>(std::ceil(r.blur_length_px / 2)) + 2;
+  for (int k = 0; k < n; ++k) {
+    s.blurred += FilePsnr(seq.sharp[k], seq.blurred[k]) / n;
+    s.deblurred += FilePsnr(seq.sharp[k], r.deblurred[k]) / n;
+    s.deblurred_interior += FilePsnr(seq.sharp[k], r.deblurred[k], reach) / n;
+  }
+  if (out) *out = std::move(r);
+  return s;
+}
+
+WallSequenceOptions TextWall(bool coded) {
+  WallSequenceOptions o;
+  o.frame_width = 320;
+  o.frame_height = 240;
+  o.wall_scale = 1.5;  // letters of a poster seen from a metre or so
+  o.frames = 5;
+  o.frame_interval_s = 1.0 / 60;
+  o.velocity_px_s = {900, 0};
+  o.noise_sigma = 0.002;
+  o.shutter = coded ? ShutterTimeline::Coded(RaskarCode(), 1'000'000)
+                    : ShutterTimeline::Plain(26'000'000);  // the same 26 ms open
+  return o;
+}
+
+TEST(SequencePipeline, CodedExposureDeblursBetterThanPlainAtEqualOpenTime) {
+  UNSHAKE_REQUIRE_DATA(path, "lai2016/sharp_text/text_02.png");
+  const cv::Mat wall = ReadImage(path);
+  SequenceOptions options;
+  options.deblur.iterations = 30;
+  SequenceResult coded_result;
+  const Scores coded = RunSequence(wall, TextWall(true), options, &coded_result);
+  const Scores plain = RunSequence(wall, TextWall(false), options);
+  std::printf("coded: blurred %.2f dB, deblurred %.2f dB (interior %.2f)\n", coded.blurred,
+              coded.deblurred, coded.deblurred_interior);
+  std::printf("plain: blurred %.2f dB, deblurred %.2f dB (interior %.2f)\n", plain.blurred,
+              plain.deblurred, plain.deblurred_interior);
+  EXPECT_NEAR(coded_result.velocity.velocity_px_s.x(), 900, 9);
+  EXPECT_NEAR(coded_result.blur_length_px, 46.8, 0.5);
+  EXPECT_GE(plain.deblurred, plain.blurred + 3);
+  EXPECT_GE(coded.deblurred, 25);
+  EXPECT_GE(coded.deblurred_interior, plain.deblurred_interior + 3);
+  EXPECT_GE(coded.deblurred, plain.deblurred + 1);
+  // The report says what was found.
+  EXPECT_EQ(coded_result.report["frames"], 5);
+  EXPECT_TRUE(coded_result.report["shutter"]["coded"].get<bool>());
+}
+
+TEST(SequencePipeline, NeighbouringFramesFillTheBorders) {
+  UNSHAKE_REQUIRE_DATA(path, "lai2016/sharp_text/text_02.png");
+  const cv::Mat wall = ReadImage(path);
+  SequenceOptions with, without;
+  with.deblur.iterations = without.deblur.iterations = 30;
+  without.border_neighbours = 0;
+  const Scores a = RunSequence(wall, TextWall(true), with), b = RunSequence(wall, TextWall(true), without);
+  std::printf("borders from neighbours %.2f dB, without %.2f dB\n", a.deblurred, b.deblurred);
+  EXPECT_GT(a.deblurred, b.deblurred + 1);
+}
+
+TEST(SequencePipeline, AutoYawFindsTheSlantOfTheWall) {
+  UNSHAKE_REQUIRE_DATA(path, "lai2016/sharp_text/text_02.png");
+  const cv::Mat wall = ReadImage(path);
+  WallSequenceOptions sim = TextWall(true);
+  sim.frames = 3;
+  sim.frame_width = 256;
+  sim.frame_height = 192;
+  sim.yaw_deg = 3;
+  sim.focal_px = 256;
+  SequenceOptions options;
+  options.yaw_mode = YawMode::kAuto;
+  options.focal_px = 256;
+  options.yaw_step_deg = 0.5;
+  SequenceResult r;
+  const Scores s = RunSequence(wall, sim, options, &r);
+  SequenceOptions fixed = options;
+  fixed.yaw_mode = YawMode::kFixed;
+  fixed.yaw_deg = 0;
+  const Scores f = RunSequence(wall, sim, fixed);
+  for (const auto& fr : r.frames) std::printf("chosen yaw %.2f°\n", fr.yaw_deg);
+  std::printf("yaw auto %.2f dB, yaw 0 %.2f dB (blurred %.2f)\n", s.deblurred, f.deblurred, s.blurred);
+  for (const auto& fr : r.frames) EXPECT_NEAR(fr.yaw_deg, 3, 1.0);
+  EXPECT_GT(s.deblurred, f.deblurred);
+}
+
+TEST(SequencePipeline, RejectsBadInput) {
+  SequenceOptions o;
+  o.frame_interval_s = 0.03;
+  o.shutter = ShutterTimeline::Plain(10'000'000);
+  const cv::Mat f(64, 64, CV_32F, cv::Scalar(0.5));
+  EXPECT_THROW(DeblurSequence({f}, o), std::invalid_argument);
+  EXPECT_THROW(DeblurSequence({f, cv::Mat(32, 32, CV_32F)}, o), std::invalid_argument);
+  o.frame_interval_s = -1;
+  EXPECT_THROW(DeblurSequence({f, f}, o), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace unshake
