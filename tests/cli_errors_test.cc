@@ -2,7 +2,6 @@
 // field, exit status 2, and no output file left behind.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
-
 #include <unistd.h>
 
 #include <algorithm>
@@ -24,8 +23,10 @@ struct ToolRun {
 
 // Runs the tool with `args`, capturing stderr.
 ToolRun RunTool(const std::string& args) {
-  const fs::path err_file = fs::temp_directory_path() / ("unshake_err_" + std::to_string(::getpid()));
-  const std::string cmd = std::string(UNSHAKE_BINARY) + " " + args + " 2>" + err_file.string() + " >/dev/null";
+  const fs::path err_file =
+      fs::temp_directory_path() / ("unshake_err_" + std::to_string(::getpid()));
+  const std::string cmd =
+      std::string(UNSHAKE_BINARY) + " " + args + " 2>" + err_file.string() + " >/dev/null";
   const int raw = std::system(cmd.c_str());
   std::ifstream in(err_file);
   std::string err((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -33,7 +34,9 @@ ToolRun RunTool(const std::string& args) {
   return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, err};
 }
 
-int CountLines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
+int CountLines(const std::string& s) {
+  return static_cast<int>(std::count(s.begin(), s.end(), '\n'));
+}
 
 class CliErrors : public ::testing::Test {
  protected:
@@ -49,10 +52,12 @@ class CliErrors : public ::testing::Test {
     EXPECT_EQ(r.status, 2) << args << "\n" << r.err;
     EXPECT_EQ(CountLines(r.err), 1) << r.err;
     EXPECT_EQ(r.err.rfind("unshake: error: ", 0), 0u) << r.err;
-    EXPECT_NE(r.err.find(needle), std::string::npos) << "expected \"" << needle << "\" in: " << r.err;
+    EXPECT_NE(r.err.find(needle), std::string::npos)
+        << "expected \"" << needle << "\" in: " << r.err;
     if (!output.empty()) EXPECT_FALSE(fs::exists(output)) << output;
     // No temporaries either.
-    const fs::path folder = output.empty() || !fs::exists(output.parent_path()) ? dir_ : output.parent_path();
+    const fs::path folder =
+        output.empty() || !fs::exists(output.parent_path()) ? dir_ : output.parent_path();
     for (const auto& e : fs::directory_iterator(folder)) {
       EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
     }
@@ -93,7 +98,8 @@ class CliPhotoErrors : public CliErrors {
     pgm << "P2 64 48 255\n";
     for (int i = 0; i < 64 * 48; ++i) pgm << (i * 37 % 256) << " ";
     pgm.close();
-    const ToolRun r = RunTool("simulate " + (dir_ / "sharp.pgm").string() + " -o " + photo_ + Motion());
+    const ToolRun r =
+        RunTool("simulate " + (dir_ / "sharp.pgm").string() + " -o " + photo_ + Motion());
     ASSERT_EQ(r.status, 0) << r.err;
   }
   std::string Motion(const std::string& start = "10.2", const std::string& imu = "") const {
@@ -112,7 +118,8 @@ TEST_F(CliPhotoErrors, TheValidSetUpWorks) {
 
 TEST_F(CliPhotoErrors, MissingInputFile) {
   const fs::path out = dir_ / "out.png";
-  ExpectError("photo " + (dir_ / "nope.png").string() + " -o " + out.string() + Motion(), "nope.png", out);
+  ExpectError("photo " + (dir_ / "nope.png").string() + " -o " + out.string() + Motion(),
+              "nope.png", out);
 }
 
 TEST_F(CliPhotoErrors, LogDoesNotCoverTheExposure) {
@@ -123,14 +130,16 @@ TEST_F(CliPhotoErrors, LogDoesNotCoverTheExposure) {
 
 TEST_F(CliPhotoErrors, NanInTheLogNamesFileAndLine) {
   std::string log = "t,gx,gy,gz\n";
-  for (int i = 0; i <= 200; ++i) log += std::to_string(10.0 + i * 0.005) + (i == 7 ? ",nan,0,0\n" : ",0.1,0.2,0.05\n");
+  for (int i = 0; i <= 200; ++i)
+    log += std::to_string(10.0 + i * 0.005) + (i == 7 ? ",nan,0,0\n" : ",0.1,0.2,0.05\n");
   const std::string bad = Write("nan.csv", log).string();
   const fs::path out = dir_ / "out.png";
   ExpectError("photo " + photo_ + " -o " + out.string() + Motion("10.2", bad), "nan.csv:9", out);
 }
 
 TEST_F(CliPhotoErrors, TimestampsThatGoBackNameTheLine) {
-  const std::string bad = Write("back.csv", "10.0,0,0,0\n10.1,0,0,0\n10.05,0,0,0\n10.2,0,0,0\n").string();
+  const std::string bad =
+      Write("back.csv", "10.0,0,0,0\n10.1,0,0,0\n10.05,0,0,0\n10.2,0,0,0\n").string();
   const fs::path out = dir_ / "out.png";
   ExpectError("photo " + photo_ + " -o " + out.string() + Motion("10.0", bad), "back.csv:3", out);
 }
@@ -142,7 +151,10 @@ TEST_F(CliPhotoErrors, WrongPhotoSize) {
 }
 
 TEST_F(CliPhotoErrors, BadCameraFieldIsNamed) {
-  camera_ = Write("refl.json", R"({"width": 64, "height": 48, "fx": 60, "imu_to_camera": [[0,1,0],[1,0,0],[0,0,1]]})").string();
+  camera_ =
+      Write("refl.json",
+            R"({"width": 64, "height": 48, "fx": 60, "imu_to_camera": [[0,1,0],[1,0,0],[0,0,1]]})")
+          .string();
   const fs::path out = dir_ / "out.png";
   ExpectError("photo " + photo_ + " -o " + out.string() + Motion(), "imu_to_camera", out);
   camera_ = Write("nofx.json", R"({"width": 64, "height": 48})").string();
@@ -168,7 +180,8 @@ TEST_F(CliPhotoErrors, EvenKernelIsRejected) {
 
 TEST_F(CliPhotoErrors, UnknownMethodIsRejected) {
   const fs::path out = dir_ / "out.png";
-  ExpectError("photo " + photo_ + " -o " + out.string() + Motion() + " --method magic", "magic", out);
+  ExpectError("photo " + photo_ + " -o " + out.string() + Motion() + " --method magic", "magic",
+              out);
 }
 
 }  // namespace

@@ -71,7 +71,8 @@ TEST(DeepGyroCapture, DeblurringRaisesSharpness) {
   for (int i = 0; i < 7; ++i) {
     const Frame& f = frames[i];
     try {
-      log.RequireCoverage(f.t_ns - cam.time_offset_ns, f.t_ns + f.exposure_ns + cam.readout_ns - cam.time_offset_ns);
+      log.RequireCoverage(f.t_ns - cam.time_offset_ns,
+                          f.t_ns + f.exposure_ns + cam.readout_ns - cam.time_offset_ns);
     } catch (const std::invalid_argument&) {
       continue;  // the log covers only part of the burst
     }

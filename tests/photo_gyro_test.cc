@@ -27,7 +27,9 @@ Gain Deblur(const GyroCase& g, const ImuLog& log) {
   if (const char* m = std::getenv("EXP_TOL")) o.kernels.max_neighbour_difference_px = std::atof(m);
   const PhotoResult r = DeblurPhoto(g.blurred, log, o);
   const Gain gain{Psnr(g.sharp, g.blurred), Psnr(g.sharp, r.latent)};
-  std::printf("[%d x %d, %.1fs, interior %.2f -> %.2f] ", r.report["restore_grid"][0].get<int>(), r.report["restore_grid"][1].get<int>(), r.report["seconds"]["restore"].get<double>(), Psnr(g.sharp, g.blurred, 50), Psnr(g.sharp, r.latent, 50));
+  std::printf("[%d x %d, %.1fs, interior %.2f -> %.2f] ", r.report["restore_grid"][0].get<int>(),
+              r.report["restore_grid"][1].get<int>(), r.report["seconds"]["restore"].get<double>(),
+              Psnr(g.sharp, g.blurred, 50), Psnr(g.sharp, r.latent, 50));
   std::printf("%-34s blur %3.0f px  %.2f -> %.2f dB (%+.2f)\n", g.name.c_str(),
               r.report["kernels"]["max_extent_px"].get<double>(), gain.before, gain.after,
               gain.after - gain.before);
@@ -37,17 +39,19 @@ Gain Deblur(const GyroCase& g, const ImuLog& log) {
 TEST(PhotoGyro, PhoneGyroWindowsGainAtLeast4dB) {
   UNSHAKE_REQUIRE_DATA(gyro, "phone_gyro/gyro_train.txt");
   const ImuLog log = ReadImuLog(gyro);
-  const std::vector<std::pair<std::string, double>> photos = {
-      {"kodak24/kodim01.png", 12.0}, {"kodak24/kodim03.png", 47.0}, {"kodak24/kodim05.png", 83.0},
-      {"kodak24/kodim07.png", 121.0}, {"demo_images/coffee.png", 150.0}};
+  const std::vector<std::pair<std::string, double>> photos = {{"kodak24/kodim01.png", 12.0},
+                                                              {"kodak24/kodim03.png", 47.0},
+                                                              {"kodak24/kodim05.png", 83.0},
+                                                              {"kodak24/kodim07.png", 121.0},
+                                                              {"demo_images/coffee.png", 150.0}};
   double total = 0;
   int n = 0;
   for (const auto& [file, at_s] : photos) {
     UNSHAKE_REQUIRE_DATA(path, file);
     const cv::Mat sharp = ReadImage(path);
-    const GyroCase g = testing::MakeGyroCase(file + " @" + std::to_string(static_cast<int>(at_s)) + "s",
-                                             sharp, log, log.begin_ns() + SecondsToNs(at_s), 0.06,
-                                             0.9 * sharp.cols, 0.02, 0.002, n);
+    const GyroCase g = testing::MakeGyroCase(
+        file + " @" + std::to_string(static_cast<int>(at_s)) + "s", sharp, log,
+        log.begin_ns() + SecondsToNs(at_s), 0.06, 0.9 * sharp.cols, 0.02, 0.002, n);
     const Gain gain = Deblur(g, log);
     EXPECT_GE(gain.after - gain.before, 4.0) << g.name;
     total += gain.after - gain.before;

@@ -98,7 +98,8 @@ TEST_F(RobotSequence, CodedSequenceIsDeblurredWithAReport) {
     blurred += Psnr(ReadImage(frames[k]), seq_.sharp[k]) / frames.size();
     deblurred += Psnr(ReadImage(out), seq_.sharp[k]) / frames.size();
   }
-  std::printf("CLI coded: blurred %.2f dB -> deblurred %.2f dB (linear PSNR)\n", blurred, deblurred);
+  std::printf("CLI coded: blurred %.2f dB -> deblurred %.2f dB (linear PSNR)\n", blurred,
+              deblurred);
   EXPECT_GT(deblurred, blurred + 5);
 }
 
@@ -106,7 +107,10 @@ TEST_F(RobotSequence, PlainExposureAndErrors) {
   UNSHAKE_REQUIRE_DATA(wall, "lai2016/sharp_text/text_02.png");
   const auto frames = WriteFrames(wall, false);
   const std::string out = (dir_ / "out").string();
-  EXPECT_EQ(RunTool("sequence" + Join(frames) + " -o " + out + " --frame-interval 0.0166667 --exposure 0.026").status, 0);
+  EXPECT_EQ(RunTool("sequence" + Join(frames) + " -o " + out +
+                    " --frame-interval 0.0166667 --exposure 0.026")
+                .status,
+            0);
   // Writing into the inputs' folder would overwrite them: refused, nothing touched.
   const auto before = fs::last_write_time(frames[0]);
   ToolRun r = RunTool("sequence" + Join(frames) + " -o " + (dir_ / "in").string() +
@@ -116,12 +120,13 @@ TEST_F(RobotSequence, PlainExposureAndErrors) {
   EXPECT_EQ(fs::last_write_time(frames[0]), before);
   EXPECT_FALSE(fs::exists(dir_ / "in" / "sequence_report.json"));
   // No shutter timing, both timings, a bad code, a bad yaw: one error line each, no output.
-  for (const std::string& bad : {std::string(" --frame-interval 0.01"),
-                                 std::string(" --frame-interval 0.01 --exposure 0.01 --code 101 --chop 0.001"),
-                                 std::string(" --frame-interval 0.01 --code 10a1 --chop 0.001"),
-                                 std::string(" --frame-interval 0.01 --code 000 --chop 0.001"),
-                                 std::string(" --frame-interval 0.01 --exposure 0.01 --yaw sideways"),
-                                 std::string(" --frame-interval -1 --exposure 0.01")}) {
+  for (const std::string& bad :
+       {std::string(" --frame-interval 0.01"),
+        std::string(" --frame-interval 0.01 --exposure 0.01 --code 101 --chop 0.001"),
+        std::string(" --frame-interval 0.01 --code 10a1 --chop 0.001"),
+        std::string(" --frame-interval 0.01 --code 000 --chop 0.001"),
+        std::string(" --frame-interval 0.01 --exposure 0.01 --yaw sideways"),
+        std::string(" --frame-interval -1 --exposure 0.01")}) {
     r = RunTool("sequence" + Join(frames) + " -o " + (dir_ / "bad").string() + bad);
     EXPECT_EQ(r.status, 2) << bad;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;

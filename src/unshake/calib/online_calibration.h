@@ -41,7 +41,7 @@ struct OnlineCalibrationOptions {
   int fine_long_side_px = 1600;
   int patches = 8;
   int refine_starts = 3;          // the best coarse minima refined
-  int max_refine_evaluations = 160;
+  int max_refine_evaluations = 100;
   double max_bias_rad_s = 0.2;    // per component, around the given bias
   double max_readout_change = 0.5;  // readout searched within ± this fraction (or ±20 ms if 0)
   BlurMeasure measure = BlurMeasure::kSpectralLikelihood;

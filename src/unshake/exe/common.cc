@@ -42,16 +42,20 @@ void CheckOutput(const std::filesystem::path& output,
     if (!input.empty()) RequireDistinct(input, output);
   }
   const auto parent = output.has_parent_path() ? output.parent_path() : std::filesystem::path(".");
-  if (!std::filesystem::is_directory(parent)) throw IoError(output.string(), "folder does not exist");
+  if (!std::filesystem::is_directory(parent))
+    throw IoError(output.string(), "folder does not exist");
 }
 
 void ExposureArgs::Add(CLI::App& app) {
   app.add_option("--imu", imu, "IMU log (CSV, .gcsv, GoPro .mp4, Android imu.txt, ...)")
-      ->required()->check(CLI::ExistingFile);
+      ->required()
+      ->check(CLI::ExistingFile);
   app.add_option("--imu-format", imu_format, "auto, csv, android, tsv, lai, gcsv, gpmf");
   app.add_option("--camera", camera, "camera JSON (intrinsics, imu_to_camera, time offset)")
-      ->required()->check(CLI::ExistingFile);
-  app.add_option("--exposure-start", start_s, "exposure start, seconds on the camera clock")->required();
+      ->required()
+      ->check(CLI::ExistingFile);
+  app.add_option("--exposure-start", start_s, "exposure start, seconds on the camera clock")
+      ->required();
   app.add_option("--exposure", exposure_s, "exposure time, seconds")->required();
   app.add_option("--readout", readout_s, "rolling-shutter readout, seconds (overrides the camera)");
   app.add_option("--time-offset", time_offset_s,
@@ -61,7 +65,8 @@ void ExposureArgs::Add(CLI::App& app) {
 Camera ExposureArgs::LoadCamera() const {
   Camera c = ReadCameraJson(camera);
   if (!std::isnan(readout_s)) {
-    Require(readout_s >= 0 && std::isfinite(readout_s), "--readout must be finite and not negative");
+    Require(readout_s >= 0 && std::isfinite(readout_s),
+            "--readout must be finite and not negative");
     c.readout_ns = SecondsToNs(readout_s);
   }
   if (!std::isnan(time_offset_s)) {

@@ -61,7 +61,8 @@ void AddPhotoCommand(CLI::App& app) {
   auto args = std::make_shared<PhotoArgs>();
   CLI::App* cmd = app.add_subcommand("photo", "deblur a photo using the gyro log of its exposure");
   cmd->add_option("BLURRED", args->input, "the blurred photo (PNG, JPEG, TIFF)")
-      ->required()->check(CLI::ExistingFile);
+      ->required()
+      ->check(CLI::ExistingFile);
   cmd->add_option("-o,--output", args->output, "the deblurred photo")->required();
   args->exposure.Add(*cmd);
   cmd->add_option("--method", args->method, "auto, wiener, gauss, rl, hl");
@@ -69,11 +70,13 @@ void AddPhotoCommand(CLI::App& app) {
   cmd->add_flag("--linear", args->linear, "the photo holds linear values, not sRGB");
   cmd->add_option("--report", args->report, "write a JSON report of what was done");
   cmd->add_option("--kernels", args->kernels, "draw the kernel field over the photo (PNG)");
-  cmd->add_option("--compare", args->compare, "write blurred | deblurred | kernel field side by side");
+  cmd->add_option("--compare", args->compare,
+                  "write blurred | deblurred | kernel field side by side");
   CLI::Option* calibrate =
-      cmd->add_option("--calibrate", args->calibrate_targets,
-                      "calibrate from the photo first: time-offset,gyro-bias,readout,rotation-centre "
-                      "(bare: time-offset,gyro-bias)")
+      cmd->add_option(
+             "--calibrate", args->calibrate_targets,
+             "calibrate from the photo first: time-offset,gyro-bias,readout,rotation-centre "
+             "(bare: time-offset,gyro-bias)")
           ->expected(0, 1);
   cmd->callback([args, calibrate] {
     args->calibrate = calibrate->count() > 0;

@@ -21,7 +21,7 @@ struct SequenceArgs {
   std::vector<std::string> frames;
   std::string output, report, code, yaw = "0";
   double interval_s = NAN, exposure_s = NAN, chop_s = NAN, focal_px = 0, noise = -1;
-  int iterations = 30;
+  int iterations = 80;
   bool linear = false;
 };
 

@@ -27,8 +27,8 @@ void RunSimulate(const SimulateArgs& a) {
   const ImuLog log = ReadImuLog(a.exposure.imu, ParseImuFormat(a.exposure.imu_format));
   const cv::Mat sharp = ReadImage(a.input, a.linear);
   const Camera cam = CameraForImage(camera, sharp.cols, sharp.rows);
-  const CameraMotion motion = CameraMotion::FromGyro(
-      log, exposure.start_ns, exposure.end_ns(), GyroIntegrationOptions::FromCamera(cam));
+  const CameraMotion motion = CameraMotion::FromGyro(log, exposure.start_ns, exposure.end_ns(),
+                                                     GyroIntegrationOptions::FromCamera(cam));
   SimulateOptions options;
   options.noise_sigma = a.noise;
   options.seed = a.seed;
@@ -39,7 +39,8 @@ void RunSimulate(const SimulateArgs& a) {
 
 void AddSimulateCommand(CLI::App& app) {
   auto args = std::make_shared<SimulateArgs>();
-  CLI::App* cmd = app.add_subcommand("simulate", "blur a sharp photo with the motion of a gyro log");
+  CLI::App* cmd =
+      app.add_subcommand("simulate", "blur a sharp photo with the motion of a gyro log");
   cmd->add_option("SHARP", args->input, "the sharp photo")->required()->check(CLI::ExistingFile);
   cmd->add_option("-o,--output", args->output, "the blurred photo")->required();
   args->exposure.Add(*cmd);

@@ -12,8 +12,10 @@ double GradientSparsity(const cv::Mat& linear_image) {
   Require(linear_image.depth() == CV_32F && linear_image.rows > 2 && linear_image.cols > 2,
           "sharpness needs a CV_32F image of at least 3x3");
   cv::Mat gray;
-  if (linear_image.channels() == 3) cv::cvtColor(linear_image, gray, cv::COLOR_BGR2GRAY);
-  else gray = linear_image;
+  if (linear_image.channels() == 3)
+    cv::cvtColor(linear_image, gray, cv::COLOR_BGR2GRAY);
+  else
+    gray = linear_image;
   // Perceptual units: the measure should not be dominated by the highlights.
   gray = LinearToSrgb(gray);
   double l1 = 0, l2 = 0;

@@ -41,9 +41,7 @@ class RealFft2d {
   int rows() const { return rows_; }
   int cols() const { return cols_; }
   int spectrum_cols() const { return cols_ / 2 + 1; }
-  std::size_t spectrum_size() const {
-    return static_cast<std::size_t>(rows_) * spectrum_cols();
-  }
+  std::size_t spectrum_size() const { return static_cast<std::size_t>(rows_) * spectrum_cols(); }
 
   // `in` and `out` must be FFT-aligned (RealBuffer/ComplexBuffer data).
   void Forward(const float* in, Complex* out) const;

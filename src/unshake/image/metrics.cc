@@ -21,7 +21,8 @@ double Psnr(const cv::Mat& reference, const cv::Mat& image, int border) {
   Trim(reference, image, border, a, b);
   const cv::Mat d = a.reshape(1) - b.reshape(1);
   const cv::Scalar sq = cv::sum(d.mul(d));
-  const double mse = (sq[0] + sq[1] + sq[2] + sq[3]) / (static_cast<double>(d.total()) * d.channels());
+  const double mse =
+      (sq[0] + sq[1] + sq[2] + sq[3]) / (static_cast<double>(d.total()) * d.channels());
   return mse <= 0 ? 99.0 : 10.0 * std::log10(1.0 / mse);
 }
 

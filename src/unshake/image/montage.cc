@@ -20,8 +20,10 @@ cv::Mat SideBySide(const std::vector<cv::Mat>& images, int gap) {
   int x = 0;
   for (const cv::Mat& im : images) {
     cv::Mat colour;
-    if (im.channels() == 1) cv::cvtColor(im, colour, cv::COLOR_GRAY2BGR);
-    else colour = im;
+    if (im.channels() == 1)
+      cv::cvtColor(im, colour, cv::COLOR_GRAY2BGR);
+    else
+      colour = im;
     colour.copyTo(canvas(cv::Rect(x, 0, im.cols, im.rows)));
     x += im.cols + gap;
   }

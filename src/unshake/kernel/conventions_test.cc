@@ -33,7 +33,8 @@ TEST(Conventions, KernelsMatchTheIndependentImplementation) {
   for (const auto& item : list) {
     const int x = item["x"], y = item["y"];
     SCOPED_TRACE("kernel at " + std::to_string(x) + "," + std::to_string(y));
-    const cv::Mat expected = ReadKernel(dir / ("kernel_x" + std::to_string(x) + "_y" + std::to_string(y) + ".csv"));
+    const cv::Mat expected =
+        ReadKernel(dir / ("kernel_x" + std::to_string(x) + "_y" + std::to_string(y) + ".csv"));
     const cv::Mat ours = RasterizePsf(DenseTrajectory(motion, camera, exposure, {x, y}));
     const Eigen::Vector2d c = KernelCentroid(ours);
     EXPECT_NEAR(c.x(), item["centroid_dx"].get<double>(), 0.25);

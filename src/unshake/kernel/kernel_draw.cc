@@ -11,8 +11,10 @@ cv::Mat DrawKernelField(const KernelField& field, const cv::Mat& background) {
     canvas = cv::Mat(field.height(), field.width(), CV_32FC3, cv::Scalar::all(0));
   } else {
     cv::Mat bg;
-    if (background.channels() == 1) cv::cvtColor(background, bg, cv::COLOR_GRAY2BGR);
-    else bg = background;
+    if (background.channels() == 1)
+      cv::cvtColor(background, bg, cv::COLOR_GRAY2BGR);
+    else
+      bg = background;
     cv::resize(bg, canvas, cv::Size(field.width(), field.height()));
     canvas.convertTo(canvas, CV_32F, 0.15);  // dimmed, so the kernels stand out
   }
@@ -31,7 +33,8 @@ cv::Mat DrawKernelField(const KernelField& field, const cv::Mat& background) {
       cv::resize(k, big, cv::Size(k.cols * scale, k.rows * scale), 0, 0, cv::INTER_NEAREST);
       big *= max_value > 0 ? 1.0 / max_value : 0.0;
       const Eigen::Vector2d c = field.TileCentre(tx, ty);
-      const int x0 = static_cast<int>(c.x()) - big.cols / 2, y0 = static_cast<int>(c.y()) - big.rows / 2;
+      const int x0 = static_cast<int>(c.x()) - big.cols / 2,
+                y0 = static_cast<int>(c.y()) - big.rows / 2;
       for (int y = 0; y < big.rows; ++y) {
         const int py = y0 + y;
         if (py < 0 || py >= canvas.rows) continue;
@@ -42,7 +45,8 @@ cv::Mat DrawKernelField(const KernelField& field, const cv::Mat& background) {
           if (v <= 0) continue;
           cv::Vec3f& dst = canvas.at<cv::Vec3f>(py, px);
           // Warm colour map: dark red to white.
-          dst = cv::Vec3f(std::max(dst[0], v * v), std::max(dst[1], std::min(1.0f, 1.6f * v * v + 0.1f * v)),
+          dst = cv::Vec3f(std::max(dst[0], v * v),
+                          std::max(dst[1], std::min(1.0f, 1.6f * v * v + 0.1f * v)),
                           std::max(dst[2], std::min(1.0f, 2.0f * v)));
         }
       }

@@ -18,7 +18,10 @@ void KernelFieldOptions::Validate() const {
 
 KernelField::KernelField(int width, int height, int tiles_x, int tiles_y,
                          std::vector<cv::Mat> kernels)
-    : width_(width), height_(height), tiles_x_(tiles_x), tiles_y_(tiles_y),
+    : width_(width),
+      height_(height),
+      tiles_x_(tiles_x),
+      tiles_y_(tiles_y),
       kernels_(std::move(kernels)) {
   Require(width > 0 && height > 0 && tiles_x > 0 && tiles_y > 0,
           "kernel field: sizes must be positive");
@@ -69,14 +72,15 @@ static double TrajectoryDistance(const Trajectory& a, const Trajectory& b) {
   return d;
 }
 
-cv::Size ChooseTileGrid(const CameraMotion& motion, const Camera& camera,
-                        const Exposure& exposure, const KernelFieldOptions& options) {
+cv::Size ChooseTileGrid(const CameraMotion& motion, const Camera& camera, const Exposure& exposure,
+                        const KernelFieldOptions& options) {
   options.Validate();
   // Probe a grid of points; the largest trajectory difference per pixel of separation,
   // along x and along y, sets how many tiles keep neighbours within the tolerance.
   constexpr int kProbes = 9, kSamples = 64;
   std::vector<Trajectory> probes(kProbes * kProbes);
-  const double sx = (camera.width - 1.0) / (kProbes - 1), sy = (camera.height - 1.0) / (kProbes - 1);
+  const double sx = (camera.width - 1.0) / (kProbes - 1),
+               sy = (camera.height - 1.0) / (kProbes - 1);
   for (int j = 0; j < kProbes; ++j) {
     for (int i = 0; i < kProbes; ++i) {
       probes[j * kProbes + i] =
@@ -87,16 +91,19 @@ cv::Size ChooseTileGrid(const CameraMotion& motion, const Camera& camera,
   for (int j = 0; j < kProbes; ++j) {
     for (int i = 0; i < kProbes; ++i) {
       if (i + 1 < kProbes && sx > 0) {
-        gx = std::max(gx, TrajectoryDistance(probes[j * kProbes + i], probes[j * kProbes + i + 1]) / sx);
+        gx = std::max(
+            gx, TrajectoryDistance(probes[j * kProbes + i], probes[j * kProbes + i + 1]) / sx);
       }
       if (j + 1 < kProbes && sy > 0) {
-        gy = std::max(gy, TrajectoryDistance(probes[j * kProbes + i], probes[(j + 1) * kProbes + i]) / sy);
+        gy = std::max(
+            gy, TrajectoryDistance(probes[j * kProbes + i], probes[(j + 1) * kProbes + i]) / sy);
       }
     }
   }
   auto count = [&](double gradient, int extent, int forced) {
     if (forced > 0) return std::min(forced, extent);
-    const int needed = static_cast<int>(std::ceil(gradient * extent / options.max_neighbour_difference_px));
+    const int needed =
+        static_cast<int>(std::ceil(gradient * extent / options.max_neighbour_difference_px));
     const int by_size = std::max(1, extent / options.min_tile_px);
     return std::clamp(needed, 1, std::min(options.max_tiles_per_axis, by_size));
   };
@@ -126,7 +133,8 @@ KernelField BuildKernelField(const CameraMotion& motion, const Camera& camera,
     const std::vector<Eigen::Matrix3d> warps =
         samples == kProbe ? probe : RowWarps(motion, camera, exposure, y, samples);
     for (int tx = 0; tx < grid.width; ++tx) {
-      kernels[ty * grid.width + tx] = RasterizePsf(WarpTrajectory(warps, layout.TileCentre(tx, ty)));
+      kernels[ty * grid.width + tx] =
+          RasterizePsf(WarpTrajectory(warps, layout.TileCentre(tx, ty)));
     }
   }
   return KernelField(camera.width, camera.height, grid.width, grid.height, std::move(kernels));

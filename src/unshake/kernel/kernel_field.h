@@ -54,7 +54,7 @@ KernelField BuildKernelField(const CameraMotion& motion, const Camera& camera,
                              const Exposure& exposure, const KernelFieldOptions& options = {});
 
 // The grid BuildKernelField would choose (tiles_x, tiles_y).
-cv::Size ChooseTileGrid(const CameraMotion& motion, const Camera& camera,
-                        const Exposure& exposure, const KernelFieldOptions& options);
+cv::Size ChooseTileGrid(const CameraMotion& motion, const Camera& camera, const Exposure& exposure,
+                        const KernelFieldOptions& options);
 
 }  // namespace unshake

@@ -41,7 +41,8 @@ Exposure MakeExposure(int64_t start, int64_t duration, int64_t readout = 0) {
 
 TEST(KernelField, ZeroMotionIsADelta) {
   const Camera cam = TestCamera();
-  const KernelField field = BuildKernelField(ConstantRate({0, 0, 0}), cam, MakeExposure(100 * kMs, 50 * kMs));
+  const KernelField field =
+      BuildKernelField(ConstantRate({0, 0, 0}), cam, MakeExposure(100 * kMs, 50 * kMs));
   EXPECT_EQ(field.size(), 1);
   const cv::Mat& k = field.kernel(0, 0);
   EXPECT_NEAR(k.at<float>(k.rows / 2, k.cols / 2), 1.0f, 1e-6);

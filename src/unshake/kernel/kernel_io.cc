@@ -37,15 +37,17 @@ cv::Mat ReadKernel(const std::filesystem::path& path) {
   for (char& c : ext) c = static_cast<char>(std::tolower(c));
   if (ext == ".csv" || ext == ".txt") {
     const Table table = ReadTable(path);
-    if (!table.header.empty()) throw ParseError(path.string(), 1, "kernel CSV must hold only numbers");
+    if (!table.header.empty())
+      throw ParseError(path.string(), 1, "kernel CSV must hold only numbers");
     if (table.rows.empty()) throw ParseError(path.string(), 0, "kernel CSV is empty");
     const std::size_t cols = table.rows[0].values.size();
     cv::Mat k(static_cast<int>(table.rows.size()), static_cast<int>(cols), CV_32F);
     for (std::size_t y = 0; y < table.rows.size(); ++y) {
       const TableRow& row = table.rows[y];
       if (row.values.size() != cols) {
-        throw ParseError(path.string(), row.line, "row has " + std::to_string(row.values.size()) +
-                                                      " values, the first has " + std::to_string(cols));
+        throw ParseError(path.string(), row.line,
+                         "row has " + std::to_string(row.values.size()) +
+                             " values, the first has " + std::to_string(cols));
       }
       for (std::size_t x = 0; x < cols; ++x) {
         k.at<float>(static_cast<int>(y), static_cast<int>(x)) = static_cast<float>(row.values[x]);

@@ -63,8 +63,7 @@ Trajectory PixelTrajectory(const CameraMotion& motion, const Camera& camera,
 }
 
 Trajectory DenseTrajectory(const CameraMotion& motion, const Camera& camera,
-                           const Exposure& exposure, const Eigen::Vector2d& p,
-                           double max_step_px) {
+                           const Exposure& exposure, const Eigen::Vector2d& p, double max_step_px) {
   constexpr int kProbe = 64;
   Trajectory probe = PixelTrajectory(motion, camera, exposure, p, kProbe);
   const int samples = DenseSampleCount(kProbe, probe.MaxStepPx(), max_step_px);

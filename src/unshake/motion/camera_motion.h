@@ -14,7 +14,7 @@ namespace unshake {
 
 struct GyroIntegrationOptions {
   Eigen::Matrix3d cam_from_imu = Eigen::Matrix3d::Identity();
-  int64_t time_offset_ns = 0;                               // camera_time = imu_time + offset
+  int64_t time_offset_ns = 0;                                 // camera_time = imu_time + offset
   Eigen::Vector3d gyro_bias_rad_s = Eigen::Vector3d::Zero();  // in IMU axes, subtracted
 
   static GyroIntegrationOptions FromCamera(const Camera& camera);

@@ -48,7 +48,8 @@ TEST(CameraMotion, ConingMotionFollowsTheClosedForm) {
   for (int i = 0; i <= 200; ++i) {
     const double s = i * dt * 1e-9;
     t.push_back(i * dt);
-    w.push_back(omega * (truth(s).conjugate() * Eigen::Vector3d::UnitZ() - Eigen::Vector3d::UnitZ()));
+    w.push_back(omega *
+                (truth(s).conjugate() * Eigen::Vector3d::UnitZ() - Eigen::Vector3d::UnitZ()));
   }
   const CameraMotion motion(t, w);
   const Eigen::Quaterniond start = truth(0);
@@ -71,7 +72,7 @@ TEST(CameraMotion, FromGyroAppliesAxesOffsetAndBias) {
   const ImuLog log(gyro);
   GyroIntegrationOptions options;
   options.cam_from_imu << 0, -1, 0, 1, 0, 0, 0, 0, 1;  // a quarter turn about z
-  options.time_offset_ns = 30 * kMs;                 // camera = imu + 30 ms
+  options.time_offset_ns = 30 * kMs;                   // camera = imu + 30 ms
   options.gyro_bias_rad_s = Eigen::Vector3d(0.1, -0.2, 0.0);
   const CameraMotion motion = CameraMotion::FromGyro(log, 1100 * kMs, 1500 * kMs, options);
   EXPECT_LT((motion.RateCam(1200 * kMs) - Eigen::Vector3d(0, 0.5, 0)).norm(), 1e-12);

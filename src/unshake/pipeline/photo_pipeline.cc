@@ -15,9 +15,10 @@ Camera CameraForImage(const Camera& camera, int width, int height, std::string* 
   const double sx = static_cast<double>(width) / camera.width;
   const double sy = static_cast<double>(height) / camera.height;
   if (std::fabs(sx / sy - 1) > 0.01) {
-    throw std::invalid_argument("the photo is " + std::to_string(width) + "x" + std::to_string(height) +
-                                " but the camera is " + std::to_string(camera.width) + "x" +
-                                std::to_string(camera.height) + " (different aspect ratio)");
+    throw std::invalid_argument("the photo is " + std::to_string(width) + "x" +
+                                std::to_string(height) + " but the camera is " +
+                                std::to_string(camera.width) + "x" + std::to_string(camera.height) +
+                                " (different aspect ratio)");
   }
   Camera scaled = camera.Scaled(sx);
   scaled.width = width;
@@ -61,21 +62,31 @@ nlohmann::json DescribeKernelField(const KernelField& field) {
       for (int y = 0; y < k.rows; ++y) {
         for (int x = 0; x < k.cols; ++x) {
           if (k.at<float>(y, x) > 0.01 * peak) {
-            x0 = std::min(x0, x); x1 = std::max(x1, x); y0 = std::min(y0, y); y1 = std::max(y1, y);
+            x0 = std::min(x0, x);
+            x1 = std::max(x1, x);
+            y0 = std::min(y0, y);
+            y1 = std::max(y1, y);
           }
         }
       }
       const double extent = std::max(x1 - x0 + 1, y1 - y0 + 1);
       max_extent = std::max(max_extent, extent);
       const Eigen::Vector2d c = field.TileCentre(tx, ty), m = KernelCentroid(k);
-      tiles.push_back({{"tile", {tx, ty}}, {"centre_px", {c.x(), c.y()}}, {"size", {k.cols, k.rows}},
-                       {"extent_px", {x1 - x0 + 1, y1 - y0 + 1}}, {"centroid_px", {m.x(), m.y()}}});
+      tiles.push_back({{"tile", {tx, ty}},
+                       {"centre_px", {c.x(), c.y()}},
+                       {"size", {k.cols, k.rows}},
+                       {"extent_px", {x1 - x0 + 1, y1 - y0 + 1}},
+                       {"centroid_px", {m.x(), m.y()}}});
     }
   }
-  const std::string category = max_extent <= 3 ? "none" : max_extent <= 15 ? "small"
-                               : max_extent <= 50 ? "medium" : "large";
-  return {{"grid", {field.tiles_x(), field.tiles_y()}}, {"max_extent_px", max_extent},
-          {"blur_category", category}, {"tiles", tiles}};
+  const std::string category = max_extent <= 3    ? "none"
+                               : max_extent <= 15 ? "small"
+                               : max_extent <= 50 ? "medium"
+                                                  : "large";
+  return {{"grid", {field.tiles_x(), field.tiles_y()}},
+          {"max_extent_px", max_extent},
+          {"blur_category", category},
+          {"tiles", tiles}};
 }
 
 PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOptions& options) {
@@ -83,8 +94,9 @@ PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOp
           "photo size differs from the camera's (use CameraForImage)");
   if (options.calibrate) {  // calibrate, then deblur with the calibrated values
     ReportProgress(options.progress, "calibration", 0);
-    const OnlineCalibrationResult c = CalibrateOnline(blurred, log, options.camera, options.exposure,
-                                                      options.gyro_bias_rad_s, options.calibration);
+    const OnlineCalibrationResult c =
+        CalibrateOnline(blurred, log, options.camera, options.exposure, options.gyro_bias_rad_s,
+                        options.calibration);
     ReportProgress(options.progress, "calibration", 1);
     PhotoOptions calibrated = options;
     calibrated.calibrate = false;
@@ -94,19 +106,19 @@ PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOp
     PhotoResult result = DeblurPhoto(blurred, log, calibrated);
     const Eigen::Vector3d& b = c.gyro_bias_rad_s;
     const Eigen::Vector3d& eb = c.estimated_gyro_bias_rad_s;
-    result.report["calibration"] = {
-        {"time_offset_s", c.camera.time_offset_ns * 1e-9},
-        {"gyro_bias_rad_s", {b.x(), b.y(), b.z()}},
-        {"readout_s", c.exposure.readout_ns * 1e-9},
-        {"confidence", c.confidence},
-        {"applied", c.applied},
-        {"decision", c.summary.decision},
-        {"calibrated", options.calibration.targets.ToString()},
-        {"estimate", {{"time_offset_s", c.estimated_time_offset_ns * 1e-9},
-                      {"gyro_bias_rad_s", {eb.x(), eb.y(), eb.z()}},
-                      {"readout_s", c.estimated_readout_ns * 1e-9}}},
-        {"evaluations", c.summary.evaluations},
-        {"patches", c.summary.patches}};
+    result.report["calibration"] = {{"time_offset_s", c.camera.time_offset_ns * 1e-9},
+                                    {"gyro_bias_rad_s", {b.x(), b.y(), b.z()}},
+                                    {"readout_s", c.exposure.readout_ns * 1e-9},
+                                    {"confidence", c.confidence},
+                                    {"applied", c.applied},
+                                    {"decision", c.summary.decision},
+                                    {"calibrated", options.calibration.targets.ToString()},
+                                    {"estimate",
+                                     {{"time_offset_s", c.estimated_time_offset_ns * 1e-9},
+                                      {"gyro_bias_rad_s", {eb.x(), eb.y(), eb.z()}},
+                                      {"readout_s", c.estimated_readout_ns * 1e-9}}},
+                                    {"evaluations", c.summary.evaluations},
+                                    {"patches", c.summary.patches}};
     result.report["seconds"]["calibration"] = c.summary.seconds;
     return result;
   }
@@ -134,15 +146,17 @@ PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOp
   result.deconv = restored.summary;
   timer.Stop();
   const DeconvSummary& d = result.deconv;
-  result.report = {
-      {"kernels", DescribeKernelField(result.field)},
-      {"method", MethodName(d.method)},
-      {"restore_grid", {restore_field.tiles_x(), restore_field.tiles_y()}},
-      {"parameters", {{"noise_sigma", d.noise_sigma}, {"regularization", d.regularization},
-                      {"iterations", d.iterations}, {"windows", d.windows}}},
-      {"guard", {{"decision", "deblurred"}, {"reason", "no guard stage yet"}}},
-      {"seconds", timer.seconds()},
-      {"warnings", result.warnings}};
+  result.report = {{"kernels", DescribeKernelField(result.field)},
+                   {"method", MethodName(d.method)},
+                   {"restore_grid", {restore_field.tiles_x(), restore_field.tiles_y()}},
+                   {"parameters",
+                    {{"noise_sigma", d.noise_sigma},
+                     {"regularization", d.regularization},
+                     {"iterations", d.iterations},
+                     {"windows", d.windows}}},
+                   {"guard", {{"decision", "deblurred"}, {"reason", "no guard stage yet"}}},
+                   {"seconds", timer.seconds()},
+                   {"warnings", result.warnings}};
   return result;
 }
 

@@ -16,8 +16,8 @@
 namespace unshake {
 
 struct PhotoOptions {
-  Camera camera;          // of the photo's size (see CameraForImage)
-  Exposure exposure;      // on the camera clock
+  Camera camera;      // of the photo's size (see CameraForImage)
+  Exposure exposure;  // on the camera clock
   Eigen::Vector3d gyro_bias_rad_s = Eigen::Vector3d::Zero();
   KernelFieldOptions kernels;
   DeconvOptions deconv;

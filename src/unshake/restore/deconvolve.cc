@@ -48,8 +48,13 @@ void DeconvOptions::Validate() const {
   Require(rl_tv_weight >= 0 && rl_tv_weight < 0.1, "deconvolution: TV weight must be in [0, 0.1)");
 }
 
-DeconvMethod ChooseMethod(const KernelField& /*field*/, double /*noise_sigma*/) {
-  return DeconvMethod::kHl;
+// Measured (docs/restore.md): hl beats gauss by 1.5-3 dB on every case of the issue-3 set,
+// at about twice gauss's cost; above kAutoHlPixels the photo-pipeline time budget wins.
+static constexpr double kAutoHlPixels = 3.2e6;
+
+DeconvMethod ChooseMethod(const KernelField& field, double /*noise_sigma*/) {
+  const double pixels = static_cast<double>(field.width()) * field.height();
+  return pixels <= kAutoHlPixels ? DeconvMethod::kHl : DeconvMethod::kGauss;
 }
 
 // λ for the quadratic priors: the noise power over the power of natural-image gradients in
@@ -141,7 +146,9 @@ DeconvResult DeconvolveField(const cv::Mat& blurred, const KernelField& field,
                                                  summary.noise_sigma, field);
   summary.regularization = hl ? 1.0 / hl_weight : lambda;
   summary.iterations = options.iterations;
-  const int cg_iterations = options.cg_iterations >= 0 ? options.cg_iterations : 8;
+  const double pixels = static_cast<double>(field.width()) * field.height();
+  const int cg_iterations = options.cg_iterations >= 0 ? options.cg_iterations
+                                                      : (pixels <= kAutoHlPixels ? 8 : 4);
 
   // Clipped pixels: the brightest channel at or above the saturation level.
   cv::Mat clipped;

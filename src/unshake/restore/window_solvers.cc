@@ -70,7 +70,7 @@ double HyperLaplacianShrink(double v, double alpha, double beta) {
   auto df = [&](double w) { return alpha * std::pow(w, alpha - 1) + beta * (w - a); };
   if (wc >= a || df(wc) >= 0) return 0;
   double lo = wc, hi = a;
-  for (int i = 0; i < 60; ++i) {
+  for (int i = 0; i < 36; ++i) {  // to 2^-36 of a
     const double mid = 0.5 * (lo + hi);
     (df(mid) < 0 ? lo : hi) = mid;
   }
@@ -84,8 +84,8 @@ namespace {
 // A lookup table of HyperLaplacianShrink over v ∈ [−range, range], shared by all windows.
 class ShrinkTable {
  public:
-  static constexpr double kRange = 2.0;
-  static constexpr int kSteps = 1 << 15;
+  static constexpr double kRange = 1.0;  // gradients in linear light; beyond: exact
+  static constexpr int kSteps = 1 << 12;
 
   static const ShrinkTable& Get(double alpha, double beta) {
     static std::mutex mutex;

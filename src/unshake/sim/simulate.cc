@@ -14,8 +14,8 @@ void SimulateOptions::Validate() const {
   Require(max_step_px > 0 && max_step_px <= 1, "simulate: sub-sample step must be in (0, 1] px");
 }
 
-int SimulationSubsamples(const CameraMotion& motion, const Camera& camera,
-                         const Exposure& exposure, double max_step_px) {
+int SimulationSubsamples(const CameraMotion& motion, const Camera& camera, const Exposure& exposure,
+                         double max_step_px) {
   constexpr int kProbe = 64;
   double step = 0;
   for (double y : {0.0, (camera.height - 1) / 2.0, camera.height - 1.0}) {
@@ -23,7 +23,8 @@ int SimulationSubsamples(const CameraMotion& motion, const Camera& camera,
       step = std::max(step, PixelTrajectory(motion, camera, exposure, {x, y}, kProbe).MaxStepPx());
     }
   }
-  return std::clamp(static_cast<int>(std::ceil(kProbe * step / max_step_px * 1.1)), kProbe, 1 << 15);
+  return std::clamp(static_cast<int>(std::ceil(kProbe * step / max_step_px * 1.1)), kProbe,
+                    1 << 15);
 }
 
 cv::Mat SimulateBlur(const cv::Mat& latent, const CameraMotion& motion, const Camera& camera,
@@ -34,9 +35,9 @@ cv::Mat SimulateBlur(const cv::Mat& latent, const CameraMotion& motion, const Ca
   Require(latent.type() == CV_32FC1 || latent.type() == CV_32FC3,
           "simulate needs a CV_32FC1 or CV_32FC3 image");
   Require(latent.cols == camera.width && latent.rows == camera.height,
-          "simulate: image size " + std::to_string(latent.cols) + "x" + std::to_string(latent.rows) +
-              " differs from the camera's " + std::to_string(camera.width) + "x" +
-              std::to_string(camera.height));
+          "simulate: image size " + std::to_string(latent.cols) + "x" +
+              std::to_string(latent.rows) + " differs from the camera's " +
+              std::to_string(camera.width) + "x" + std::to_string(camera.height));
   const int n = SimulationSubsamples(motion, camera, exposure, options.max_step_px);
   const int ch = latent.channels();
   const int w = latent.cols, h = latent.rows;
@@ -48,7 +49,8 @@ cv::Mat SimulateBlur(const cv::Mat& latent, const CameraMotion& motion, const Ca
     std::vector<double> acc(static_cast<std::size_t>(w) * ch, 0.0);
     const int64_t row_start = exposure.RowStartNs(y, h);
     for (int j = 0; j < n; ++j) {
-      const int64_t t = row_start + std::llround((j + 0.5) / n * static_cast<double>(exposure.duration_ns));
+      const int64_t t =
+          row_start + std::llround((j + 0.5) / n * static_cast<double>(exposure.duration_ns));
       const Eigen::Matrix3d H = K * motion.RefFromCam(t_ref, t) * K_inv;
       for (int x = 0; x < w; ++x) {
         const Eigen::Vector3d q = H * Eigen::Vector3d(x, y, 1.0);

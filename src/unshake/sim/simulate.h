@@ -12,9 +12,9 @@
 namespace unshake {
 
 struct SimulateOptions {
-  double noise_sigma = 0;       // Gaussian, in linear light
+  double noise_sigma = 0;  // Gaussian, in linear light
   uint64_t seed = 0;
-  double max_step_px = 0.25;    // largest motion between consecutive sub-samples
+  double max_step_px = 0.25;  // largest motion between consecutive sub-samples
   void Validate() const;
 };
 
@@ -23,7 +23,7 @@ cv::Mat SimulateBlur(const cv::Mat& latent, const CameraMotion& motion, const Ca
                      const Exposure& exposure, const SimulateOptions& options = {});
 
 // How many sub-samples SimulateBlur uses.
-int SimulationSubsamples(const CameraMotion& motion, const Camera& camera,
-                         const Exposure& exposure, double max_step_px);
+int SimulationSubsamples(const CameraMotion& motion, const Camera& camera, const Exposure& exposure,
+                         double max_step_px);
 
 }  // namespace unshake

@@ -17,7 +17,7 @@ std::filesystem::path DataPath(const std::string& relative);
 }  // namespace unshake::testing
 
 // Skips the test with a message when the shared data file is absent.
-#define UNSHAKE_REQUIRE_DATA(var, relative)                                          \
-  const std::filesystem::path var = ::unshake::testing::DataPath(relative);          \
-  if (var.empty()) GTEST_SKIP() << "shared data not found: " << (relative)           \
-                                << " (set UNSHAKE_DATA to ../shared/data)"
+#define UNSHAKE_REQUIRE_DATA(var, relative)                                 \
+  const std::filesystem::path var = ::unshake::testing::DataPath(relative); \
+  if (var.empty())                                                          \
+  GTEST_SKIP() << "shared data not found: " << (relative) << " (set UNSHAKE_DATA to ../shared/data)"

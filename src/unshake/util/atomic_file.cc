@@ -12,8 +12,8 @@ void WriteAtomically(const fs::path& path, const std::function<void(const fs::pa
   const fs::path parent = path.has_parent_path() ? path.parent_path() : fs::path(".");
   if (!fs::is_directory(parent)) throw IoError(path.string(), "folder does not exist");
   // Keep the extension last: encoders choose the format from it.
-  const fs::path temp = parent / ("." + path.stem().string() + ".tmp" +
-                                  std::to_string(::getpid()) + path.extension().string());
+  const fs::path temp = parent / ("." + path.stem().string() + ".tmp" + std::to_string(::getpid()) +
+                                  path.extension().string());
   try {
     write(temp);
     fs::rename(temp, path);
