@@ -7,6 +7,7 @@
 
 #include "gyro_cases.h"
 #include "unshake/image/metrics.h"
+#include "unshake/image/montage.h"
 #include "unshake/pipeline/photo_pipeline.h"
 
 namespace unshake {
@@ -22,10 +23,14 @@ Gain Deblur(const GyroCase& g, const ImuLog& log) {
   PhotoOptions o;
   o.camera = g.camera;
   o.exposure = g.exposure;
-  if (const char* m = std::getenv("EXP_MIN_TILE")) o.kernels.min_tile_px = std::atoi(m);
+  if (const char* m = std::getenv("EXP_MIN_TILE")) o.restore_tile_px = std::atoi(m);
   if (const char* m = std::getenv("EXP_LAMBDA")) o.deconv.regularization = std::atof(m);
   if (const char* m = std::getenv("EXP_TOL")) o.kernels.max_neighbour_difference_px = std::atof(m);
   const PhotoResult r = DeblurPhoto(g.blurred, log, o);
+  if (const char* dir = std::getenv("EXP_SAVE")) {
+    WriteImage(std::string(dir) + "/" + std::to_string(std::hash<std::string>()(g.name) % 1000) + ".png",
+               SideBySide({g.sharp, g.blurred, r.latent}));
+  }
   const Gain gain{Psnr(g.sharp, g.blurred), Psnr(g.sharp, r.latent)};
   std::printf("[%d x %d, %.1fs, interior %.2f -> %.2f] ", r.report["restore_grid"][0].get<int>(),
               r.report["restore_grid"][1].get<int>(), r.report["seconds"]["restore"].get<double>(),

@@ -168,7 +168,8 @@ BlurObjective::BlurObjective(const cv::Mat& blurred, const ImuLog& log, const Ca
     m.patches.push_back(std::move(p));
   }
   Require(!m.patches.empty(), "the photo is too small to calibrate from");
-  for (const Patch& p : m.patches) m.texture += p.texture / m.patches.size();
+  // Relative to what noise alone gives (2σ² per forward difference).
+  for (const Patch& p : m.patches) m.texture += p.texture / m.patches.size() / (2 * m.sigma * m.sigma);
 
   const RealFft2d& fft = RealFft2d::Get(n, n);
   const int hc = fft.spectrum_cols();

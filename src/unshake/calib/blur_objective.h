@@ -84,8 +84,9 @@ class BlurObjective {
   double scale() const;          // working scale relative to the photo
   int patch_px() const;
   int patches() const;
-  // Mean texture score of the chosen patches (smallest structure-tensor eigenvalue of the
-  // gradients, per pixel, in linear units²); ~0 for a textureless photo.
+  // Mean texture score of the chosen patches: the smallest eigenvalue of the gradients'
+  // structure tensor (per pixel) over what the noise alone gives (2σ²); ~1 for a textureless
+  // photo, well above for one with edges in two directions.
   double texture() const;
   double noise_sigma() const;  // estimated at the working scale
   std::vector<cv::Rect> patch_rects() const;  // at the working scale

@@ -55,6 +55,7 @@ void OnlineCalibrationOptions::Validate() const {
   Require(refine_starts >= 1, "refine_starts must be at least 1");
   Require(max_refine_evaluations >= 1, "max_refine_evaluations must be at least 1");
   Require(max_bias_rad_s > 0, "max_bias_rad_s must be positive");
+  Require(bias_prior >= 0, "bias_prior must not be negative");
   Require(max_readout_change >= 0, "max_readout_change must not be negative");
   Require(min_confidence >= 0 && min_confidence <= 1, "min_confidence must be in [0, 1]");
   Require(min_texture >= 0, "min_texture must not be negative");
@@ -350,6 +351,8 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
   if (fit_bias) for (int a = 0; a < 3; ++a) { x0.push_back(0); steps.push_back(1.0); }
   if (fit_readout) { x0.push_back(0); steps.push_back(std::max(1.0, 0.2 * readout_reach_ms)); }
 
+  const double exposure_s = (exposure.duration_ns + exposure.readout_ns) * 1e-9;
+  const double corner_px = 0.5 * std::hypot(camera.width, camera.height);
   MotionParameters best = given;
   double best_cost = std::numeric_limits<double>::infinity();
   double best_score = std::numeric_limits<double>::infinity();
@@ -359,7 +362,10 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
     auto f = [&](const std::vector<double>& x) {
       const MotionParameters p = unpack(x, base);
       if (!in_bounds(p)) return std::numeric_limits<double>::infinity();
-      return fine.Cost(p);
+      const Eigen::Vector3d db = p.gyro_bias_rad_s - given.gyro_bias_rad_s;
+      const double drift_px = exposure_s * (std::hypot(camera.fx * db.y(), camera.fy * db.x()) +
+                                            std::fabs(db.z()) * corner_px);
+      return fine.Cost(p) + options.bias_prior * drift_px * drift_px;
     };
     double value = 0;
     const int budget = options.max_refine_evaluations / static_cast<int>(starts.size());

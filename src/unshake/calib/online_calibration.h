@@ -43,6 +43,10 @@ struct OnlineCalibrationOptions {
   int refine_starts = 3;          // the best coarse minima refined
   int max_refine_evaluations = 100;
   double max_bias_rad_s = 0.2;    // per component, around the given bias
+  // A Gaussian prior on the bias change, in the units it is observable in: cost +=
+  // bias_prior * drift², drift = the kernel drift (px) the change causes over the exposure at the
+  // frame corner. Keeps an unobservable bias at its given value.
+  double bias_prior = 0.002;
   double max_readout_change = 0.5;  // readout searched within ± this fraction (or ±20 ms if 0)
   BlurMeasure measure = BlurMeasure::kSpectralLikelihood;
   int spectrum_bands = 4;  // see BlurObjectiveOptions
@@ -51,9 +55,9 @@ struct OnlineCalibrationOptions {
   bool hybrid_basins = true;
   // Below this confidence the given values are kept.
   double min_confidence = 0.1;
-  // Patches whose mean texture is below this (linear gradient², smallest eigenvalue of the
-  // structure tensor) make the photo "textureless".
-  double min_texture = 1e-6;
+  // Patches whose mean texture-to-noise ratio (BlurObjective::texture) is below this make the
+  // photo "textureless".
+  double min_texture = 1.5;
 
   void Validate() const;
 };

@@ -29,7 +29,7 @@ void RunCodes(const CodesArgs& a) {
   std::vector<FlutterCode> codes;
   codes.push_back(RaskarCode());
   FlutterCode box;
-  box.name = "box52";
+  box.name = "plain26 (box, same open time)";
   box.bits.assign(26, 1);
   codes.push_back(box);  // a plain exposure of the same open time, for comparison
   std::filesystem::path lib = a.library;
@@ -59,7 +59,7 @@ void RunCodes(const CodesArgs& a) {
   for (const FlutterCode& c : codes) {
     const CodeQuality q = ScoreCode(c, a.fft_length);
     rows.push_back(Row(c, q));
-    std::printf("%-40s %4d %4d %8.4f %10.6f %9.4f %10.2f  %s\n", c.name.c_str(), c.length(),
+    std::printf("%-40s %4d %4d %8.4f %10.6f %9.4f %10.3g  %s\n", c.name.c_str(), c.length(),
                 c.open_chops(), q.min_dft, q.variance_dft, q.raskar_score, q.noise_gain,
                 c.ToString().c_str());
   }

@@ -29,7 +29,7 @@ void RunDeconvolve(const DeconvolveArgs& a) {
   options.hl_alpha = a.alpha;
   options.cg_iterations = a.cg_iterations;
   options.unknown_boundary = !a.no_boundary;
-  options.hl_refill = !a.no_refill;
+  if (a.no_refill) options.hl_refill = 0;
   options.progress = TerminalProgress();
   const cv::Mat kernel = ReadKernel(a.kernel);
   const cv::Mat blurred = ReadImage(a.input, a.linear);

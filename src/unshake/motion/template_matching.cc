@@ -18,6 +18,7 @@ void TemplateMatchOptions::Validate() const {
   Require(min_ncc > -1 && min_ncc < 1, "template matching: min NCC must be in (-1, 1)");
   Require(min_peak_ratio >= 1, "template matching: min peak ratio must be >= 1");
   Require(min_texture >= 0, "template matching: min texture must be >= 0");
+  Require(refine_iterations >= 1, "template matching: refine iterations must be >= 1");
 }
 
 void VelocityOptions::Validate() const {
@@ -175,7 +176,8 @@ PairDisplacement MatchFramePair(const cv::Mat& frame_a, const cv::Mat& frame_b,
                         y0 + m.displacement_px.y());
         try {
           cv::findTransformECC(big, b, warp, cv::MOTION_TRANSLATION,
-                               cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 100, 1e-6),
+                               cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS,
+                                                options.refine_iterations, 1e-5),
                                cv::noArray(), 1);
           const Eigen::Vector2d refined(warp.at<float>(0, 2) - x0, warp.at<float>(1, 2) - y0);
           // Keep the refinement only where it stayed near the NCC peak.
@@ -194,11 +196,15 @@ PairDisplacement MatchFramePair(const cv::Mat& frame_a, const cv::Mat& frame_b,
   }
   std::size_t best_support = 0;
   Eigen::Vector2d best_mean(0, 0);
+  // Agreement: within a pixel, or 5% of the displacement (a slanted wall moves unevenly).
+  auto agree = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return (a - b).norm() < std::max(1.0, 0.05 * b.norm());
+  };
   for (const PatchMatch* p : accepted) {
     Eigen::Vector2d sum(0, 0);
     std::size_t n = 0;
     for (const PatchMatch* q : accepted) {
-      if ((q->displacement_px - p->displacement_px).norm() < 1.0) {
+      if (agree(q->displacement_px, p->displacement_px)) {
         sum += q->displacement_px;
         ++n;
       }
@@ -209,7 +215,7 @@ PairDisplacement MatchFramePair(const cv::Mat& frame_a, const cv::Mat& frame_b,
     }
   }
   for (auto& m : out.matches) {
-    if (m.accepted && (m.displacement_px - best_mean).norm() >= 1.0) {
+    if (m.accepted && !agree(m.displacement_px, best_mean)) {
       m.accepted = false;
       m.reason = "disagrees with the other patches";
     }

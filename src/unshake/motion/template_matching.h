@@ -24,6 +24,7 @@ struct TemplateMatchOptions {
   double min_peak_ratio = 1.05;    // best NCC over the best peak away from it
   double min_texture = 0.004;      // mean gradient magnitude per pixel of a patch (images in [0,1])
   bool refine = true;              // refine the NCC peak by ECC (Lucas–Kanade-type) alignment
+  int refine_iterations = 50;      // at most, per patch
   void Validate() const;
 };
 

@@ -46,7 +46,7 @@ KernelField PhotoKernelField(const ImuLog& log, const PhotoOptions& options) {
 
 int RestorationTilePx(const KernelField& field) {
   const int size = 2 * std::max(field.MaxRadiusX(), field.MaxRadiusY()) + 1;
-  return std::max(64, size);
+  return std::max(32, size / 2);
 }
 
 nlohmann::json DescribeKernelField(const KernelField& field) {
@@ -129,9 +129,11 @@ PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOp
   const CameraMotion motion = PhotoMotion(log, options);
   result.field = BuildKernelField(motion, options.camera, options.exposure, options.kernels);
   // Restoring tiles much smaller than their FFT margins wastes most of the work, and measured
-  // no better (docs/photo.md): restore on a grid of tiles at least twice the kernel size.
+  // no better (docs/photo.md): restore on a grid of tiles at least half the kernel size.
   KernelFieldOptions restore_grid = options.kernels;
-  restore_grid.min_tile_px = std::max(restore_grid.min_tile_px, RestorationTilePx(result.field));
+  restore_grid.min_tile_px =
+      std::max(restore_grid.min_tile_px, options.restore_tile_px > 0 ? options.restore_tile_px
+                                                                      : RestorationTilePx(result.field));
   const KernelField restore_field =
       restore_grid.min_tile_px > options.kernels.min_tile_px
           ? BuildKernelField(motion, options.camera, options.exposure, restore_grid)

@@ -20,6 +20,8 @@ struct PhotoOptions {
   Exposure exposure;  // on the camera clock
   Eigen::Vector3d gyro_bias_rad_s = Eigen::Vector3d::Zero();
   KernelFieldOptions kernels;
+  // The smallest tile restoration runs on (0: RestorationTilePx of the field).
+  int restore_tile_px = 0;
   DeconvOptions deconv;
   ProgressCallback progress;
   // Online calibration (time offset, gyro bias, ...) from the photo itself before deblurring;
@@ -47,8 +49,8 @@ PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOp
 // uniformly resized version (aspect within 1%); otherwise std::invalid_argument.
 Camera CameraForImage(const Camera& camera, int width, int height, std::string* warning = nullptr);
 
-// The smallest tile the photo pipeline restores on for this field: twice the kernel size, at
-// least 64 px (finer kernel grids are coarsened for restoration).
+// The smallest tile the photo pipeline restores on for this field: half the kernel size, at
+// least 32 px (finer kernel grids are coarsened for restoration; measured in docs/photo.md).
 int RestorationTilePx(const KernelField& field);
 
 // Summary of a kernel field for reports: grid, kernel extents, and a blur category.

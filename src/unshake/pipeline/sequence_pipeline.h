@@ -4,6 +4,7 @@
 #pragma once
 
 #include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <string>
@@ -33,6 +34,8 @@ struct SequenceOptions {
   double focal_px = 0;            // for the yaw homography; 0: the frame width
   int border_neighbours = 3;      // frames on each side that fill a frame's surroundings
   VelocityOptions velocity;
+  // deblur.iterations = 0 is the real-time direct solve; `unshake sequence` uses 80 (the
+  // border-aware refinement, docs/robot.md).
   LinearDeblurOptions deblur;
   void Validate() const;
 };

@@ -41,6 +41,7 @@ void DeconvOptions::Validate() const {
   Require(!std::isnan(regularization), "deconvolution: regularization is NaN");
   Require(iterations >= 0 && iterations <= 10000, "deconvolution: iterations must be in [0, 10000]");
   Require(hl_alpha > 0 && hl_alpha <= 1, "deconvolution: hyper-Laplacian alpha must be in (0, 1]");
+  Require(hl_refill >= -1 && hl_refill <= 1, "deconvolution: hl_refill must be -1, 0 or 1");
   Require(cg_iterations <= 1000, "deconvolution: CG iterations must be at most 1000");
   Require(boundary_regularization_scale >= 1 && boundary_regularization_scale <= 1e6,
           "deconvolution: boundary regularization scale must be in [1, 1e6]");
@@ -51,6 +52,9 @@ void DeconvOptions::Validate() const {
 // Measured (docs/restore.md): hl beats gauss by 1.5-3 dB on every case of the issue-3 set,
 // at about twice gauss's cost; above kAutoHlPixels the photo-pipeline time budget wins.
 static constexpr double kAutoHlPixels = 3.2e6;
+// Up to here the masked border solve runs 8 CG iterations and hl refills the border data
+// every step (+0.1-0.5 dB); above, 4 and none (the 1080p speed bar).
+static constexpr double kRefillPixels = 1.1e6;
 
 DeconvMethod ChooseMethod(const KernelField& field, double /*noise_sigma*/) {
   const double pixels = static_cast<double>(field.width()) * field.height();
@@ -148,7 +152,8 @@ DeconvResult DeconvolveField(const cv::Mat& blurred, const KernelField& field,
   summary.iterations = options.iterations;
   const double pixels = static_cast<double>(field.width()) * field.height();
   const int cg_iterations = options.cg_iterations >= 0 ? options.cg_iterations
-                                                      : (pixels <= kAutoHlPixels ? 8 : 4);
+                                                      : (pixels <= kRefillPixels ? 8 : 4);
+  const bool refill = options.hl_refill < 0 ? pixels <= kRefillPixels : options.hl_refill > 0;
 
   // Clipped pixels: the brightest channel at or above the saturation level.
   cv::Mat clipped;
@@ -180,7 +185,10 @@ DeconvResult DeconvolveField(const cv::Mat& blurred, const KernelField& field,
       for (int tx = colour % 2; tx < field.tiles_x(); tx += 2) tiles.push_back(ty * field.tiles_x() + tx);
     }
     const int items = static_cast<int>(tiles.size()) * nch;
-    const int fft_threads = std::max(1, threads / std::max(items, 1));
+    // Split single transforms across threads only when there are fewer items than threads
+    // and the windows are large: small multi-threaded FFTs are slower (and fragile under load).
+    const bool large = field.width() * static_cast<double>(field.height()) / field.size() >= 1e6;
+    const int fft_threads = large ? std::max(1, threads / std::max(items, 1)) : 1;
 #pragma omp parallel for schedule(dynamic) if (items > 1)
     for (int item = 0; item < items; ++item) {
       const int tile = tiles[item / nch], c = item % nch;
@@ -206,7 +214,7 @@ DeconvResult DeconvolveField(const cv::Mat& blurred, const KernelField& field,
       setup.hl_alpha = options.hl_alpha;
       setup.cg_iterations = cg_iterations;
       setup.rl_tv = options.rl_tv;
-      setup.hl_refill = options.hl_refill;
+      setup.hl_refill = refill;
       setup.boundary_regularization_scale = options.boundary_regularization_scale;
       setup.rl_tv_weight = options.rl_tv_weight;
       const int thread = omp_get_thread_num();

@@ -37,7 +37,9 @@ struct DeconvOptions {
   // Pixels whose brightest channel reaches this (linear) level are clipped and leave the
   // data term; > 1 disables.
   double saturation_level = 0.98;
-  bool hl_refill = true;  // hl: re-estimate the unobserved data from the latent every step
+  // hl: re-estimate the unobserved data from the latent every step (1), never (0), or
+  // automatically (-1: on up to about 1 MP, where it is worth its 2 extra FFTs a step).
+  int hl_refill = -1;
   bool rl_tv = false;             // total-variation regularized Richardson–Lucy
   double rl_tv_weight = 0.002;
   ProgressCallback progress;

@@ -78,8 +78,8 @@ struct Window {
   RealBuffer sharp, blurred;
 };
 
-Window MakeWindow(int rows, int cols, const cv::Mat& kernel, DeconvMethod method, double noise) {
-  Window w;
+void MakeWindow(Window& w, int rows, int cols, const cv::Mat& kernel, DeconvMethod method,
+                double noise) {
   w.fft = &RealFft2d::Get(rows, cols);
   w.otf = KernelSpectrum(kernel, rows, cols);
   w.gradient = GradientPower(rows, cols);
@@ -108,11 +108,11 @@ Window MakeWindow(int rows, int cols, const cv::Mat& kernel, DeconvMethod method
   cv::RNG rng(7);
   for (float& v : buf) v += static_cast<float>(rng.gaussian(noise));
   w.blurred = buf;
-  return w;
 }
 
 TEST(WindowSolverTest, RichardsonLucyKeepsFluxAndIsNonNegative) {
-  Window w = MakeWindow(96, 120, LineKernel(11, 0.3), DeconvMethod::kRl, 0.01);
+  Window w;
+  MakeWindow(w, 96, 120, LineKernel(11, 0.3), DeconvMethod::kRl, 0.01);
   for (float& v : w.blurred) v = std::max(v, 0.0f);
   RealBuffer x = w.blurred;
   double flux_in = 0, flux_out = 0;
@@ -135,7 +135,8 @@ double Rmse(const RealBuffer& a, const RealBuffer& b) {
 }
 
 TEST(WindowSolverTest, HyperLaplacianLowersItsEnergy) {
-  Window w = MakeWindow(96, 128, LineKernel(13, 1.1), DeconvMethod::kHl, 0.005);
+  Window w;
+  MakeWindow(w, 96, 128, LineKernel(13, 1.1), DeconvMethod::kHl, 0.005);
   const double weight = w.setup.hl_weight, alpha = w.setup.hl_alpha;
   const double e_blurred = HyperLaplacianEnergy(*w.fft, w.otf, w.blurred.data(), w.blurred.data(),
                                                 weight, alpha);

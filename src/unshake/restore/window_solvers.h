@@ -31,10 +31,35 @@ struct WindowSetup {
   double rl_tv_weight = 0.002;
 };
 
+// FFT-aligned storage that grows but never shrinks and is never zero-filled: scratch
+// reused across windows without allocating or touching pages it does not need.
+template <typename T>
+class ScratchBuffer {
+ public:
+  ScratchBuffer() = default;
+  ScratchBuffer(const ScratchBuffer&) = delete;
+  ScratchBuffer& operator=(const ScratchBuffer&) = delete;
+  ~ScratchBuffer() { FftFree(data_); }
+  void resize(std::size_t n) {
+    if (n > capacity_) {
+      FftFree(data_);
+      data_ = static_cast<T*>(FftMalloc(n * sizeof(T)));
+      capacity_ = n;
+    }
+    size_ = n;
+  }
+  T* data() { return data_; }
+  std::size_t size() const { return size_; }
+
+ private:
+  T* data_ = nullptr;
+  std::size_t size_ = 0, capacity_ = 0;
+};
+
 // Per-thread scratch, reused across windows so the inner loops do not allocate.
 struct WindowScratch {
-  RealBuffer real[6];
-  ComplexBuffer spectrum[6];
+  ScratchBuffer<float> real[6];
+  ScratchBuffer<Complex> spectrum[6];
   void Reserve(std::size_t real_size, std::size_t spectrum_size);
 };
 
