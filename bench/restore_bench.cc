@@ -15,10 +15,14 @@ namespace {
 
 cv::Size SizeOf(int megapixels) {
   switch (megapixels) {
-    case 1: return {1152, 864};
-    case 2: return {1920, 1080};
-    case 8: return {3264, 2448};
-    default: return {4000, 3000};
+    case 1:
+      return {1152, 864};
+    case 2:
+      return {1920, 1080};
+    case 8:
+      return {3264, 2448};
+    default:
+      return {4000, 3000};
   }
 }
 
@@ -49,8 +53,8 @@ void BM_Restore(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(DeconvolveField(image, field, options));
   const double mp = size.area() / 1e6;
   state.counters["MP"] = mp;
-  state.counters["s_per_MP"] =
-      benchmark::Counter(mp, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["s_per_MP"] = benchmark::Counter(
+      mp, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   state.SetLabel(MethodName(options.method));
 }
 

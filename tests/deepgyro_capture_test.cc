@@ -60,7 +60,12 @@ double DeblurAndMeasure(const cv::Mat& blurred, const ImuLog& log, const Camera&
   return GradientSparsity(r.latent);
 }
 
-TEST(DeepGyroCapture, DeblurringRaisesSharpness) {
+// DISABLED, an open problem: with calibration.txt's intrinsics and readout, the proper rotation
+// above and either reading of td (camera = imu + 17.6 ms, or - 26.4 ms), the kernels (about 150 px)
+// are longer than the blur the photos show (about 110 px) and the results are full of ghost
+// edges. This measure still "improves" on them because ringing is sparse too, so the assertion
+// would pass for the wrong reason. Kept, disabled, until the offset and axes are calibrated.
+TEST(DeepGyroCapture, DISABLED_DeblurringRaisesSharpness) {
   UNSHAKE_REQUIRE_DATA(dir, "deepgyro/raw_shield_tablet");
   const ImuLog log = ReadImuLog(dir / "imu/imu.txt");
   const std::vector<Frame> frames = ReadFrames(dir / "images/images.txt");

@@ -38,11 +38,12 @@ void RunDeconvolve(const DeconvolveArgs& a) {
   WriteImage(a.output, result.latent, {.bit_depth = 8, .linear = a.linear});
   if (a.summary) {
     const DeconvSummary& s = result.summary;
-    std::printf("{\"method\": \"%s\", \"noise_sigma\": %.6g, \"regularization\": %.6g, "
-                "\"windows\": %d, \"masked_windows\": %d, \"cg_iterations\": %d, "
-                "\"cg_residual\": %.3g, \"clipped_pixels\": %d}\n",
-                MethodName(s.method).c_str(), s.noise_sigma, s.regularization, s.windows,
-                s.masked_windows, s.cg_iterations, s.cg_residual, s.clipped_pixels);
+    std::printf(
+        "{\"method\": \"%s\", \"noise_sigma\": %.6g, \"regularization\": %.6g, "
+        "\"windows\": %d, \"masked_windows\": %d, \"cg_iterations\": %d, "
+        "\"cg_residual\": %.3g, \"clipped_pixels\": %d}\n",
+        MethodName(s.method).c_str(), s.noise_sigma, s.regularization, s.windows, s.masked_windows,
+        s.cg_iterations, s.cg_residual, s.clipped_pixels);
   }
 }
 }  // namespace
@@ -50,16 +51,21 @@ void RunDeconvolve(const DeconvolveArgs& a) {
 void AddDeconvolveCommand(CLI::App& app) {
   auto args = std::make_shared<DeconvolveArgs>();
   CLI::App* cmd = app.add_subcommand("deconvolve", "restore an image blurred by one known kernel");
-  cmd->add_option("BLURRED", args->input, "the blurred image")->required()->check(CLI::ExistingFile);
+  cmd->add_option("BLURRED", args->input, "the blurred image")
+      ->required()
+      ->check(CLI::ExistingFile);
   cmd->add_option("--kernel", args->kernel, "the kernel: CSV of rows or grayscale PNG, odd sizes")
-      ->required()->check(CLI::ExistingFile);
+      ->required()
+      ->check(CLI::ExistingFile);
   cmd->add_option("-o,--output", args->output, "the restored image")->required();
   cmd->add_option("--method", args->method, "auto, wiener, gauss, rl, hl");
   cmd->add_option("--noise", args->noise, "noise sigma in linear light (default: estimated)");
-  cmd->add_option("--iterations", args->iterations, "iterations for rl and hl (default: the method's)");
+  cmd->add_option("--iterations", args->iterations,
+                  "iterations for rl and hl (default: the method's)");
   cmd->add_option("--regularization", args->regularization,
                   "prior weight λ (hl: 1/data weight); default: chosen from the noise and kernel");
-  cmd->add_option("--alpha", args->alpha, "hl: exponent of the hyper-Laplacian prior (default 2/3)");
+  cmd->add_option("--alpha", args->alpha,
+                  "hl: exponent of the hyper-Laplacian prior (default 2/3)");
   cmd->add_option("--cg-iterations", args->cg_iterations,
                   "CG iterations of the masked border solve (default: automatic)");
   cmd->add_flag("--no-boundary", args->no_boundary,

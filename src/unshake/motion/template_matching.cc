@@ -139,7 +139,11 @@ PairDisplacement MatchFramePair(const cv::Mat& frame_a, const cv::Mat& frame_b,
     double peak_ncc = 0;
     cv::minMaxLoc(ncc, nullptr, &peak_ncc, nullptr, &peak);
     m.ncc = peak_ncc;
-    m.peak_ratio = second > 0 ? std::max(peak_ncc, best_ncc) / second : 1e9;
+    // Distinctiveness: how much further from a perfect match the runner-up is than the best
+    // (NCC values of blurred, smooth content crowd near 1, so a plain ratio of peaks cannot
+    // tell them apart). Repeated texture gives ≈ 1.
+    const double top = std::max(peak_ncc, best_ncc), eps = 0.01;
+    m.peak_ratio = (1 - std::max(second, -1.0) + eps) / (1 - top + eps);
     // 3. Sub-pixel: a parabola through the peak and its neighbours, per axis.
     double fx = 0, fy = 0;
     if (peak.x > 0 && peak.x + 1 < ncc.cols) {

@@ -21,7 +21,8 @@ struct TemplateMatchOptions {
   int max_shift_px = 0;            // horizontal search range; 0: the whole frame width
   int vertical_search_px = 12;     // radius of the 2-D local search around the horizontal peak
   double min_ncc = 0.6;            // reject weaker peaks
-  double min_peak_ratio = 1.05;    // best NCC over the best peak away from it
+  double min_peak_ratio = 1.5;     // (1 - runner-up NCC + 0.01) / (1 - best NCC + 0.01), the
+                                   // runner-up being the best peak away from the main one
   double min_texture = 0.004;      // mean gradient magnitude per pixel of a patch (images in [0,1])
   bool refine = true;              // refine the NCC peak by ECC (Lucas–Kanade-type) alignment
   int refine_iterations = 50;      // at most, per patch

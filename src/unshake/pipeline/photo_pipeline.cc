@@ -1,5 +1,6 @@
 #include "unshake/pipeline/photo_pipeline.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -46,7 +47,10 @@ KernelField PhotoKernelField(const ImuLog& log, const PhotoOptions& options) {
 
 int RestorationTilePx(const KernelField& field) {
   const int size = 2 * std::max(field.MaxRadiusX(), field.MaxRadiusY()) + 1;
-  return std::max(32, size / 2);
+  // At most ~400 restoration tiles: on large photos each FFT window's margins then stay a
+  // modest fraction of its tile (12 MP: ~170 px tiles).
+  const int by_count = static_cast<int>(std::sqrt(static_cast<double>(field.width()) * field.height() / 400.0));
+  return std::max({32, size / 2, by_count});
 }
 
 nlohmann::json DescribeKernelField(const KernelField& field) {

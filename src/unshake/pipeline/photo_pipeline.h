@@ -50,7 +50,8 @@ PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOp
 Camera CameraForImage(const Camera& camera, int width, int height, std::string* warning = nullptr);
 
 // The smallest tile the photo pipeline restores on for this field: half the kernel size, at
-// least 32 px (finer kernel grids are coarsened for restoration; measured in docs/photo.md).
+// least 32 px, and large enough for at most ~400 tiles (finer kernel grids are coarsened for
+// restoration; measured in docs/photo.md).
 int RestorationTilePx(const KernelField& field);
 
 // Summary of a kernel field for reports: grid, kernel extents, and a blur category.

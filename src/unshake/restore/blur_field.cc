@@ -39,7 +39,8 @@ cv::Mat ApplyKernelField(const cv::Mat& latent, const KernelField& field) {
   return out;
 }
 
-static cv::Mat TileWeights(const Partition& partition, int tx, int ty, cv::Size size, int channels) {
+static cv::Mat TileWeights(const Partition& partition, int tx, int ty, cv::Size size,
+                           int channels) {
   cv::Mat w(size, CV_32FC(channels));
   for (int y = 0; y < size.height; ++y) {
     float* row = w.ptr<float>(y);

@@ -26,11 +26,16 @@ DeconvMethod ParseDeconvMethod(const std::string& name) {
 
 std::string MethodName(DeconvMethod method) {
   switch (method) {
-    case DeconvMethod::kAuto: return "auto";
-    case DeconvMethod::kWiener: return "wiener";
-    case DeconvMethod::kGauss: return "gauss";
-    case DeconvMethod::kRl: return "rl";
-    case DeconvMethod::kHl: return "hl";
+    case DeconvMethod::kAuto:
+      return "auto";
+    case DeconvMethod::kWiener:
+      return "wiener";
+    case DeconvMethod::kGauss:
+      return "gauss";
+    case DeconvMethod::kRl:
+      return "rl";
+    case DeconvMethod::kHl:
+      return "hl";
   }
   return "?";
 }
@@ -39,7 +44,8 @@ void DeconvOptions::Validate() const {
   Require(std::isnan(noise_sigma) == false, "deconvolution: noise sigma is NaN");
   Require(noise_sigma < 0.5, "deconvolution: noise sigma must be below 0.5 (images are in [0,1])");
   Require(!std::isnan(regularization), "deconvolution: regularization is NaN");
-  Require(iterations >= 0 && iterations <= 10000, "deconvolution: iterations must be in [0, 10000]");
+  Require(iterations >= 0 && iterations <= 10000,
+          "deconvolution: iterations must be in [0, 10000]");
   Require(hl_alpha > 0 && hl_alpha <= 1, "deconvolution: hyper-Laplacian alpha must be in (0, 1]");
   Require(hl_refill >= -1 && hl_refill <= 1, "deconvolution: hl_refill must be -1, 0 or 1");
   Require(cg_iterations <= 1000, "deconvolution: CG iterations must be at most 1000");
@@ -81,7 +87,8 @@ void ExtractReflected(const cv::Mat& channel, const cv::Rect& rect, float* out) 
     xs[x] = cv::borderInterpolate(rect.x + x, channel.cols, cv::BORDER_REFLECT);
   }
   for (int y = 0; y < rect.height; ++y) {
-    const float* src = channel.ptr<float>(cv::borderInterpolate(rect.y + y, channel.rows, cv::BORDER_REFLECT));
+    const float* src =
+        channel.ptr<float>(cv::borderInterpolate(rect.y + y, channel.rows, cv::BORDER_REFLECT));
     float* dst = out + static_cast<std::size_t>(y) * rect.width;
     for (int x = 0; x < rect.width; ++x) dst[x] = src[xs[x]];
   }
@@ -120,8 +127,8 @@ void BuildMask(const cv::Mat& clipped, const cv::Rect& window, int rx, int ry, f
     const unsigned char* c = y_ok ? clipped.ptr<unsigned char>(fy) : nullptr;
     for (int x = 0; x < window.width; ++x) {
       const int fx = window.x + x;
-      const bool ok = y_ok && x >= rx && x < window.width - rx && fx >= 0 && fx < clipped.cols &&
-                      c[fx] == 0;
+      const bool ok =
+          y_ok && x >= rx && x < window.width - rx && fx >= 0 && fx < clipped.cols && c[fx] == 0;
       row[x] = ok ? 1.0f : 0.0f;
     }
   }
@@ -137,9 +144,10 @@ DeconvResult DeconvolveField(const cv::Mat& blurred, const KernelField& field,
   Require(blurred.cols == field.width() && blurred.rows == field.height(),
           "kernel field size differs from the image size");
   DeconvSummary summary;
-  summary.noise_sigma = options.noise_sigma >= 0 ? options.noise_sigma : EstimateNoiseSigma(blurred);
+  summary.noise_sigma =
+      options.noise_sigma >= 0 ? options.noise_sigma : EstimateNoiseSigma(blurred);
   summary.method = options.method == DeconvMethod::kAuto ? ChooseMethod(field, summary.noise_sigma)
-                                                          : options.method;
+                                                         : options.method;
   const bool hl = summary.method == DeconvMethod::kHl;
   const double hl_weight = options.regularization > 0 && hl
                                ? 1.0 / options.regularization
@@ -151,8 +159,8 @@ DeconvResult DeconvolveField(const cv::Mat& blurred, const KernelField& field,
   summary.regularization = hl ? 1.0 / hl_weight : lambda;
   summary.iterations = options.iterations;
   const double pixels = static_cast<double>(field.width()) * field.height();
-  const int cg_iterations = options.cg_iterations >= 0 ? options.cg_iterations
-                                                      : (pixels <= kRefillPixels ? 8 : 4);
+  const int cg_iterations =
+      options.cg_iterations >= 0 ? options.cg_iterations : (pixels <= kRefillPixels ? 8 : 4);
   const bool refill = options.hl_refill < 0 ? pixels <= kRefillPixels : options.hl_refill > 0;
 
   // Clipped pixels: the brightest channel at or above the saturation level.
@@ -182,26 +190,44 @@ DeconvResult DeconvolveField(const cv::Mat& blurred, const KernelField& field,
   for (int colour = 0; colour < 4; ++colour) {
     std::vector<int> tiles;
     for (int ty = colour / 2; ty < field.tiles_y(); ty += 2) {
-      for (int tx = colour % 2; tx < field.tiles_x(); tx += 2) tiles.push_back(ty * field.tiles_x() + tx);
+      for (int tx = colour % 2; tx < field.tiles_x(); tx += 2)
+        tiles.push_back(ty * field.tiles_x() + tx);
     }
     const int items = static_cast<int>(tiles.size()) * nch;
     // Split single transforms across threads only when there are fewer items than threads
     // and the windows are large: small multi-threaded FFTs are slower (and fragile under load).
     const bool large = field.width() * static_cast<double>(field.height()) / field.size() >= 1e6;
     const int fft_threads = large ? std::max(1, threads / std::max(items, 1)) : 1;
+    // Per-tile constants, shared by the tile's channels.
+    struct TileConstants {
+      TileWindow win;
+      ComplexBuffer otf;
+      RealBuffer gradient, curvature;
+    };
+    std::vector<TileConstants> constants(tiles.size());
+    const int ntiles = static_cast<int>(tiles.size());
+#pragma omp parallel for schedule(dynamic) if (ntiles > 1)
+    for (int i = 0; i < ntiles; ++i) {
+      const int tx = tiles[i] % field.tiles_x(), ty = tiles[i] / field.tiles_x();
+      TileConstants& t = constants[i];
+      t.win = partition.Window(tx, ty, field.kernel(tx, ty));
+      const int rows = t.win.window.height, cols = t.win.window.width;
+      t.otf = KernelSpectrum(field.kernel(tx, ty), rows, cols);
+      t.gradient = GradientPower(rows, cols);
+      t.curvature = summary.method != DeconvMethod::kWiener ? CurvaturePower(rows, cols)
+                                                             : RealBuffer(t.gradient.size(), 0.0f);
+    }
 #pragma omp parallel for schedule(dynamic) if (items > 1)
     for (int item = 0; item < items; ++item) {
       const int tile = tiles[item / nch], c = item % nch;
       const int tx = tile % field.tiles_x(), ty = tile / field.tiles_x();
       const cv::Mat& kernel = field.kernel(tx, ty);
-      const TileWindow win = partition.Window(tx, ty, kernel);
+      const TileConstants& tc = constants[item / nch];
+      const TileWindow& win = tc.win;
       const RealFft2d& fft = RealFft2d::Get(win.window.height, win.window.width, fft_threads);
-      // Per-window-size constants; computed per item because windows mostly differ in size.
-      const ComplexBuffer otf = KernelSpectrum(kernel, win.window.height, win.window.width);
-      const RealBuffer gradient = GradientPower(win.window.height, win.window.width);
-      const RealBuffer curvature = summary.method != DeconvMethod::kWiener
-                                       ? CurvaturePower(win.window.height, win.window.width)
-                                       : RealBuffer(gradient.size(), 0.0f);
+      const ComplexBuffer& otf = tc.otf;
+      const RealBuffer& gradient = tc.gradient;
+      const RealBuffer& curvature = tc.curvature;
       WindowSetup setup;
       setup.fft = &fft;
       setup.otf = &otf;
@@ -226,9 +252,8 @@ DeconvResult DeconvolveField(const cv::Mat& blurred, const KernelField& field,
       float* data = data_buffer.data();
       float* mask = data + npix;
       const cv::Rect inside = win.window & frame;
-      const bool needs_mask =
-          options.unknown_boundary &&
-          (inside != win.window || cv::countNonZero(clipped(inside)) > 0);
+      const bool needs_mask = options.unknown_boundary &&
+                              (inside != win.window || cv::countNonZero(clipped(inside)) > 0);
       if (needs_mask) {
         BuildMask(clipped, win.window, kernel.cols / 2, kernel.rows / 2, mask);
         setup.mask = mask;
@@ -258,7 +283,8 @@ DeconvResult DeconvolveField(const cv::Mat& blurred, const KernelField& field,
 
 DeconvResult Deconvolve(const cv::Mat& blurred, const cv::Mat& kernel,
                         const DeconvOptions& options) {
-  return DeconvolveField(blurred, KernelField::Uniform(blurred.cols, blurred.rows, kernel), options);
+  return DeconvolveField(blurred, KernelField::Uniform(blurred.cols, blurred.rows, kernel),
+                         options);
 }
 
 }  // namespace unshake

@@ -22,9 +22,9 @@ std::string MethodName(DeconvMethod method);
 
 struct DeconvOptions {
   DeconvMethod method = DeconvMethod::kAuto;
-  double noise_sigma = -1;     // < 0: estimated from the image
-  double regularization = -1;  // < 0: chosen from the noise and the method
-  int iterations = 0;          // 0: the method's default (rl, hl)
+  double noise_sigma = -1;      // < 0: estimated from the image
+  double regularization = -1;   // < 0: chosen from the noise and the method
+  int iterations = 0;           // 0: the method's default (rl, hl)
   double hl_alpha = 2.0 / 3.0;  // exponent of the hyper-Laplacian prior
   // Windows that reach past the frame (or hold clipped pixels) are solved with a masked data
   // term: the latent extends past the frame and only observed pixels constrain it. false:
@@ -40,7 +40,7 @@ struct DeconvOptions {
   // hl: re-estimate the unobserved data from the latent every step (1), never (0), or
   // automatically (-1: on up to about 1 MP, where it is worth its 2 extra FFTs a step).
   int hl_refill = -1;
-  bool rl_tv = false;             // total-variation regularized Richardson–Lucy
+  bool rl_tv = false;  // total-variation regularized Richardson–Lucy
   double rl_tv_weight = 0.002;
   ProgressCallback progress;
 
@@ -52,7 +52,7 @@ struct DeconvSummary {
   double noise_sigma = 0;
   double regularization = 0;
   int iterations = 0;
-  int windows = 0;  // FFT windows solved
+  int windows = 0;         // FFT windows solved
   int masked_windows = 0;  // of those, solved with the masked (unknown-boundary) data term
   int cg_iterations = 0;   // the most CG iterations any masked window ran
   double cg_residual = 0;  // the largest final relative CG residual

@@ -138,16 +138,18 @@ TEST(WindowSolverTest, HyperLaplacianLowersItsEnergy) {
   Window w;
   MakeWindow(w, 96, 128, LineKernel(13, 1.1), DeconvMethod::kHl, 0.005);
   const double weight = w.setup.hl_weight, alpha = w.setup.hl_alpha;
-  const double e_blurred = HyperLaplacianEnergy(*w.fft, w.otf, w.blurred.data(), w.blurred.data(),
-                                                weight, alpha);
+  const double e_blurred =
+      HyperLaplacianEnergy(*w.fft, w.otf, w.blurred.data(), w.blurred.data(), weight, alpha);
   RealBuffer gauss = w.blurred;
   WindowSetup g = w.setup;
   g.method = DeconvMethod::kGauss;
   SolveWindow(g, gauss.data(), w.scratch);
-  const double e_gauss = HyperLaplacianEnergy(*w.fft, w.otf, gauss.data(), w.blurred.data(), weight, alpha);
+  const double e_gauss =
+      HyperLaplacianEnergy(*w.fft, w.otf, gauss.data(), w.blurred.data(), weight, alpha);
   RealBuffer hl = w.blurred;
   SolveWindow(w.setup, hl.data(), w.scratch);
-  const double e_hl = HyperLaplacianEnergy(*w.fft, w.otf, hl.data(), w.blurred.data(), weight, alpha);
+  const double e_hl =
+      HyperLaplacianEnergy(*w.fft, w.otf, hl.data(), w.blurred.data(), weight, alpha);
   EXPECT_LT(e_hl, e_gauss);
   EXPECT_LT(e_hl, e_blurred);
   // And it restores: closer to the sharp latent than the Gaussian prior.
@@ -158,10 +160,13 @@ TEST(WindowSolverTest, ShrinkIsTheMinimizer) {
   for (double alpha : {0.5, 2.0 / 3.0, 1.0}) {
     for (double beta : {1.0, 8.0, 256.0}) {
       for (double v : {-1.3, -0.2, -0.01, 0.0, 0.03, 0.4, 1.1}) {
-        auto f = [&](double w) { return std::pow(std::fabs(w), alpha) + beta / 2 * (w - v) * (w - v); };
+        auto f = [&](double w) {
+          return std::pow(std::fabs(w), alpha) + beta / 2 * (w - v) * (w - v);
+        };
         const double w = HyperLaplacianShrink(v, alpha, beta);
         double best = f(0);
-        for (int i = -4000; i <= 4000; ++i) best = std::min(best, f(i * 2e-3 * std::max(std::fabs(v), 1e-3)));
+        for (int i = -4000; i <= 4000; ++i)
+          best = std::min(best, f(i * 2e-3 * std::max(std::fabs(v), 1e-3)));
         EXPECT_LE(f(w), best + 1e-7) << alpha << " " << beta << " " << v;
       }
     }
@@ -195,7 +200,8 @@ TEST(DeconvolveTest, UnknownBoundaryBeatsTaperAtTheBorder) {
     return 10 * std::log10(1 / mse);
   };
   const double all_masked = Psnr(LinearToSrgb(sharp), LinearToSrgb(cv::min(cv::max(masked, 0), 1)));
-  const double all_tapered = Psnr(LinearToSrgb(sharp), LinearToSrgb(cv::min(cv::max(tapered, 0), 1)));
+  const double all_tapered =
+      Psnr(LinearToSrgb(sharp), LinearToSrgb(cv::min(cv::max(tapered, 0), 1)));
   std::printf("border: masked %.2f dB (band %.2f), tapered %.2f dB (band %.2f)\n", all_masked,
               band_psnr(masked), all_tapered, band_psnr(tapered));
   EXPECT_GT(band_psnr(masked), band_psnr(tapered) + 3.0);
@@ -222,8 +228,8 @@ std::vector<Case> LevinCases() {
     const auto sharp_path = testing::DataPath("levin2009/sharp/im" + std::to_string(i) + ".png");
     const cv::Mat sharp = ReadImage(sharp_path);
     for (int j = 1; j <= 8; ++j) {
-      const cv::Mat k = ReadKernel(testing::DataPath("levin2009/kernels/levin_k" + std::to_string(j) +
-                                                     "_conv.csv"));
+      const cv::Mat k = ReadKernel(
+          testing::DataPath("levin2009/kernels/levin_k" + std::to_string(j) + "_conv.csv"));
       const int r = k.rows / 2 + 1;
       const cv::Rect crop(r, r, sharp.cols - 2 * r, sharp.rows - 2 * r);
       cv::Mat blurred = ConvolveDirect(sharp, k)(crop).clone();
@@ -244,9 +250,10 @@ TEST(DeconvolveTest, LevinPsnrFloors) {
   UNSHAKE_REQUIRE_DATA(path, "levin2009/sharp/im1.png");
   const std::vector<Case> cases = LevinCases();
   // Measured 25.10, 25.89, 28.80, 22.85 dB (blurred 20.49).
-  const std::vector<std::pair<DeconvMethod, double>> floors = {
-      {DeconvMethod::kWiener, 24.3}, {DeconvMethod::kGauss, 25.0}, {DeconvMethod::kHl, 27.8},
-      {DeconvMethod::kRl, 22.0}};
+  const std::vector<std::pair<DeconvMethod, double>> floors = {{DeconvMethod::kWiener, 24.3},
+                                                               {DeconvMethod::kGauss, 25.0},
+                                                               {DeconvMethod::kHl, 27.8},
+                                                               {DeconvMethod::kRl, 22.0}};
   double blurred_mean = 0;
   for (const Case& c : cases) blurred_mean += SrgbPsnr(c.sharp, c.blurred) / cases.size();
   for (const auto& [method, floor] : floors) {
@@ -262,7 +269,9 @@ TEST(DeconvolveTest, LevinPsnrFloors) {
                 MethodName(method).c_str(), mean, blurred_mean, worst_gain);
     EXPECT_GT(mean, floor) << MethodName(method);
     // Unregularized RL amplifies noise on Levin's flat images; the priors must always gain.
-    if (method != DeconvMethod::kRl) EXPECT_GT(worst_gain, 1.0) << MethodName(method);
+    if (method != DeconvMethod::kRl) {
+      EXPECT_GT(worst_gain, 1.0) << MethodName(method);
+    }
   }
 }
 
@@ -271,18 +280,22 @@ TEST(DeconvolveTest, LevinPsnrFloors) {
 TEST(DeconvolveTest, LaiTextPsnrFloors) {
   UNSHAKE_REQUIRE_DATA(path, "lai2016/blurred_text/text_01_kernel_01.png");
   // Measured 22.21, 22.00, 23.98, 19.91 dB (blurred 13.15).
-  const std::vector<std::pair<DeconvMethod, double>> floors = {
-      {DeconvMethod::kWiener, 21.2}, {DeconvMethod::kGauss, 21.0}, {DeconvMethod::kHl, 23.0},
-      {DeconvMethod::kRl, 19.0}};
+  const std::vector<std::pair<DeconvMethod, double>> floors = {{DeconvMethod::kWiener, 21.2},
+                                                               {DeconvMethod::kGauss, 21.0},
+                                                               {DeconvMethod::kHl, 23.0},
+                                                               {DeconvMethod::kRl, 19.0}};
   for (const auto& [method, floor] : floors) {
     double mean = 0, blurred_mean = 0;
     int n = 0;
     for (int t = 1; t <= 3; ++t) {
       for (int k = 1; k <= 2; ++k) {
         const std::string name = "text_0" + std::to_string(t) + "_kernel_0" + std::to_string(k);
-        const cv::Mat sharp = ReadImage(testing::DataPath("lai2016/sharp_text/text_0" + std::to_string(t) + ".png"), true);
-        const cv::Mat blurred = ReadImage(testing::DataPath("lai2016/blurred_text/" + name + ".png"), true);
-        const cv::Mat kernel = ReadKernel(testing::DataPath("lai2016/kernels/kernel_0" + std::to_string(k) + ".csv"));
+        const cv::Mat sharp = ReadImage(
+            testing::DataPath("lai2016/sharp_text/text_0" + std::to_string(t) + ".png"), true);
+        const cv::Mat blurred =
+            ReadImage(testing::DataPath("lai2016/blurred_text/" + name + ".png"), true);
+        const cv::Mat kernel =
+            ReadKernel(testing::DataPath("lai2016/kernels/kernel_0" + std::to_string(k) + ".csv"));
         DeconvOptions options;
         options.method = method;
         const cv::Mat out = Deconvolve(blurred, kernel, options).latent;
@@ -293,7 +306,8 @@ TEST(DeconvolveTest, LaiTextPsnrFloors) {
     }
     mean /= n;
     blurred_mean /= n;
-    std::printf("lai text %s: mean %.2f dB (blurred %.2f)\n", MethodName(method).c_str(), mean, blurred_mean);
+    std::printf("lai text %s: mean %.2f dB (blurred %.2f)\n", MethodName(method).c_str(), mean,
+                blurred_mean);
     EXPECT_GT(mean, floor) << MethodName(method);
     EXPECT_GT(mean, blurred_mean + 3) << MethodName(method);
   }

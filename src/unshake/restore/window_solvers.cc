@@ -58,7 +58,9 @@ static ComplexBuffer ForwardDifference(int rows, int cols, bool along_x) {
 }
 
 ComplexBuffer ForwardDifferenceX(int rows, int cols) { return ForwardDifference(rows, cols, true); }
-ComplexBuffer ForwardDifferenceY(int rows, int cols) { return ForwardDifference(rows, cols, false); }
+ComplexBuffer ForwardDifferenceY(int rows, int cols) {
+  return ForwardDifference(rows, cols, false);
+}
 
 double HyperLaplacianShrink(double v, double alpha, double beta) {
   const double a = std::fabs(v);
@@ -155,21 +157,24 @@ void ApplyMaskedNormal(const WindowSetup& s, const Complex* X, Complex* Q, Compl
                        float* real) {
   const RealFft2d& fft = *s.fft;
   const Complex* K = s.otf->data();
-  const std::size_t n = fft.spectrum_size(), npix = static_cast<std::size_t>(fft.rows()) * fft.cols();
+  const std::size_t n = fft.spectrum_size(),
+                    npix = static_cast<std::size_t>(fft.rows()) * fft.cols();
   for (std::size_t i = 0; i < n; ++i) tmp[i] = K[i] * X[i];
   fft.Inverse(tmp, real);
   const float scale = 1.0f / static_cast<float>(npix);
   for (std::size_t i = 0; i < npix; ++i) real[i] *= s.mask[i] * scale;
   fft.Forward(real, Q);
   const float lambda = static_cast<float>(s.regularization);
-  for (std::size_t i = 0; i < n; ++i) Q[i] = std::conj(K[i]) * Q[i] + lambda * PriorPower(s, i) * X[i];
+  for (std::size_t i = 0; i < n; ++i)
+    Q[i] = std::conj(K[i]) * Q[i] + lambda * PriorPower(s, i) * X[i];
 }
 
 // Refines X (a spectrum) towards the minimizer of ‖M(k⊛x − d)‖² + λ‖Dx‖² by conjugate
 // gradients preconditioned with the periodic solve (|K|² + λP)⁻¹ (Reeves 2005's idea).
 WindowStats MaskedCg(const WindowSetup& s, const float* data, Complex* X, WindowScratch& scratch) {
   const RealFft2d& fft = *s.fft;
-  const std::size_t n = fft.spectrum_size(), npix = static_cast<std::size_t>(fft.rows()) * fft.cols();
+  const std::size_t n = fft.spectrum_size(),
+                    npix = static_cast<std::size_t>(fft.rows()) * fft.cols();
   const Complex* K = s.otf->data();
   const float lambda = static_cast<float>(s.regularization);
   Complex* R = scratch.spectrum[1].data();
@@ -182,7 +187,9 @@ WindowStats MaskedCg(const WindowSetup& s, const float* data, Complex* X, Window
   fft.Forward(real, R);
   ApplyMaskedNormal(s, X, Q, tmp, real);
   for (std::size_t i = 0; i < n; ++i) R[i] = std::conj(K[i]) * R[i] - Q[i];
-  auto precondition = [&](std::size_t i) { return 1.0f / (std::norm(K[i]) + lambda * PriorPower(s, i)); };
+  auto precondition = [&](std::size_t i) {
+    return 1.0f / (std::norm(K[i]) + lambda * PriorPower(s, i));
+  };
   for (std::size_t i = 0; i < n; ++i) P[i] = R[i] * precondition(i);
   double rz = SpectralDot(fft, R, P);
   const double rz0 = rz;
@@ -232,12 +239,14 @@ WindowStats SolveQuadratic(const WindowSetup& s, const float* window, float* out
 // spectrum is X, so the periodic solvers see data consistent with the masked model.
 void ExtendData(const WindowSetup& s, const Complex* X, float* window, WindowScratch& scratch) {
   const RealFft2d& fft = *s.fft;
-  const std::size_t n = fft.spectrum_size(), npix = static_cast<std::size_t>(fft.rows()) * fft.cols();
+  const std::size_t n = fft.spectrum_size(),
+                    npix = static_cast<std::size_t>(fft.rows()) * fft.cols();
   Complex* tmp = scratch.spectrum[4].data();
   float* real = scratch.real[1].data();
   for (std::size_t i = 0; i < n; ++i) tmp[i] = (*s.otf)[i] * X[i];
   ToImage(fft, tmp, real);
-  for (std::size_t i = 0; i < npix; ++i) window[i] = s.mask[i] * window[i] + (1 - s.mask[i]) * real[i];
+  for (std::size_t i = 0; i < npix; ++i)
+    window[i] = s.mask[i] * window[i] + (1 - s.mask[i]) * real[i];
 }
 
 // Krishnan & Fergus 2009: min weight/2 ‖k⊛x − y‖² + Σ |∇x|^α by half-quadratic splitting,
@@ -306,10 +315,10 @@ void SolveRichardsonLucy(const WindowSetup& s, const float* y, float* x, WindowS
   const std::size_t n = fft.spectrum_size(), npix = static_cast<std::size_t>(rows) * cols;
   const Complex* K = s.otf->data();
   Complex* S = scratch.spectrum[1].data();
-  float* prev = scratch.real[1].data();   // x_{k-1}
-  float* g1 = scratch.real[2].data();     // g_{k-1}
-  float* g2 = scratch.real[3].data();     // g_{k-2}
-  float* ext = scratch.real[4].data();    // the extrapolated point
+  float* prev = scratch.real[1].data();  // x_{k-1}
+  float* g1 = scratch.real[2].data();    // g_{k-1}
+  float* g2 = scratch.real[3].data();    // g_{k-2}
+  float* ext = scratch.real[4].data();   // the extrapolated point
   float* tmp = scratch.real[5].data();
   const float scale = 1.0f / static_cast<float>(npix);
   for (std::size_t i = 0; i < npix; ++i) x[i] = std::max(x[i], 0.0f);

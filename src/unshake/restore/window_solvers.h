@@ -10,8 +10,8 @@ namespace unshake {
 // What a solver gets for one window size and kernel; shared by the window's channels.
 struct WindowSetup {
   const RealFft2d* fft = nullptr;
-  const ComplexBuffer* otf = nullptr;       // kernel transfer function
-  const RealBuffer* gradient_power = nullptr;  // |Dx|²+|Dy|² on the half spectrum
+  const ComplexBuffer* otf = nullptr;           // kernel transfer function
+  const RealBuffer* gradient_power = nullptr;   // |Dx|²+|Dy|² on the half spectrum
   const RealBuffer* curvature_power = nullptr;  // |Dxx|²+|Dyy|²+2|Dxy|²
   const ComplexBuffer* dx = nullptr;  // transfer functions of the forward differences (hl)
   const ComplexBuffer* dy = nullptr;
@@ -24,7 +24,7 @@ struct WindowSetup {
   // observed and trustworthy, 0 outside the frame, near the window's rim and at clipped pixels.
   // nullptr: every pixel is observed (the periodic, closed-form model).
   const float* mask = nullptr;
-  int cg_iterations = 12;  // preconditioned CG iterations of the masked solve
+  int cg_iterations = 12;                    // preconditioned CG iterations of the masked solve
   double boundary_regularization_scale = 1;  // λ of the masked border solve, over λ
   bool hl_refill = true;  // hl: refill the unobserved data from the latent every step
   bool rl_tv = false;
