@@ -93,8 +93,11 @@ void BM_PhotoPipeline(benchmark::State& state) {
   const int w = static_cast<int>(state.range(0)), h = static_cast<int>(state.range(1));
   const PhotoOptions o = Options(w, h);
   const cv::Mat blurred = Photo(w, h);  // content does not change the cost
-  for (auto _ : state) benchmark::DoNotOptimize(DeblurPhoto(blurred, DemoLog(), o).latent.data);
+  DeconvSummary summary;
+  for (auto _ : state) summary = DeblurPhoto(blurred, DemoLog(), o).deconv;
   state.counters["MP"] = w * h / 1e6;
+  state.counters["windows"] = summary.windows;
+  state.counters["masked"] = summary.masked_windows;
 }
 BENCHMARK(BM_PhotoPipeline)->Apply(SizeArgs);
 

@@ -252,8 +252,14 @@ DeconvResult DeconvolveField(const cv::Mat& blurred, const KernelField& field,
       float* data = data_buffer.data();
       float* mask = data + npix;
       const cv::Rect inside = win.window & frame;
+      // Clipped pixels matter where their wrong data can blur into the tile's support; those
+      // further out in the margin only cost the expensive masked solve.
+      const cv::Rect reach =
+          cv::Rect(win.support.x - kernel.cols / 2, win.support.y - kernel.rows / 2,
+                   win.support.width + kernel.cols - 1, win.support.height + kernel.rows - 1) &
+          frame;
       const bool needs_mask = options.unknown_boundary &&
-                              (inside != win.window || cv::countNonZero(clipped(inside)) > 0);
+                              (inside != win.window || cv::countNonZero(clipped(reach)) > 0);
       if (needs_mask) {
         BuildMask(clipped, win.window, kernel.cols / 2, kernel.rows / 2, mask);
         setup.mask = mask;
