@@ -1,4 +1,5 @@
 // unshake photo: deblur a photo with the gyro log of its exposure.
+#include <cmath>
 #include <cstdio>
 #include <memory>
 
@@ -9,6 +10,7 @@
 #include "unshake/kernel/kernel_draw.h"
 #include "unshake/pipeline/photo_pipeline.h"
 #include "unshake/sensor/imu_readers.h"
+#include "unshake/util/errors.h"
 
 namespace unshake::cli {
 
@@ -18,6 +20,7 @@ struct PhotoArgs {
   bool linear = false;
   double noise = -1;
   ExposureArgs exposure;
+  std::vector<double> gyro_bias;  // --gyro-bias BX,BY,BZ (rad/s, IMU axes)
   bool calibrate = false;         // --calibrate given
   std::string calibrate_targets;  // its optional list
 };
@@ -36,6 +39,12 @@ void RunPhoto(const PhotoArgs& a) {
   const cv::Mat blurred = ReadImage(a.input, a.linear);
   std::string scaled;
   options.camera = CameraForImage(camera, blurred.cols, blurred.rows, &scaled);
+  if (!a.gyro_bias.empty()) {
+    Require(a.gyro_bias.size() == 3 && std::isfinite(a.gyro_bias[0]) &&
+                std::isfinite(a.gyro_bias[1]) && std::isfinite(a.gyro_bias[2]),
+            "--gyro-bias needs three finite numbers BX,BY,BZ");
+    options.gyro_bias_rad_s = Eigen::Vector3d(a.gyro_bias[0], a.gyro_bias[1], a.gyro_bias[2]);
+  }
   options.calibrate = a.calibrate;
   if (a.calibrate) options.calibration.targets = CalibrationTargets::Parse(a.calibrate_targets);
   options.progress = TerminalProgress();
@@ -72,6 +81,8 @@ void AddPhotoCommand(CLI::App& app) {
   cmd->add_option("--kernels", args->kernels, "draw the kernel field over the photo (PNG)");
   cmd->add_option("--compare", args->compare,
                   "write blurred | deblurred | kernel field side by side");
+  cmd->add_option("--gyro-bias", args->gyro_bias, "gyro bias BX,BY,BZ in rad/s, IMU axes (subtracted)")
+      ->delimiter(',')->expected(3);
   CLI::Option* calibrate =
       cmd->add_option(
              "--calibrate", args->calibrate_targets,
