@@ -2,6 +2,7 @@
 // to end (JPEG in, JPEG out). Each size also times a bare FFT pass (forward + inverse of every
 // channel of the frame) in the same process: ratios to it survive a noisy machine.
 #include <benchmark/benchmark.h>
+#include <malloc.h>
 
 #include <filesystem>
 #include <opencv2/imgproc.hpp>
@@ -121,4 +122,12 @@ BENCHMARK(BM_Photo12MpJpegEndToEnd)->Unit(benchmark::kMillisecond)->UseRealTime(
 }  // namespace
 }  // namespace unshake
 
-BENCHMARK_MAIN();
+// As the CLI's main does (src/unshake/exe/main.cc): keep freed FFT windows for reuse.
+int main(int argc, char** argv) {
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -1,5 +1,7 @@
 // unshake: the command-line tool. Parses, dispatches, and turns any failure into one line
 // on stderr and exit status 2.
+#include <malloc.h>
+
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
@@ -15,6 +17,10 @@ static bool IsCommand(const CLI::App& app, const std::string& name) {
 }
 
 int main(int argc, char** argv) {
+  // Restoration allocates and frees many multi-megabyte FFT windows; glibc would map and unmap
+  // each one (page faults were 12% of a 12 MP run). Keep freed memory for reuse instead.
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
   CLI::App app{"unshake: remove motion blur using the motion itself (gyro logs, adjacent frames)"};
   app.require_subcommand(1);
   unshake::cli::AddPhotoCommand(app);
