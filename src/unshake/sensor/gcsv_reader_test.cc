@@ -7,29 +7,18 @@
 #include <string>
 
 #include "unshake/sensor/imu_readers.h"
+#include "unshake/testing/test_files.h"
 #include "unshake/util/errors.h"
 
 namespace unshake {
 namespace {
 
 std::filesystem::path Write(const std::string& name, const std::string& text) {
-  const auto dir = std::filesystem::temp_directory_path() / "unshake_gcsv_test";
-  std::filesystem::create_directories(dir);
-  const auto path = dir / name;
-  std::ofstream(path) << text;
-  return path;
+  return testing::WriteTestFile("unshake_gcsv_test", name, text);
 }
 
-// Expects a ParseError on `line` whose message contains `needle`.
 void ExpectParseError(const std::filesystem::path& path, int line, const std::string& needle) {
-  try {
-    ReadGcsv(path);
-    ADD_FAILURE() << "no ParseError for " << path;
-  } catch (const ParseError& e) {
-    EXPECT_EQ(e.line(), line) << e.what();
-    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find(path.string()), std::string::npos) << e.what();
-  }
+  testing::ExpectParseError([](const std::filesystem::path& p) { ReadGcsv(p); }, path, line, needle);
 }
 
 const char kHeader[] =
