@@ -9,6 +9,7 @@
 #include "unshake/sensor/camera.h"
 #include "unshake/sensor/imu_readers.h"
 #include "unshake/sim/simulate.h"
+#include "unshake/testing/cameras.h"
 #include "unshake/testing/test_data.h"
 
 namespace unshake::testing {
@@ -19,17 +20,6 @@ struct GyroCase {
   Camera camera;
   Exposure exposure;
 };
-
-inline Camera CentredCamera(int width, int height, double fx, double readout_s) {
-  Camera c;
-  c.width = width;
-  c.height = height;
-  c.fx = c.fy = fx;
-  c.cx = (width - 1) / 2.0;
-  c.cy = (height - 1) / 2.0;
-  c.readout_ns = SecondsToNs(readout_s);
-  return c;
-}
 
 // Blurs `sharp` with the log's motion over [start, start + exposure] (camera = IMU clock here).
 inline GyroCase MakeGyroCase(const std::string& name, const cv::Mat& sharp, const ImuLog& log,

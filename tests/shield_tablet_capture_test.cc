@@ -9,6 +9,7 @@
 #include "unshake/image/image_io.h"
 #include "unshake/pipeline/photo_pipeline.h"
 #include "unshake/sensor/imu_readers.h"
+#include "unshake/testing/cameras.h"
 #include "unshake/testing/test_data.h"
 
 namespace unshake {
@@ -31,14 +32,8 @@ std::vector<Frame> ReadFrames(const std::filesystem::path& path) {
 // camera's forward axis flips z as well. (Checked: of the 24 signed axis permutations this one
 // gives the sharpest results; DeepGyroCaptureAxes below keeps that honest.)
 Camera ShieldCamera() {
-  Camera c;
-  c.width = 1920;
-  c.height = 1080;
-  c.fx = c.fy = 1558.6899;
-  c.cx = 939.6533;
-  c.cy = 518.4131;
+  Camera c = testing::ShieldTabletCamera();
   c.cam_from_imu << 0, 1, 0, 1, 0, 0, 0, 0, -1;
-  c.readout_ns = 24494400;
   return c;
 }
 

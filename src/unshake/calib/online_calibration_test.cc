@@ -18,6 +18,7 @@
 #include "unshake/motion/camera_motion.h"
 #include "unshake/sensor/imu_readers.h"
 #include "unshake/sim/simulate.h"
+#include "unshake/testing/cameras.h"
 #include "unshake/testing/test_data.h"
 
 namespace unshake {
@@ -74,6 +75,16 @@ void Print(const char* name, const OnlineCalibrationResult& r, const Case& c) {
   if (std::getenv("UNSHAKE_CALIB_CURVE")) {
     for (const auto& [t, v] : r.summary.coarse_curve) std::printf("    %.4f %.6f\n", t, v);
   }
+}
+
+// The default options, with the measure, bands and bias prior overridable from the environment
+// (UNSHAKE_CALIB_MEASURE, UNSHAKE_CALIB_BANDS, UNSHAKE_CALIB_BIAS_PRIOR) for experiments.
+OnlineCalibrationOptions OptionsFromEnvironment() {
+  OnlineCalibrationOptions options;
+  if (const char* m = std::getenv("UNSHAKE_CALIB_MEASURE")) options.measure = ParseBlurMeasure(m);
+  if (const char* b = std::getenv("UNSHAKE_CALIB_BANDS")) options.spectrum_bands = std::atoi(b);
+  if (const char* b = std::getenv("UNSHAKE_CALIB_BIAS_PRIOR")) options.bias_prior = std::atof(b);
+  return options;
 }
 
 TEST(CalibrationTargets, ParsesTheCommandLineList) {
@@ -134,10 +145,7 @@ TEST(OnlineCalibration, DISABLED_RecoversOffsetAndBiasOnSimulatedPhotos) {
                             ++seed);
     Camera given = c.truth;
     given.time_offset_ns = 0;
-    OnlineCalibrationOptions options;
-    if (const char* m = std::getenv("UNSHAKE_CALIB_MEASURE")) options.measure = ParseBlurMeasure(m);
-    if (const char* b = std::getenv("UNSHAKE_CALIB_BANDS")) options.spectrum_bands = std::atoi(b);
-    if (const char* b = std::getenv("UNSHAKE_CALIB_BIAS_PRIOR")) options.bias_prior = std::atof(b);
+    const OnlineCalibrationOptions options = OptionsFromEnvironment();
     const OnlineCalibrationResult r =
         CalibrateOnline(c.blurred, log, given, c.exposure, Eigen::Vector3d::Zero(), options);
     Print(s.photo, r, c);
@@ -202,10 +210,7 @@ std::vector<TypicalOutcome> RunTypicalCases() {
                             ++seed);
     Camera given = c.truth;
     given.time_offset_ns = 0;
-    OnlineCalibrationOptions options;
-    if (const char* m = std::getenv("UNSHAKE_CALIB_MEASURE")) options.measure = ParseBlurMeasure(m);
-    if (const char* b = std::getenv("UNSHAKE_CALIB_BANDS")) options.spectrum_bands = std::atoi(b);
-    if (const char* b = std::getenv("UNSHAKE_CALIB_BIAS_PRIOR")) options.bias_prior = std::atof(b);
+    const OnlineCalibrationOptions options = OptionsFromEnvironment();
     const OnlineCalibrationResult r =
         CalibrateOnline(c.blurred, log, given, c.exposure, Eigen::Vector3d::Zero(), options);
     Print(s.photo, r, c);
@@ -267,13 +272,7 @@ TEST(OnlineCalibration, DeepGyroCaptureOffsetAndAxes) {
   int64_t t, e;
   while (frames_file >> t >> e) frames.emplace_back(t, e);
   ASSERT_EQ(frames.size(), 7u);
-  Camera cam;
-  cam.width = 1920;
-  cam.height = 1080;
-  cam.fx = cam.fy = 1558.6899;
-  cam.cx = 939.6533;
-  cam.cy = 518.4131;
-  cam.readout_ns = 24494400;
+  Camera cam = testing::ShieldTabletCamera();
   const int64_t stated_ns = frames.front().first - log.begin_ns() + 22000000;
   const auto axes = SignedAxisPermutations();
   struct FrameData { std::string name; cv::Mat blurred; Exposure exposure; };

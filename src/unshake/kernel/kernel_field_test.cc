@@ -5,21 +5,14 @@
 #include <cmath>
 
 #include "unshake/kernel/psf.h"
+#include "unshake/testing/cameras.h"
 
 namespace unshake {
 namespace {
 
 constexpr int64_t kMs = 1000000;
 
-Camera TestCamera() {
-  Camera c;
-  c.width = 640;
-  c.height = 480;
-  c.fx = c.fy = 500;
-  c.cx = 319.5;
-  c.cy = 239.5;
-  return c;
-}
+Camera TestCamera() { return testing::CentredCamera(640, 480, 500); }
 
 CameraMotion ConstantRate(const Eigen::Vector3d& rate) {
   std::vector<int64_t> t;

@@ -9,20 +9,14 @@
 #include "unshake/kernel/kernel_field.h"
 #include "unshake/restore/blur_field.h"
 #include "unshake/sensor/imu_readers.h"
+#include "unshake/testing/cameras.h"
 #include "unshake/testing/test_data.h"
 
 namespace unshake {
 namespace {
 
 Camera CameraFor(const cv::Mat& image, double fx, double readout_s) {
-  Camera c;
-  c.width = image.cols;
-  c.height = image.rows;
-  c.fx = c.fy = fx;
-  c.cx = (c.width - 1) / 2.0;
-  c.cy = (c.height - 1) / 2.0;
-  c.readout_ns = SecondsToNs(readout_s);
-  return c;
+  return testing::CentredCamera(image.cols, image.rows, fx, readout_s);
 }
 
 TEST(Simulate, AgreesWithTheKernelFieldOnARealPhotoAndRealGyro) {
