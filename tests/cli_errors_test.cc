@@ -191,4 +191,32 @@ TEST_F(CliPhotoErrors, UnknownMethodIsRejected) {
               out);
 }
 
+// docs/translation.md: depth and translation source come together, and bad ones are named.
+TEST_F(CliPhotoErrors, TranslationOptionsAreCheckedTogether) {
+  const fs::path out = dir_ / "k.png";
+  const std::string kernels = "kernels -o " + out.string() + Motion();
+  ExpectError(kernels + " --depth 0.3", "source of translation", out);
+  ExpectError(kernels + " --rotation-centre -0.02,0,-0.2", "scene depth", out);
+  ExpectError(kernels + " --translation accel", "scene depth", out);
+  const std::string grid = Write("depth.csv", "0.3,0.4\n0.5\n").string();
+  ExpectError(kernels + " --depth 0.3 --depth-grid " + grid + " --translation none", "not both",
+              out);
+  ExpectError(kernels + " --depth-grid " + grid + " --translation none", "depth.csv:2", out);
+  ExpectError(kernels + " --depth 0 --translation none", "--depth", out);
+  ExpectError(kernels + " --depth 0.3 --translation warp", "warp", out);
+  ExpectError(kernels + " --depth 0.3 --translation accel", "accelerometer", out);
+  ExpectError(kernels + " --depth 0.3 --translation accel --rotation-centre=0,0,-0.2",
+              "--rotation-centre", out);
+  // A valid near scene changes the kernels; a far one (no depth) is the rotation-only field.
+  const fs::path far = dir_ / "far.png", near = dir_ / "near.png";
+  ASSERT_EQ(RunTool("kernels -o " + far.string() + Motion()).status, 0);
+  const ToolRun r = RunTool("kernels -o " + near.string() + Motion() +
+                            " --depth 0.05 --rotation-centre=0,0.05,-0.25");
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream a(far, std::ios::binary), b(near, std::ios::binary);
+  const std::string fa((std::istreambuf_iterator<char>(a)), std::istreambuf_iterator<char>());
+  const std::string fb((std::istreambuf_iterator<char>(b)), std::istreambuf_iterator<char>());
+  EXPECT_NE(fa, fb);
+}
+
 }  // namespace

@@ -86,4 +86,55 @@ Exposure ExposureArgs::MakeExposure(const Camera& camera) const {
   return e;
 }
 
+void TranslationArgs::Add(CLI::App& app) {
+  app.add_option("--depth", depth_m,
+                 "scene depth in metres (a wall facing the camera); with it the camera's "
+                 "translation blurs too. Default: far, rotation only");
+  app.add_option("--depth-grid", depth_grid,
+                 "scene depths in metres per tile: CSV rows of a grid over the photo, "
+                 "interpolated between tile centres")
+      ->check(CLI::ExistingFile);
+  app.add_option("--translation", source,
+                 "where the translation comes from: rotation-centre (implied by "
+                 "--rotation-centre), accel (the IMU log's accelerometer), none");
+  app.add_option("--rotation-centre", rotation_centre,
+                 "X,Y,Z: the point the camera turns about, camera axes (x right, y down, z "
+                 "forward), metres; e.g. 0,0.05,-0.25 for a wrist behind and below the lens")
+      ->delimiter(',')
+      ->expected(3);
+}
+
+TranslationOptions TranslationArgs::Make() const {
+  TranslationOptions o;
+  const bool has_depth = !std::isnan(depth_m), has_grid = !depth_grid.empty();
+  Require(!(has_depth && has_grid), "give --depth or --depth-grid, not both");
+  if (has_depth) {
+    Require(std::isfinite(depth_m) && depth_m > 0, "--depth must be positive (metres)");
+    o.depth = SceneDepth::Constant(depth_m);
+  }
+  if (has_grid) o.depth = SceneDepth::ReadGrid(depth_grid);
+  const bool has_centre = !rotation_centre.empty();
+  if (has_centre) {
+    Require(rotation_centre.size() == 3 && std::isfinite(rotation_centre[0]) &&
+                std::isfinite(rotation_centre[1]) && std::isfinite(rotation_centre[2]),
+            "--rotation-centre needs three finite numbers X,Y,Z (metres)");
+    o.rotation_centre_cam_m =
+        Eigen::Vector3d(rotation_centre[0], rotation_centre[1], rotation_centre[2]);
+  }
+  o.source = source.empty() ? (has_centre ? TranslationOptions::Source::kRotationCentre
+                                          : TranslationOptions::Source::kNone)
+                            : TranslationOptions::ParseSource(source);
+  Require(!has_centre || o.source == TranslationOptions::Source::kRotationCentre,
+          "--rotation-centre goes with --translation rotation-centre");
+  Require(o.source != TranslationOptions::Source::kRotationCentre || has_centre,
+          "--translation rotation-centre needs --rotation-centre X,Y,Z");
+  const bool wants_translation = o.source != TranslationOptions::Source::kNone;
+  Require(!wants_translation || !o.depth.is_far(),
+          "camera translation needs the scene depth: --depth Z or --depth-grid FILE");
+  Require(o.depth.is_far() || !source.empty() || has_centre,
+          "a scene depth needs a source of translation: --rotation-centre X,Y,Z or "
+          "--translation accel");
+  return o;
+}
+
 }  // namespace unshake::cli

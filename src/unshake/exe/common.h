@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "unshake/motion/translation_source.h"
 #include "unshake/sensor/camera.h"
 #include "unshake/util/progress.h"
 
@@ -32,6 +33,16 @@ struct ExposureArgs {
   // The camera JSON with command-line overrides, and the exposure.
   Camera LoadCamera() const;
   Exposure MakeExposure(const Camera& camera) const;
+};
+
+// The scene-depth and camera-translation options (docs/translation.md).
+struct TranslationArgs {
+  double depth_m = NAN;
+  std::string depth_grid, source;
+  std::vector<double> rotation_centre;
+
+  void Add(CLI::App& app);
+  TranslationOptions Make() const;
 };
 
 }  // namespace unshake::cli

@@ -14,13 +14,15 @@ namespace {
 struct KernelsArgs {
   std::string output, photo, report;
   ExposureArgs exposure;
+  TranslationArgs translation;
 };
 
 void RunKernels(const KernelsArgs& a) {
-  CheckOutput(a.output, {a.photo, a.exposure.imu, a.exposure.camera});
+  CheckOutput(a.output, {a.photo, a.exposure.imu, a.exposure.camera, a.translation.depth_grid});
   PhotoOptions options;
   options.camera = a.exposure.LoadCamera();
   options.exposure = a.exposure.MakeExposure(options.camera);
+  options.translation = a.translation.Make();
   const ImuLog log = ReadImuLog(a.exposure.imu, ParseImuFormat(a.exposure.imu_format));
   cv::Mat background;
   if (!a.photo.empty()) {
@@ -37,6 +39,7 @@ void AddKernelsCommand(CLI::App& app) {
   auto args = std::make_shared<KernelsArgs>();
   CLI::App* cmd = app.add_subcommand("kernels", "draw the kernel field of an exposure");
   args->exposure.Add(*cmd);
+  args->translation.Add(*cmd);
   cmd->add_option("-o,--output", args->output, "the picture (PNG)")->required();
   cmd->add_option("--photo", args->photo, "draw over this photo")->check(CLI::ExistingFile);
   cmd->add_option("--report", args->report, "write the kernel extents as JSON");

@@ -20,13 +20,14 @@ struct PhotoArgs {
   bool linear = false;
   double noise = -1;
   ExposureArgs exposure;
+  TranslationArgs translation;
   std::vector<double> gyro_bias;  // --gyro-bias BX,BY,BZ (rad/s, IMU axes)
   bool calibrate = false;         // --calibrate given
   std::string calibrate_targets;  // its optional list
 };
 
 void RunPhoto(const PhotoArgs& a) {
-  CheckOutput(a.output, {a.input, a.exposure.imu, a.exposure.camera});
+  CheckOutput(a.output, {a.input, a.exposure.imu, a.exposure.camera, a.translation.depth_grid});
   if (!a.report.empty()) CheckOutput(a.report, {a.input, a.exposure.imu, a.exposure.camera});
   if (!a.kernels.empty()) CheckOutput(a.kernels, {a.input, a.exposure.imu, a.exposure.camera});
   if (!a.compare.empty()) CheckOutput(a.compare, {a.input, a.exposure.imu, a.exposure.camera});
@@ -35,6 +36,7 @@ void RunPhoto(const PhotoArgs& a) {
   options.deconv.noise_sigma = a.noise;
   const Camera camera = a.exposure.LoadCamera();
   options.exposure = a.exposure.MakeExposure(camera);
+  options.translation = a.translation.Make();
   const ImuLog log = ReadImuLog(a.exposure.imu, ParseImuFormat(a.exposure.imu_format));
   const cv::Mat blurred = ReadImage(a.input, a.linear);
   std::string scaled;
@@ -74,6 +76,7 @@ void AddPhotoCommand(CLI::App& app) {
       ->check(CLI::ExistingFile);
   cmd->add_option("-o,--output", args->output, "the deblurred photo")->required();
   args->exposure.Add(*cmd);
+  args->translation.Add(*cmd);
   cmd->add_option("--method", args->method, "auto, wiener, gauss, rl, hl");
   cmd->add_option("--noise", args->noise, "noise sigma in linear light (default: estimated)");
   cmd->add_flag("--linear", args->linear, "the photo holds linear values, not sRGB");

@@ -4,7 +4,6 @@
 #include "unshake/exe/commands.h"
 #include "unshake/exe/common.h"
 #include "unshake/image/image_io.h"
-#include "unshake/motion/camera_motion.h"
 #include "unshake/pipeline/photo_pipeline.h"
 #include "unshake/sensor/imu_readers.h"
 #include "unshake/sim/simulate.h"
@@ -18,21 +17,23 @@ struct SimulateArgs {
   uint64_t seed = 0;
   bool linear = false;
   ExposureArgs exposure;
+  TranslationArgs translation;
 };
 
 void RunSimulate(const SimulateArgs& a) {
-  CheckOutput(a.output, {a.input, a.exposure.imu, a.exposure.camera});
+  CheckOutput(a.output, {a.input, a.exposure.imu, a.exposure.camera, a.translation.depth_grid});
   const Camera camera = a.exposure.LoadCamera();
-  const Exposure exposure = a.exposure.MakeExposure(camera);
+  PhotoOptions photo;  // the motion is the photo pipeline's, so kernels match the simulation
+  photo.exposure = a.exposure.MakeExposure(camera);
+  photo.translation = a.translation.Make();
   const ImuLog log = ReadImuLog(a.exposure.imu, ParseImuFormat(a.exposure.imu_format));
   const cv::Mat sharp = ReadImage(a.input, a.linear);
-  const Camera cam = CameraForImage(camera, sharp.cols, sharp.rows);
-  const CameraMotion motion = CameraMotion::FromGyro(log, exposure.start_ns, exposure.end_ns(),
-                                                     GyroIntegrationOptions::FromCamera(cam));
+  photo.camera = CameraForImage(camera, sharp.cols, sharp.rows);
+  const CameraMotion motion = PhotoMotion(log, photo);
   SimulateOptions options;
   options.noise_sigma = a.noise;
   options.seed = a.seed;
-  const cv::Mat blurred = SimulateBlur(sharp, motion, cam, exposure, options);
+  const cv::Mat blurred = SimulateBlur(sharp, motion, photo.camera, photo.exposure, options);
   WriteImage(a.output, blurred, {.bit_depth = 8, .linear = a.linear});
 }
 }  // namespace
@@ -44,6 +45,7 @@ void AddSimulateCommand(CLI::App& app) {
   cmd->add_option("SHARP", args->input, "the sharp photo")->required()->check(CLI::ExistingFile);
   cmd->add_option("-o,--output", args->output, "the blurred photo")->required();
   args->exposure.Add(*cmd);
+  args->translation.Add(*cmd);
   cmd->add_option("--noise", args->noise, "Gaussian noise sigma in linear light");
   cmd->add_option("--seed", args->seed, "noise seed");
   cmd->add_flag("--linear", args->linear, "the images hold linear values, not sRGB");

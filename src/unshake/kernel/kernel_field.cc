@@ -124,17 +124,22 @@ KernelField BuildKernelField(const CameraMotion& motion, const Camera& camera,
   for (int ty = 0; ty < grid.height; ++ty) {
     constexpr int kProbe = 64;
     const double y = layout.TileCentre(0, ty).y();
-    const std::vector<Eigen::Matrix3d> probe = RowWarps(motion, camera, exposure, y, kProbe);
+    const std::vector<RowWarp> probe = RowWarps(motion, camera, exposure, y, kProbe);
+    // Each tile sees the scene at its own depth (translation only).
+    auto inverse_depth = [&](int tx) {
+      return WarpInverseDepth(motion, camera, layout.TileCentre(tx, ty));
+    };
     double step = 0;
     for (int tx = 0; tx < grid.width; ++tx) {
-      step = std::max(step, WarpTrajectory(probe, layout.TileCentre(tx, ty)).MaxStepPx());
+      step = std::max(
+          step, WarpTrajectory(probe, layout.TileCentre(tx, ty), inverse_depth(tx)).MaxStepPx());
     }
     const int samples = DenseSampleCount(kProbe, step, options.max_sample_step_px);
-    const std::vector<Eigen::Matrix3d> warps =
+    const std::vector<RowWarp> warps =
         samples == kProbe ? probe : RowWarps(motion, camera, exposure, y, samples);
     for (int tx = 0; tx < grid.width; ++tx) {
       kernels[ty * grid.width + tx] =
-          RasterizePsf(WarpTrajectory(warps, layout.TileCentre(tx, ty)));
+          RasterizePsf(WarpTrajectory(warps, layout.TileCentre(tx, ty), inverse_depth(tx)));
     }
   }
   return KernelField(camera.width, camera.height, grid.width, grid.height, std::move(kernels));

@@ -21,30 +21,41 @@ double Trajectory::MaxExtentPx() const {
   return extent;
 }
 
-std::vector<Eigen::Matrix3d> RowWarps(const CameraMotion& motion, const Camera& camera,
-                                      const Exposure& exposure, double y, int samples) {
+std::vector<RowWarp> RowWarps(const CameraMotion& motion, const Camera& camera,
+                              const Exposure& exposure, double y, int samples) {
   Require(samples > 0, "trajectory needs at least one sample");
   const Eigen::Matrix3d K = camera.K();
   const Eigen::Matrix3d K_inv = K.inverse();
   const int64_t t_ref = exposure.reference_ns();
   const int64_t row_start = exposure.RowStartNs(y, camera.height);
-  std::vector<Eigen::Matrix3d> warps(samples);
+  const bool translation = motion.has_translation();
+  std::vector<RowWarp> warps(samples);
   for (int j = 0; j < samples; ++j) {
     const int64_t t =
         row_start + std::llround((j + 0.5) / samples * static_cast<double>(exposure.duration_ns));
-    warps[j] = K * motion.RefFromCam(t_ref, t) * K_inv;
+    warps[j].rotation_px = K * motion.RefFromCam(t_ref, t) * K_inv;
+    if (translation) {
+      const Eigen::Vector3d tau = motion.RefDisplacement(t_ref, t);
+      warps[j].translation_px = K * tau;
+      warps[j].translation_z_m = tau.z();
+    }
   }
   return warps;
 }
 
-Trajectory WarpTrajectory(const std::vector<Eigen::Matrix3d>& warps, const Eigen::Vector2d& p) {
+double WarpInverseDepth(const CameraMotion& motion, const Camera& camera,
+                        const Eigen::Vector2d& p) {
+  return motion.has_translation() ? motion.depth().InverseDepthAt(p, camera.width, camera.height)
+                                  : 0.0;
+}
+
+Trajectory WarpTrajectory(const std::vector<RowWarp>& warps, const Eigen::Vector2d& p,
+                          double inverse_depth_m) {
   Trajectory trajectory;
   trajectory.displacement_px.resize(warps.size());
   trajectory.weight.assign(warps.size(), 1.0);
-  const Eigen::Vector3d ph(p.x(), p.y(), 1.0);
   for (std::size_t j = 0; j < warps.size(); ++j) {
-    const Eigen::Vector3d h = warps[j] * ph;
-    trajectory.displacement_px[j] = p - h.head<2>() / h.z();
+    trajectory.displacement_px[j] = p - warps[j].Apply(p, inverse_depth_m);
   }
   return trajectory;
 }
@@ -59,7 +70,8 @@ int DenseSampleCount(int probe_samples, double probe_step_px, double max_step_px
 
 Trajectory PixelTrajectory(const CameraMotion& motion, const Camera& camera,
                            const Exposure& exposure, const Eigen::Vector2d& p, int samples) {
-  return WarpTrajectory(RowWarps(motion, camera, exposure, p.y(), samples), p);
+  return WarpTrajectory(RowWarps(motion, camera, exposure, p.y(), samples), p,
+                        WarpInverseDepth(motion, camera, p));
 }
 
 Trajectory DenseTrajectory(const CameraMotion& motion, const Camera& camera,

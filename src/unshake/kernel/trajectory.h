@@ -1,5 +1,6 @@
 // Where a pixel's light comes from during its exposure: d(t) = p - q(t), with
-// q(t) = π(K R(t_ref)^T R(t) K^-1 p) (DESIGN.md, "Conventions").
+// q(t) = π(K R(t_ref)^T R(t) K^-1 p) (DESIGN.md, "Conventions"), plus the parallax of the
+// camera's translation when the motion has one (docs/translation.md).
 #pragma once
 
 #include <Eigen/Core>
@@ -20,13 +21,35 @@ struct Trajectory {
   double MaxExtentPx() const;  // the largest |d| component
 };
 
-// The warps p -> q(t) = π(H_j p), H_j = K R(t_ref)^T R(t_j) K^-1, at `samples` midpoint times
-// t_j of the exposure window of row `y`. Pixels of one row share them.
-std::vector<Eigen::Matrix3d> RowWarps(const CameraMotion& motion, const Camera& camera,
-                                      const Exposure& exposure, double y, int samples);
+// One sample time's warp p -> q = π(h). With A = K R(t_ref)^T R(t) K^-1, τ the camera centre's
+// displacement (cam(t_ref) axes) and ρ = 1/Z the inverse depth of the fronto-parallel scene
+// plane the pixel sees: h = A p + (A p)_z ρ / (1 - ρ τ_z) K τ. Without translation, h = A p.
+struct RowWarp {
+  Eigen::Matrix3d rotation_px;                               // A
+  Eigen::Vector3d translation_px = Eigen::Vector3d::Zero();  // K τ (px·m)
+  double translation_z_m = 0;                                // τ_z
 
-// The displacements d_j = p - q_j of pixel `p` under those warps.
-Trajectory WarpTrajectory(const std::vector<Eigen::Matrix3d>& warps, const Eigen::Vector2d& p);
+  Eigen::Vector2d Apply(const Eigen::Vector2d& p, double inverse_depth_m) const {
+    Eigen::Vector3d h = rotation_px * Eigen::Vector3d(p.x(), p.y(), 1.0);
+    if (inverse_depth_m != 0) {
+      h += (h.z() * inverse_depth_m / (1 - inverse_depth_m * translation_z_m)) * translation_px;
+    }
+    return h.head<2>() / h.z();
+  }
+};
+
+// The warps at `samples` midpoint times t_j of the exposure window of row `y`. Pixels of one
+// row share them.
+std::vector<RowWarp> RowWarps(const CameraMotion& motion, const Camera& camera,
+                              const Exposure& exposure, double y, int samples);
+
+// The inverse depth the warps use at pixel `p`: the motion's scene depth there, or 0 (far)
+// when the motion has no translation.
+double WarpInverseDepth(const CameraMotion& motion, const Camera& camera, const Eigen::Vector2d& p);
+
+// The displacements d_j = p - q_j of pixel `p`, seeing the scene at `inverse_depth_m`.
+Trajectory WarpTrajectory(const std::vector<RowWarp>& warps, const Eigen::Vector2d& p,
+                          double inverse_depth_m = 0);
 
 // The samples needed so that consecutive displacements are at most `max_step_px` apart, given
 // a trajectory of `probe_samples` samples whose largest step was `probe_step_px`.

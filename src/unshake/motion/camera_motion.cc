@@ -94,4 +94,29 @@ Eigen::Matrix3d CameraMotion::RefFromCam(int64_t t_ref_ns, int64_t t_ns) const {
   return (WorldFromCam(t_ref_ns).conjugate() * WorldFromCam(t_ns)).toRotationMatrix();
 }
 
+void CameraMotion::SetTranslation(CameraTranslation translation, SceneDepth depth) {
+  translation_ = std::move(translation);
+  depth_ = std::move(depth);
+}
+
+bool CameraMotion::has_translation() const {
+  return translation_.kind() != CameraTranslation::Kind::kNone && !depth_.is_far();
+}
+
+Eigen::Vector3d CameraMotion::RefDisplacement(int64_t t_ref_ns, int64_t t_ns) const {
+  switch (translation_.kind()) {
+    case CameraTranslation::Kind::kNone:
+      return Eigen::Vector3d::Zero();
+    case CameraTranslation::Kind::kPivot: {
+      // The pivot r stays still: R(t) r + c(t) = const, so τ = (I - R_ref^T R(t)) r.
+      const Eigen::Vector3d& r = translation_.pivot_cam_m();
+      return r - RefFromCam(t_ref_ns, t_ns) * r;
+    }
+    case CameraTranslation::Kind::kSamples:
+      return WorldFromCam(t_ref_ns).conjugate() *
+             (translation_.PositionWorld(t_ns) - translation_.PositionWorld(t_ref_ns));
+  }
+  return Eigen::Vector3d::Zero();
+}
+
 }  // namespace unshake

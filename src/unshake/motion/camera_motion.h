@@ -1,5 +1,6 @@
 // Camera orientation over time from the gyro: R(t) maps camera coordinates to world
-// coordinates and obeys dR/dt = R [ω_cam]× (DESIGN.md, "Conventions").
+// coordinates and obeys dR/dt = R [ω_cam]× (DESIGN.md, "Conventions"). Optionally also the
+// camera centre's translation and the scene depth it is seen against (docs/translation.md).
 #pragma once
 
 #include <Eigen/Core>
@@ -7,6 +8,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "unshake/motion/scene_depth.h"
+#include "unshake/motion/translation.h"
 #include "unshake/sensor/camera.h"
 #include "unshake/sensor/imu_log.h"
 
@@ -39,6 +42,17 @@ class CameraMotion {
   // Angular rate in camera axes at t (linear between samples).
   Eigen::Vector3d RateCam(int64_t t_ns) const;
 
+  // Adds translation. It moves the image by about f·|τ|/Z, so it needs the scene's depth; with
+  // none or a far scene (the default) only rotation moves the image, exactly as before.
+  void SetTranslation(CameraTranslation translation, SceneDepth depth);
+  // Whether translation moves the image: a translation and a depth that is not far.
+  bool has_translation() const;
+  const CameraTranslation& translation() const { return translation_; }
+  const SceneDepth& depth() const { return depth_; }
+  // τ = R(t_ref)^T (c(t) - c(t_ref)): the camera centre's displacement from t_ref to t, in the
+  // axes of the camera at t_ref, metres (zero without translation).
+  Eigen::Vector3d RefDisplacement(int64_t t_ref_ns, int64_t t_ns) const;
+
   int64_t begin_ns() const { return t_ns_.front(); }
   int64_t end_ns() const { return t_ns_.back(); }
 
@@ -46,6 +60,8 @@ class CameraMotion {
   std::vector<int64_t> t_ns_;
   std::vector<Eigen::Vector3d> rate_;
   std::vector<Eigen::Quaterniond> world_from_cam_;  // at t_ns_
+  CameraTranslation translation_;
+  SceneDepth depth_;
 };
 
 // The rotation exp([v]×), for a rotation vector v in radians.

@@ -32,12 +32,33 @@ Camera CameraForImage(const Camera& camera, int width, int height, std::string* 
   return scaled;
 }
 
-static CameraMotion PhotoMotion(const ImuLog& log, const PhotoOptions& options) {
+CameraMotion PhotoMotion(const ImuLog& log, const PhotoOptions& options,
+                         TranslationSummary* translation) {
   options.camera.Validate();
   options.exposure.Validate();
   GyroIntegrationOptions gyro = GyroIntegrationOptions::FromCamera(options.camera);
   gyro.gyro_bias_rad_s = options.gyro_bias_rad_s;
-  return CameraMotion::FromGyro(log, options.exposure.start_ns, options.exposure.end_ns(), gyro);
+  const Exposure& e = options.exposure;
+  CameraMotion motion = CameraMotion::FromGyro(log, e.start_ns, e.end_ns(), gyro);
+  const TranslationSummary summary =
+      AddTranslation(motion, log, e.start_ns, e.end_ns(), gyro, options.translation);
+  if (translation) *translation = summary;
+  return motion;
+}
+
+nlohmann::json DescribeTranslation(const TranslationSummary& t) {
+  auto vector = [](const Eigen::Vector3d& v) { return nlohmann::json{v.x(), v.y(), v.z()}; };
+  nlohmann::json j = {{"source", t.source}, {"depth", t.depth}};
+  if (t.source == "rotation-centre") j["rotation_centre_m"] = vector(t.rotation_centre_cam_m);
+  if (t.accel) {
+    j["accel"] = {{"gravity_cam_m_s2", vector(t.accel->gravity_cam_m_s2)},
+                  {"gravity_m_s2", t.accel->gravity_cam_m_s2.norm()},
+                  {"initial_velocity_cam_m_s", vector(t.accel->initial_velocity_cam_m_s)},
+                  {"max_displacement_m", t.accel->max_displacement_m},
+                  {"window_s", (t.accel->window_end_ns - t.accel->window_begin_ns) * 1e-9},
+                  {"samples", t.accel->samples}};
+  }
+  return j;
 }
 
 KernelField PhotoKernelField(const ImuLog& log, const PhotoOptions& options) {
@@ -130,7 +151,8 @@ PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOp
   PhotoResult result;
   timer.Start("kernels");
   ReportProgress(options.progress, "kernels", 0);
-  const CameraMotion motion = PhotoMotion(log, options);
+  TranslationSummary translation;
+  const CameraMotion motion = PhotoMotion(log, options, &translation);
   result.field = BuildKernelField(motion, options.camera, options.exposure, options.kernels);
   // Restoring tiles much smaller than their FFT margins wastes most of the work, and measured
   // no better (docs/photo.md): restore on a grid of tiles at least half the kernel size.
@@ -163,6 +185,7 @@ PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOp
                    {"guard", {{"decision", "deblurred"}, {"reason", "no guard stage yet"}}},
                    {"seconds", timer.seconds()},
                    {"warnings", result.warnings}};
+  result.report["translation"] = DescribeTranslation(translation);
   return result;
 }
 

@@ -9,6 +9,7 @@
 
 #include "unshake/calib/online_calibration.h"
 #include "unshake/kernel/kernel_field.h"
+#include "unshake/motion/translation_source.h"
 #include "unshake/restore/deconvolve.h"
 #include "unshake/sensor/camera.h"
 #include "unshake/sensor/imu_log.h"
@@ -19,6 +20,8 @@ struct PhotoOptions {
   Camera camera;      // of the photo's size (see CameraForImage)
   Exposure exposure;  // on the camera clock
   Eigen::Vector3d gyro_bias_rad_s = Eigen::Vector3d::Zero();
+  // Camera translation and scene depth (docs/translation.md); off (a far scene) by default.
+  TranslationOptions translation;
   KernelFieldOptions kernels;
   // The smallest tile restoration runs on (0: RestorationTilePx of the field).
   int restore_tile_px = 0;
@@ -37,6 +40,14 @@ struct PhotoResult {
   std::vector<std::string> warnings;
   nlohmann::json report;  // DESIGN.md's --report content
 };
+
+// The camera motion of the exposure: the gyro's rotation, plus translation when `options` ask
+// for it (`translation` then says what was used).
+CameraMotion PhotoMotion(const ImuLog& log, const PhotoOptions& options,
+                         TranslationSummary* translation = nullptr);
+
+// The report's "translation" entry.
+nlohmann::json DescribeTranslation(const TranslationSummary& translation);
 
 // The kernel field of the exposure described by `options` (validates coverage of the log).
 KernelField PhotoKernelField(const ImuLog& log, const PhotoOptions& options);

@@ -17,9 +17,14 @@ void SimulateOptions::Validate() const {
 int SimulationSubsamples(const CameraMotion& motion, const Camera& camera, const Exposure& exposure,
                          double max_step_px) {
   constexpr int kProbe = 64;
+  // Rotation moves the image most at corners and edges; with a depth grid the nearest part of
+  // the scene can be anywhere, so translation probes a finer grid.
+  const int probes = motion.has_translation() ? 9 : 3;
   double step = 0;
-  for (double y : {0.0, (camera.height - 1) / 2.0, camera.height - 1.0}) {
-    for (double x : {0.0, (camera.width - 1) / 2.0, camera.width - 1.0}) {
+  for (int j = 0; j < probes; ++j) {
+    const double y = (camera.height - 1.0) * j / (probes - 1);
+    for (int i = 0; i < probes; ++i) {
+      const double x = (camera.width - 1.0) * i / (probes - 1);
       step = std::max(step, PixelTrajectory(motion, camera, exposure, {x, y}, kProbe).MaxStepPx());
     }
   }
@@ -41,21 +46,20 @@ cv::Mat SimulateBlur(const cv::Mat& latent, const CameraMotion& motion, const Ca
   const int n = SimulationSubsamples(motion, camera, exposure, options.max_step_px);
   const int ch = latent.channels();
   const int w = latent.cols, h = latent.rows;
-  const Eigen::Matrix3d K = camera.K(), K_inv = K.inverse();
-  const int64_t t_ref = exposure.reference_ns();
   cv::Mat out(latent.size(), latent.type());
 #pragma omp parallel for schedule(dynamic, 4)
   for (int y = 0; y < h; ++y) {
     std::vector<double> acc(static_cast<std::size_t>(w) * ch, 0.0);
-    const int64_t row_start = exposure.RowStartNs(y, h);
+    // The kernels' own warps (trajectory.h), so that both describe the same physics; each pixel
+    // sees the scene at the depth there.
+    const std::vector<RowWarp> warps = RowWarps(motion, camera, exposure, y, n);
+    std::vector<double> inverse_depth(w);
+    for (int x = 0; x < w; ++x) inverse_depth[x] = WarpInverseDepth(motion, camera, {x, y});
     for (int j = 0; j < n; ++j) {
-      const int64_t t =
-          row_start + std::llround((j + 0.5) / n * static_cast<double>(exposure.duration_ns));
-      const Eigen::Matrix3d H = K * motion.RefFromCam(t_ref, t) * K_inv;
       for (int x = 0; x < w; ++x) {
-        const Eigen::Vector3d q = H * Eigen::Vector3d(x, y, 1.0);
-        const double qx = std::clamp(q.x() / q.z(), 0.0, w - 1.0);
-        const double qy = std::clamp(q.y() / q.z(), 0.0, h - 1.0);
+        const Eigen::Vector2d q = warps[j].Apply({x, y}, inverse_depth[x]);
+        const double qx = std::clamp(q.x(), 0.0, w - 1.0);
+        const double qy = std::clamp(q.y(), 0.0, h - 1.0);
         const int x0 = std::min(static_cast<int>(qx), w - 2 < 0 ? 0 : w - 2);
         const int y0 = std::min(static_cast<int>(qy), h - 2 < 0 ? 0 : h - 2);
         const int x1 = std::min(x0 + 1, w - 1), y1 = std::min(y0 + 1, h - 1);

@@ -1,6 +1,7 @@
 // The blur simulator: DESIGN.md's physics, directly. Each row is exposed over its own window;
 // at dense sub-sample times the latent is warped by q(t) and the views are averaged in linear
-// light; then noise. (8-bit quantization happens when the result is written.)
+// light; then noise. (8-bit quantization happens when the result is written.) With camera
+// translation (docs/translation.md) each pixel also moves with the scene depth it sees.
 #pragma once
 
 #include <cstdint>

@@ -46,6 +46,38 @@ TEST(Simulate, AgreesWithTheKernelFieldOnARealPhotoAndRealGyro) {
   EXPECT_LT(Psnr(sharp, simulated, border), 30.0);
 }
 
+// The same with translation: the camera turns about a wrist behind and below it, in front of a
+// near scene whose depth varies across the frame (docs/translation.md).
+TEST(Simulate, AgreesWithTheKernelFieldWithTranslationAndADepthGrid) {
+  UNSHAKE_REQUIRE_DATA(photo, "demo_images/coffee.png");
+  UNSHAKE_REQUIRE_DATA(gyro, "phone_gyro/gyro_train.txt");
+  const cv::Mat sharp = ReadImage(photo);
+  const ImuLog log = ReadImuLog(gyro);
+  const Camera cam = CameraFor(sharp, 550, 0.02);
+  Exposure e;
+  e.start_ns = log.begin_ns() + SecondsToNs(20.0);
+  e.duration_ns = SecondsToNs(0.06);
+  e.readout_ns = cam.readout_ns;
+  const CameraMotion rotation = CameraMotion::FromGyro(log, e.start_ns, e.end_ns(), {});
+  CameraMotion motion = rotation;
+  motion.SetTranslation(CameraTranslation::AboutPivot({0.0, 0.08, -0.3}),
+                        SceneDepth::Grid(3, 2, {0.15, 0.25, 0.4, 0.2, 0.3, 0.6}));
+  KernelFieldOptions fine;
+  fine.max_neighbour_difference_px = 0.25;
+  const KernelField field = BuildKernelField(motion, cam, e, fine);
+  const cv::Mat simulated = SimulateBlur(sharp, motion, cam, e);
+  const cv::Mat convolved = ApplyKernelField(sharp, field);
+  const int border = std::max(field.MaxRadiusX(), field.MaxRadiusY()) + 2;
+  const double agreement = Psnr(simulated, convolved, border);
+  std::printf("with translation: simulate vs kernel field: %.1f dB (%dx%d tiles, border %d px)\n",
+              agreement, field.tiles_x(), field.tiles_y(), border);
+  EXPECT_GE(agreement, 40.0);
+  // The translation is really there: rotation alone would be a different blur.
+  const double without = Psnr(SimulateBlur(sharp, rotation, cam, e), simulated, border);
+  std::printf("with vs without translation: %.1f dB\n", without);
+  EXPECT_LT(without, 35.0);
+}
+
 TEST(Simulate, NoiseIsSeededAndOfTheRequestedLevel) {
   const cv::Mat flat(64, 64, CV_32FC1, cv::Scalar(0.5));
   Camera cam = CameraFor(flat, 50, 0);
