@@ -157,7 +157,10 @@ def timing(args):
     bpath, kpath, opath = f"{tmp}/b.png", f"{tmp}/k.csv", f"{tmp}/o.png"
     write8(bpath, blurred)
     np.savetxt(kpath, k, delimiter=",", fmt="%.10g")
+    gt = gt[:1080, :1920]
+    write8(f"{tmp}/gt.png", gt)
     ours = min(run_unshake(args.unshake, bpath, kpath, opath, None) for _ in range(3))
+    ours_psnr = psnr(gt, read_srgb(opath))
     t = time.perf_counter()
     lin = to_linear(read_srgb(bpath))
     out = np.empty_like(lin)
@@ -166,8 +169,11 @@ def timing(args):
         out[:, :, c] = richardson_lucy(np.pad(lin[:, :, c], p, mode="reflect"), k, num_iter=30)[p:-p, p:-p]
     write8(f"{tmp}/peer.png", to_srgb(out))
     peer = time.perf_counter() - t
+    # The same image's quality, so a speed change that costs PSNR shows up here too.
     print(json.dumps({"image": "1920x1080 RGB", "kernel": "lai1 31px", "unshake_default_s": round(ours, 3),
-                      "skimage_rl30_s": round(peer, 3), "speedup": round(peer / ours, 1)}))
+                      "skimage_rl30_s": round(peer, 3), "speedup": round(peer / ours, 1),
+                      "psnr_blurred": round(psnr(gt, blurred), 2), "psnr_unshake": round(ours_psnr, 2),
+                      "psnr_skimage": round(psnr(gt, read_srgb(f"{tmp}/peer.png")), 2), "dir": tmp}))
 
 
 def main():

@@ -12,7 +12,7 @@ namespace unshake::cli {
 
 namespace {
 struct DeconvolveArgs {
-  std::string input, kernel, output, method = "auto";
+  std::string input, kernel, output, method = "auto", colour = "auto";
   double noise = -1, regularization = -1, alpha = 2.0 / 3.0;
   int iterations = 0, cg_iterations = -1;
   bool no_boundary = false, summary = false, no_refill = false;
@@ -30,6 +30,9 @@ void RunDeconvolve(const DeconvolveArgs& a) {
   options.cg_iterations = a.cg_iterations;
   options.unknown_boundary = !a.no_boundary;
   if (a.no_refill) options.hl_refill = 0;
+  options.colour = a.colour == "rgb"           ? DeconvColour::kPerChannel
+                   : a.colour == "luma-chroma" ? DeconvColour::kLumaChroma
+                                               : DeconvColour::kAuto;
   options.progress = TerminalProgress();
   const cv::Mat kernel = ReadKernel(a.kernel);
   const cv::Mat blurred = ReadImage(a.input, a.linear);
@@ -59,6 +62,9 @@ void AddDeconvolveCommand(CLI::App& app) {
       ->check(CLI::ExistingFile);
   cmd->add_option("-o,--output", args->output, "the restored image")->required();
   cmd->add_option("--method", args->method, "auto, wiener, gauss, rl, hl");
+  cmd->add_option("--colour", args->colour,
+                  "auto, rgb (per channel) or luma-chroma (hl on luminance, gauss on chroma)")
+      ->check(CLI::IsMember({"auto", "rgb", "luma-chroma"}));
   cmd->add_option("--noise", args->noise, "noise sigma in linear light (default: estimated)");
   cmd->add_option("--iterations", args->iterations,
                   "iterations for rl and hl (default: the method's)");

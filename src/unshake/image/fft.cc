@@ -2,6 +2,9 @@
 
 #include <fftw3.h>
 #include <omp.h>
+#include <sys/mman.h>
+
+#include <cstdlib>
 
 #include <map>
 #include <memory>
@@ -24,13 +27,32 @@ int FastFftSize(int n) {
   }
 }
 
+int EfficientFftSize(int n) {
+  Require(n > 0, "FFT size must be positive");
+  for (int m = n;; ++m) {
+    int r = m, sevens = 0;
+    for (int p : {2, 3, 5, 7}) {
+      while (r % p == 0) {
+        r /= p;
+        sevens += p == 7;
+      }
+    }
+    if (r == 1 && sevens <= 1) return m;
+  }
+}
+
 void* FftMalloc(std::size_t bytes) {
-  void* p = fftwf_malloc(bytes == 0 ? 1 : bytes);
-  if (p == nullptr) throw std::bad_alloc();
+  constexpr std::size_t kHuge = std::size_t{2} << 20;
+  const bool huge = bytes >= 2 * kHuge;
+  void* p = nullptr;
+  if (posix_memalign(&p, huge ? kHuge : 64, bytes == 0 ? 1 : bytes) != 0 || p == nullptr) {
+    throw std::bad_alloc();
+  }
+  if (huge) madvise(p, bytes / kHuge * kHuge, MADV_HUGEPAGE);  // advice only
   return p;
 }
 
-void FftFree(void* p) { fftwf_free(p); }
+void FftFree(void* p) { std::free(p); }
 
 namespace {
 // FFTW's planner is not thread-safe; execution of an existing plan is.

@@ -12,7 +12,12 @@ using Complex = std::complex<float>;
 
 // The smallest n' >= n whose prime factors are 2, 3, 5 and 7: FFTs of such sizes are fast.
 int FastFftSize(int n);
+// The same with at most one factor 7: FFTW's size-7 codelets are slower, and 7² sizes
+// measured ~1.7× slower per pixel than nearby 2·3·5 ones (1176×2016 vs 1152×2000).
+int EfficientFftSize(int n);
 
+// Aligned for SIMD; blocks of several MB are also 2 MB-aligned and advised as transparent
+// huge pages, so first touching an FFT window costs a few faults instead of thousands.
 void* FftMalloc(std::size_t bytes);
 void FftFree(void* p);
 

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <numeric>
 #include <numbers>
 #include <opencv2/imgproc.hpp>
 
@@ -52,6 +54,8 @@ void DeconvOptions::Validate() const {
   Require(boundary_regularization_scale >= 1 && boundary_regularization_scale <= 1e6,
           "deconvolution: boundary regularization scale must be in [1, 1e6]");
   Require(saturation_level > 0, "deconvolution: saturation level must be positive");
+  Require(chroma_regularization_scale > 0 && chroma_regularization_scale <= 1e4,
+          "deconvolution: chroma regularization scale must be in (0, 1e4]");
   Require(rl_tv_weight >= 0 && rl_tv_weight < 0.1, "deconvolution: TV weight must be in [0, 0.1)");
 }
 
@@ -79,7 +83,6 @@ double AutoHyperLaplacianWeight(double sigma, const KernelField& /*field*/) {
 }
 
 namespace {
-
 // Copies `rect` of a single-channel image into `out` (rect's size), reflecting outside.
 void ExtractReflected(const cv::Mat& channel, const cv::Rect& rect, float* out) {
   std::vector<int> xs(rect.width);
@@ -134,6 +137,32 @@ void BuildMask(const cv::Mat& clipped, const cv::Rect& window, int rx, int ry, f
   }
 }
 
+// The orthonormal opponent transform of three channels, in place: (a+b+c)/√3, (a−c)/√2,
+// (a−2b+c)/√6. Orthonormal, so white noise stays white with the same σ; `inverse` undoes it.
+void OpponentTransform(std::vector<cv::Mat>& ch, bool inverse) {
+  const float s3 = static_cast<float>(1 / std::sqrt(3.0)), s2 = static_cast<float>(1 / std::sqrt(2.0)),
+              s6 = static_cast<float>(1 / std::sqrt(6.0));
+  const int rows = ch[0].rows, cols = ch[0].cols;
+#pragma omp parallel for schedule(static)
+  for (int y = 0; y < rows; ++y) {
+    float* p0 = ch[0].ptr<float>(y);
+    float* p1 = ch[1].ptr<float>(y);
+    float* p2 = ch[2].ptr<float>(y);
+    for (int x = 0; x < cols; ++x) {
+      const float a = p0[x], b = p1[x], c = p2[x];
+      if (!inverse) {
+        p0[x] = s3 * (a + b + c);
+        p1[x] = s2 * (a - c);
+        p2[x] = s6 * (a - 2 * b + c);
+      } else {  // the transpose
+        p0[x] = s3 * a + s2 * b + s6 * c;
+        p1[x] = s3 * a - 2 * s6 * c;
+        p2[x] = s3 * a - s2 * b + s6 * c;
+      }
+    }
+  }
+}
+
 }  // namespace
 
 DeconvResult DeconvolveField(const cv::Mat& blurred, const KernelField& field,
@@ -157,11 +186,15 @@ DeconvResult DeconvolveField(const cv::Mat& blurred, const KernelField& field,
                             : AutoRegularization(hl ? DeconvMethod::kGauss : summary.method,
                                                  summary.noise_sigma, field);
   summary.regularization = hl ? 1.0 / hl_weight : lambda;
-  summary.iterations = options.iterations;
   const double pixels = static_cast<double>(field.width()) * field.height();
   const int cg_iterations =
       options.cg_iterations >= 0 ? options.cg_iterations : (pixels <= kRefillPixels ? 8 : 4);
   const bool refill = options.hl_refill < 0 ? pixels <= kRefillPixels : options.hl_refill > 0;
+  // hl continuation steps (all ending at the same β): measured, refilling the border data
+  // needs the early steps (5 instead of 8 lose 0.2 dB on the issue-3 set), without refill 5
+  // steps from β = 22.6 match 8 from β = 1 (1080p: 32.82 vs 32.74 dB) at 5/8 of the FFTs.
+  const int hl_steps = hl ? (refill ? 8 : 5) : 0;
+  summary.iterations = options.iterations > 0 ? options.iterations : hl_steps;
 
   // Clipped pixels: the brightest channel at or above the saturation level.
   cv::Mat clipped;
@@ -175,6 +208,8 @@ DeconvResult DeconvolveField(const cv::Mat& blurred, const KernelField& field,
 
   std::vector<cv::Mat> channels;
   cv::split(blurred, channels);
+  summary.luma_chroma = channels.size() == 3 && options.colour == DeconvColour::kLumaChroma;
+  if (summary.luma_chroma) OpponentTransform(channels, false);
   std::vector<cv::Mat> outputs(channels.size());
   for (auto& o : outputs) o = cv::Mat::zeros(blurred.size(), CV_32F);
 
@@ -182,17 +217,18 @@ DeconvResult DeconvolveField(const cv::Mat& blurred, const KernelField& field,
   const int nch = static_cast<int>(channels.size());
   const int threads = omp_get_max_threads();
   std::vector<WindowScratch> scratch(threads);
-  std::vector<RealBuffer> masks(threads);
+  std::vector<ScratchBuffer<float>> masks(threads);
   std::vector<WindowStats> stats(field.size());
   std::vector<char> masked(field.size(), 0);
   int done = 0;
-  // Tiles of one colour class never share pixels, so their channels run in parallel freely.
-  for (int colour = 0; colour < 4; ++colour) {
+  // Tiles are solved in chunks, in parallel over tiles × channels with no barrier between
+  // neighbours; each window's result is kept and blended in afterwards in tile order, so no
+  // two threads write one pixel and the output does not depend on the schedule.
+  constexpr int kChunkTiles = 48;
+  std::vector<std::unique_ptr<ScratchBuffer<float>>> results;
+  for (int first = 0; first < field.size(); first += kChunkTiles) {
     std::vector<int> tiles;
-    for (int ty = colour / 2; ty < field.tiles_y(); ty += 2) {
-      for (int tx = colour % 2; tx < field.tiles_x(); tx += 2)
-        tiles.push_back(ty * field.tiles_x() + tx);
-    }
+    for (int t = first; t < std::min(field.size(), first + kChunkTiles); ++t) tiles.push_back(t);
     const int items = static_cast<int>(tiles.size()) * nch;
     // Split single transforms across threads only when there are fewer items than threads
     // and the windows are large: small multi-threaded FFTs are slower (and fragile under load).
@@ -202,10 +238,13 @@ DeconvResult DeconvolveField(const cv::Mat& blurred, const KernelField& field,
     struct TileConstants {
       TileWindow win;
       ComplexBuffer otf;
-      RealBuffer gradient, curvature;
+      const PriorSpectra* prior = nullptr;
     };
     std::vector<TileConstants> constants(tiles.size());
     const int ntiles = static_cast<int>(tiles.size());
+    while (static_cast<int>(results.size()) < items) {
+      results.push_back(std::make_unique<ScratchBuffer<float>>());
+    }
 #pragma omp parallel for schedule(dynamic) if (ntiles > 1)
     for (int i = 0; i < ntiles; ++i) {
       const int tx = tiles[i] % field.tiles_x(), ty = tiles[i] / field.tiles_x();
@@ -213,9 +252,7 @@ DeconvResult DeconvolveField(const cv::Mat& blurred, const KernelField& field,
       t.win = partition.Window(tx, ty, field.kernel(tx, ty));
       const int rows = t.win.window.height, cols = t.win.window.width;
       t.otf = KernelSpectrum(field.kernel(tx, ty), rows, cols);
-      t.gradient = GradientPower(rows, cols);
-      t.curvature = summary.method != DeconvMethod::kWiener ? CurvaturePower(rows, cols)
-                                                             : RealBuffer(t.gradient.size(), 0.0f);
+      t.prior = &PriorSpectra::Get(rows, cols);
     }
 #pragma omp parallel for schedule(dynamic) if (items > 1)
     for (int item = 0; item < items; ++item) {
@@ -226,17 +263,20 @@ DeconvResult DeconvolveField(const cv::Mat& blurred, const KernelField& field,
       const TileWindow& win = tc.win;
       const RealFft2d& fft = RealFft2d::Get(win.window.height, win.window.width, fft_threads);
       const ComplexBuffer& otf = tc.otf;
-      const RealBuffer& gradient = tc.gradient;
-      const RealBuffer& curvature = tc.curvature;
+      const RealBuffer& gradient = tc.prior->gradient;
+      const RealBuffer& curvature = tc.prior->curvature;
       WindowSetup setup;
       setup.fft = &fft;
       setup.otf = &otf;
       setup.gradient_power = &gradient;
       setup.curvature_power = &curvature;
-      setup.method = summary.method;
-      setup.regularization = lambda;
+      const bool chroma = summary.luma_chroma && c > 0;
+      // The chroma channels get a quadratic prior (rl could not take their negative values).
+      setup.method =
+          chroma && summary.method != DeconvMethod::kWiener ? DeconvMethod::kGauss : summary.method;
+      setup.regularization = lambda * (chroma ? options.chroma_regularization_scale : 1.0);
       setup.hl_weight = hl_weight;
-      setup.iterations = options.iterations;
+      setup.iterations = options.iterations > 0 ? options.iterations : hl_steps;
       setup.hl_alpha = options.hl_alpha;
       setup.cg_iterations = cg_iterations;
       setup.rl_tv = options.rl_tv;
@@ -247,10 +287,11 @@ DeconvResult DeconvolveField(const cv::Mat& blurred, const KernelField& field,
       WindowScratch& s = scratch[thread];
       const std::size_t npix = static_cast<std::size_t>(win.window.area());
       s.Reserve(npix, fft.spectrum_size());
-      RealBuffer& data_buffer = masks[thread];
-      data_buffer.resize(2 * npix);
-      float* data = data_buffer.data();
-      float* mask = data + npix;
+      ScratchBuffer<float>& mask_buffer = masks[thread];
+      mask_buffer.resize(npix);
+      float* mask = mask_buffer.data();
+      results[item]->resize(npix);
+      float* data = results[item]->data();
       const cv::Rect inside = win.window & frame;
       // Clipped pixels matter where their wrong data can blur into the tile's support; those
       // further out in the margin only cost the expensive masked solve.
@@ -269,7 +310,13 @@ DeconvResult DeconvolveField(const cv::Mat& blurred, const KernelField& field,
       TaperToMean(data, win.window.height, win.window.width, win.taper);
       const WindowStats st = SolveWindow(setup, data, s);
       if (c == 0) stats[tile] = st;
-      partition.Accumulate(tx, ty, win, data, outputs[c]);
+    }
+#pragma omp parallel for schedule(static) if (nch > 1)
+    for (int c = 0; c < nch; ++c) {
+      for (int i = 0; i < ntiles; ++i) {
+        const int tx = tiles[i] % field.tiles_x(), ty = tiles[i] / field.tiles_x();
+        partition.Accumulate(tx, ty, constants[i].win, results[i * nch + c]->data(), outputs[c]);
+      }
     }
     done += static_cast<int>(tiles.size());
     ReportProgress(options.progress, "restore", static_cast<double>(done) / field.size());
@@ -281,6 +328,7 @@ DeconvResult DeconvolveField(const cv::Mat& blurred, const KernelField& field,
     summary.cg_iterations = std::max(summary.cg_iterations, stats[t].cg_iterations);
     summary.cg_residual = std::max(summary.cg_residual, stats[t].cg_residual);
   }
+  if (summary.luma_chroma) OpponentTransform(outputs, true);
   DeconvResult result;
   cv::merge(outputs, result.latent);
   result.summary = summary;
@@ -289,7 +337,22 @@ DeconvResult DeconvolveField(const cv::Mat& blurred, const KernelField& field,
 
 DeconvResult Deconvolve(const cv::Mat& blurred, const cv::Mat& kernel,
                         const DeconvOptions& options) {
-  return DeconvolveField(blurred, KernelField::Uniform(blurred.cols, blurred.rows, kernel),
+  // One window per channel leaves threads idle when the channels do not divide among them
+  // (3 on 2 cores: the third runs alone). A large image is split into side-by-side tiles of
+  // the same kernel so the windows share out evenly; the partition blends them seamlessly.
+  const int threads = omp_get_max_threads(), nch = blurred.channels();
+  int tiles = threads / std::gcd(threads, nch);
+  if (static_cast<double>(blurred.cols) * blurred.rows / tiles < 0.5e6 ||
+      blurred.cols / tiles < 4 * kernel.cols) {
+    tiles = 1;
+  }
+  if (tiles == 1) {
+    return DeconvolveField(blurred, KernelField::Uniform(blurred.cols, blurred.rows, kernel),
+                           options);
+  }
+  return DeconvolveField(blurred,
+                         KernelField(blurred.cols, blurred.rows, tiles, 1,
+                                     std::vector<cv::Mat>(tiles, kernel)),
                          options);
 }
 

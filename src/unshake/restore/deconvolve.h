@@ -20,6 +20,16 @@ enum class DeconvMethod {
 DeconvMethod ParseDeconvMethod(const std::string& name);
 std::string MethodName(DeconvMethod method);
 
+// How colour images are restored.
+enum class DeconvColour {
+  kAuto,        // per channel (luminance/chroma measured worse, docs/restore.md)
+  kPerChannel,  // each RGB channel with the chosen method
+  // An orthonormal opponent transform (one luminance, two chroma channels: the noise stays
+  // white and of the same σ); hl restores the luminance, the chroma, which holds little fine
+  // detail, gets the closed-form Gaussian prior (measured in docs/restore.md).
+  kLumaChroma,
+};
+
 struct DeconvOptions {
   DeconvMethod method = DeconvMethod::kAuto;
   double noise_sigma = -1;      // < 0: estimated from the image
@@ -40,6 +50,8 @@ struct DeconvOptions {
   // hl: re-estimate the unobserved data from the latent every step (1), never (0), or
   // automatically (-1: on up to about 1 MP, where it is worth its 2 extra FFTs a step).
   int hl_refill = -1;
+  DeconvColour colour = DeconvColour::kAuto;
+  double chroma_regularization_scale = 30;  // λ of the chroma channels over λ (measured)
   bool rl_tv = false;  // total-variation regularized Richardson–Lucy
   double rl_tv_weight = 0.002;
   ProgressCallback progress;
@@ -57,6 +69,7 @@ struct DeconvSummary {
   int cg_iterations = 0;   // the most CG iterations any masked window ran
   double cg_residual = 0;  // the largest final relative CG residual
   int clipped_pixels = 0;  // pixels left out of the data term as clipped
+  bool luma_chroma = false;  // colour restored as luminance/chroma (DeconvColour)
   std::string note;
 };
 

@@ -334,6 +334,24 @@ TEST(DeconvolveTest, ClippedPixelsLeaveTheDataTerm) {
   EXPECT_LT(err_aware, 0.7 * err_naive);
 }
 
+// Tiles of one kernel blend seamlessly: a 2×1 split (what Deconvolve does on large images to
+// share the windows among threads) restores what the single window restores, in any schedule.
+TEST(DeconvolveTest, SplitUniformFieldMatchesOneWindow) {
+  const int w = 480, h = 320;
+  cv::Mat sharp;
+  cv::GaussianBlur(RandomImage({w, h}, CV_32FC3, 7), sharp, {0, 0}, 2.0);
+  const cv::Mat k = LineKernel(15, 0.5);
+  const cv::Mat blurred = ConvolveDirect(sharp, k);
+  DeconvOptions options;
+  options.method = DeconvMethod::kGauss;
+  options.noise_sigma = 0.001;
+  const cv::Mat one = DeconvolveField(blurred, KernelField::Uniform(w, h, k), options).latent;
+  const KernelField split(w, h, 2, 1, {k, k});
+  const cv::Mat two = DeconvolveField(blurred, split, options).latent;
+  EXPECT_GT(Psnr(one, two), 45.0);
+  EXPECT_EQ(cv::norm(two, DeconvolveField(blurred, split, options).latent, cv::NORM_INF), 0.0);
+}
+
 TEST(DeconvolveTest, OptionsValidate) {
   DeconvOptions o;
   o.hl_alpha = 1.5;

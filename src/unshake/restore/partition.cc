@@ -48,8 +48,8 @@ TileWindow Partition::Window(int tx, int ty, const cv::Mat& kernel) const {
   const int r = std::max(kernel.cols, kernel.rows) / 2;
   w.taper = std::max(8, r / 2);
   const int margin = w.taper + 2 * r + 4;
-  const int cols = FastFftSize(w.support.width + 2 * margin);
-  const int rows = FastFftSize(w.support.height + 2 * margin);
+  const int cols = EfficientFftSize(w.support.width + 2 * margin);
+  const int rows = EfficientFftSize(w.support.height + 2 * margin);
   w.window = cv::Rect(x0 - (cols - w.support.width) / 2, y0 - (rows - w.support.height) / 2, cols, rows);
   return w;
 }

@@ -23,12 +23,12 @@ template <typename F>
 static RealBuffer SpectrumMap(int rows, int cols, F f) {
   const int half = cols / 2 + 1;
   RealBuffer out(static_cast<std::size_t>(rows) * half);
+  std::vector<double> sx2(half);
+  for (int u = 0; u < half; ++u) sx2[u] = std::pow(std::sin(std::numbers::pi * u / cols), 2);
   for (int v = 0; v < rows; ++v) {
     const double sy = std::sin(std::numbers::pi * v / rows);
-    for (int u = 0; u < half; ++u) {
-      const double sx = std::sin(std::numbers::pi * u / cols);
-      out[static_cast<std::size_t>(v) * half + u] = static_cast<float>(f(sx * sx, sy * sy));
-    }
+    float* row = out.data() + static_cast<std::size_t>(v) * half;
+    for (int u = 0; u < half; ++u) row[u] = static_cast<float>(f(sx2[u], sy * sy));
   }
   return out;
 }
@@ -41,6 +41,20 @@ RealBuffer CurvaturePower(int rows, int cols) {
   // |Dxx|² = 16 sin⁴, |Dxy|² = |Dx|²|Dy|² = 16 sin²x sin²y.
   return SpectrumMap(rows, cols,
                      [](double x, double y) { return 16 * x * x + 16 * y * y + 2 * 16 * x * y; });
+}
+
+const PriorSpectra& PriorSpectra::Get(int rows, int cols) {
+  // A photo's hundreds of windows come in a few sizes; the spectra depend on nothing else.
+  static std::mutex mutex;
+  static std::map<std::pair<int, int>, std::unique_ptr<PriorSpectra>> cache;
+  std::lock_guard<std::mutex> lock(mutex);
+  auto& slot = cache[{rows, cols}];
+  if (!slot) {
+    slot = std::make_unique<PriorSpectra>();
+    slot->gradient = GradientPower(rows, cols);
+    slot->curvature = CurvaturePower(rows, cols);
+  }
+  return *slot;
 }
 
 // x(p + e) − x(p) has the transfer function e^{iω} − 1.
@@ -224,12 +238,14 @@ void ToImage(const RealFft2d& fft, Complex* X, float* out) {
 
 // The quadratic-prior solve of a window: closed form, refined by masked CG when a mask is set.
 // Leaves the solution's spectrum in scratch.spectrum[0] and its image in `out`.
+// `out` may be nullptr when only the spectrum is wanted.
 WindowStats SolveQuadratic(const WindowSetup& s, const float* window, float* out,
                            WindowScratch& scratch) {
   Complex* X = scratch.spectrum[0].data();
   QuadraticSpectrum(s, window, X);
   WindowStats stats;
   if (s.mask != nullptr) stats = MaskedCg(s, window, X, scratch);
+  if (out == nullptr) return stats;
   std::copy(X, X + s.fft->spectrum_size(), scratch.spectrum[5].data());
   ToImage(*s.fft, scratch.spectrum[5].data(), out);
   return stats;
@@ -250,7 +266,7 @@ void ExtendData(const WindowSetup& s, const Complex* X, float* window, WindowScr
 }
 
 // Krishnan & Fergus 2009: min weight/2 ‖k⊛x − y‖² + Σ |∇x|^α by half-quadratic splitting,
-// β from 1 to 256 by factors of 2√2, one x- and one w-step per β; `x` holds the start.
+// β rising by factors of 2√2 to ≈ 1448, one x- and one w-step per β; `x` holds the start.
 void SolveHyperLaplacian(const WindowSetup& s, float* y, float* x, WindowScratch& scratch) {
   const RealFft2d& fft = *s.fft;
   const int rows = fft.rows(), cols = fft.cols();
@@ -269,8 +285,10 @@ void SolveHyperLaplacian(const WindowSetup& s, float* y, float* x, WindowScratch
     for (std::size_t i = 0; i < n; ++i) KtY[i] = weight * std::conj(K[i]) * KtY[i];
   };
   data_spectrum();
+  // The continuation always ends at β = (2√2)⁷ ≈ 1448; fewer steps skip the first, small β
+  // (from the gauss start they matter little, docs/restore.md).
   const int steps = s.iterations > 0 ? s.iterations : 8;
-  double beta = 1;
+  double beta = std::pow(2 * std::numbers::sqrt2, 7 - (steps - 1));
   for (int step = 0; step < steps; ++step, beta *= 2 * std::numbers::sqrt2) {
     if (s.mask != nullptr && s.hl_refill && step > 0) {
       // The unobserved data follow the latent: y = M d + (1 − M) k⊛x (an exact u-step of
@@ -387,7 +405,7 @@ WindowStats SolveWindow(const WindowSetup& setup, float* window, WindowScratch& 
       // larger λ converges much faster); the closed form then runs on the extended data.
       WindowSetup border = setup;
       border.regularization = setup.regularization * setup.boundary_regularization_scale;
-      const WindowStats stats = SolveQuadratic(border, window, solution, scratch);
+      const WindowStats stats = SolveQuadratic(border, window, nullptr, scratch);
       ExtendData(setup, scratch.spectrum[0].data(), window, scratch);
       WindowSetup plain = setup;
       plain.mask = nullptr;

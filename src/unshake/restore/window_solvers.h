@@ -75,6 +75,11 @@ WindowStats SolveWindow(const WindowSetup& setup, float* window, WindowScratch& 
 // |Dx|²+|Dy|² and |Dxx|²+|Dyy|²+2|Dxy|² on the half spectrum of a rows x cols grid.
 RealBuffer GradientPower(int rows, int cols);
 RealBuffer CurvaturePower(int rows, int cols);
+// Both, computed once per window size and kept (thread-safe).
+struct PriorSpectra {
+  RealBuffer gradient, curvature;
+  static const PriorSpectra& Get(int rows, int cols);
+};
 // The transfer functions of the periodic forward differences x(p + e) − x(p) along x and y.
 ComplexBuffer ForwardDifferenceX(int rows, int cols);
 ComplexBuffer ForwardDifferenceY(int rows, int cols);
