@@ -28,7 +28,7 @@ pkg_check_modules(FFTW3F REQUIRED IMPORTED_TARGET fftw3f)
 find_library(FFTW3F_OMP_LIBRARY NAMES fftw3f_omp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-find_package(Ceres 2.1 QUIET)
+find_package(Ceres 2.1 REQUIRED)
 
 if(UNSHAKE_BUILD_TESTS)
   enable_testing()

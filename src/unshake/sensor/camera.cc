@@ -98,7 +98,7 @@ Camera ReadCameraJson(const std::filesystem::path& path) {
   return c;
 }
 
-void WriteCameraJson(const std::filesystem::path& path, const Camera& c) {
+nlohmann::json CameraToJson(const Camera& c) {
   nlohmann::json j = {{"width", c.width},
                       {"height", c.height},
                       {"fx", c.fx},
@@ -112,6 +112,11 @@ void WriteCameraJson(const std::filesystem::path& path, const Camera& c) {
     j["imu_to_camera"].push_back(
         {c.cam_from_imu(r, 0), c.cam_from_imu(r, 1), c.cam_from_imu(r, 2)});
   }
+  return j;
+}
+
+void WriteCameraJson(const std::filesystem::path& path, const Camera& c) {
+  const nlohmann::json j = CameraToJson(c);
   WriteAtomically(path, [&](const std::filesystem::path& temp) {
     std::ofstream out(temp);
     out << j.dump(1) << "\n";

@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <filesystem>
+#include <nlohmann/json_fwd.hpp>
 
 namespace unshake {
 
@@ -25,6 +26,8 @@ struct Camera {
 // Reads DESIGN.md's camera JSON; throws IoError / ParseError naming the file and field.
 Camera ReadCameraJson(const std::filesystem::path& path);
 void WriteCameraJson(const std::filesystem::path& path, const Camera& camera);
+// The camera JSON object WriteCameraJson writes (for files that add fields to it).
+nlohmann::json CameraToJson(const Camera& camera);
 
 // One frame's exposure, on the camera clock. Row y is exposed over
 // [start + y/(H-1) * readout, that + duration].
