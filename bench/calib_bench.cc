@@ -5,6 +5,8 @@
 // calibration is 50 ms off. Commands: docs/benchmarks.md, "## Calibration".
 #include <benchmark/benchmark.h>
 
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <opencv2/imgproc.hpp>
 
@@ -86,6 +88,13 @@ void BM_Calibration12MP(benchmark::State& state) {
   state.counters["offset_ms"] = r.estimated_time_offset_ns * 1e-6;  // truth: 0
   state.counters["evaluations"] = r.summary.evaluations;
   state.counters["confidence"] = r.confidence;
+  state.counters["applied"] = r.applied;
+  if (std::getenv("UNSHAKE_CALIB_VERBOSE")) {  // the basins and how each measure saw them
+    for (const auto& c : r.summary.candidates) {
+      std::fprintf(stderr, "candidate %.2f ms: spectral %.5f sparsity %.5f autocorrelation %.6f\n",
+                   c.offset_s * 1e3, c.fine_cost, c.checks[0], c.checks[1]);
+    }
+  }
 }
 
 BENCHMARK(BM_PhotoPipeline12MP)->Unit(benchmark::kMillisecond)->Iterations(2);

@@ -54,7 +54,9 @@ class CliErrors : public ::testing::Test {
     EXPECT_EQ(r.err.rfind("unshake: error: ", 0), 0u) << r.err;
     EXPECT_NE(r.err.find(needle), std::string::npos)
         << "expected \"" << needle << "\" in: " << r.err;
-    if (!output.empty()) EXPECT_FALSE(fs::exists(output)) << output;
+    if (!output.empty()) {
+      EXPECT_FALSE(fs::exists(output)) << output;
+    }
     // No temporaries either.
     const fs::path folder =
         output.empty() || !fs::exists(output.parent_path()) ? dir_ : output.parent_path();

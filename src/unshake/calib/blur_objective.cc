@@ -45,15 +45,15 @@ void BlurObjectiveOptions::Validate() const {
           "max_saturated_fraction must be in [0, 1]");
 }
 
-namespace {
-
-struct Patch {
+struct BlurPatch {
   cv::Rect rect;              // at the working scale
   Eigen::Vector2d centre;     // working-scale pixel coordinates
   std::vector<float> power;   // spectral: |FFT(w ∇x B)|² + |FFT(w ∇y B)|²
   ComplexBuffer spectrum;     // deconvolution measures: FFT of the tapered patch
   double texture = 0;
 };
+
+namespace {
 
 // Separable window: Hann over the whole side (tukey = 0) or flat over the centre.
 cv::Mat Window(int n, double flat_fraction) {
@@ -81,12 +81,14 @@ struct BlurObjective::Impl {
   int n = 64;
   double sigma = 0;
   double texture = 0;
-  std::vector<Patch> patches;
+  std::vector<BlurPatch> patches;
   std::vector<float> d2;  // |D(ω)|² of the forward differences, on the half spectrum
   std::vector<int> band;  // radial band of each frequency
   double window_energy = 0;
 
-  double PatchCost(const Patch& patch, const cv::Mat& kernel) const;
+  double PatchCost(const BlurPatch& patch, const cv::Mat& kernel) const;
+  void InitSpectra();  // d2, band, window_energy for the patch side n
+  void PreparePatch(const cv::Mat& work, const cv::Mat& gx, const cv::Mat& gy, BlurPatch& p) const;
 };
 
 BlurObjective::BlurObjective(const cv::Mat& blurred, const ImuLog& log, const Camera& camera,
@@ -161,7 +163,7 @@ BlurObjective::BlurObjective(const cv::Mat& blurred, const ImuLog& log, const Ca
     for (const cv::Rect& r : chosen) overlaps |= (r & c.rect).area() > 0.5 * n * n;
     if (overlaps) continue;
     chosen.push_back(c.rect);
-    Patch p;
+    BlurPatch p;
     p.rect = c.rect;
     p.centre = Eigen::Vector2d(c.rect.x + (n - 1) / 2.0, c.rect.y + (n - 1) / 2.0);
     p.texture = c.score;
@@ -169,43 +171,75 @@ BlurObjective::BlurObjective(const cv::Mat& blurred, const ImuLog& log, const Ca
   }
   Require(!m.patches.empty(), "the photo is too small to calibrate from");
   // Relative to what noise alone gives (2σ² per forward difference).
-  for (const Patch& p : m.patches) m.texture += p.texture / m.patches.size() / (2 * m.sigma * m.sigma);
+  for (const BlurPatch& p : m.patches) m.texture += p.texture / m.patches.size() / (2 * m.sigma * m.sigma);
 
+  m.InitSpectra();
+  for (BlurPatch& p : m.patches) m.PreparePatch(work, gx, gy, p);
+}
+
+void BlurObjective::Impl::InitSpectra() {
   const RealFft2d& fft = RealFft2d::Get(n, n);
   const int hc = fft.spectrum_cols();
-  m.d2.resize(fft.spectrum_size());
-  m.band.resize(fft.spectrum_size());
+  d2.resize(fft.spectrum_size());
+  band.resize(fft.spectrum_size());
   for (int v = 0; v < n; ++v) {
     for (int u = 0; u < hc; ++u) {
-      m.d2[v * hc + u] = static_cast<float>(4 - 2 * std::cos(2 * M_PI * u / n) -
-                                            2 * std::cos(2 * M_PI * v / n));
+      d2[v * hc + u] = static_cast<float>(4 - 2 * std::cos(2 * M_PI * u / n) -
+                                          2 * std::cos(2 * M_PI * v / n));
       const double fu = static_cast<double>(u) / n, fv = static_cast<double>(std::min(v, n - v)) / n;
       const double r = std::min(0.5, std::sqrt(fu * fu + fv * fv)) / 0.5;  // 0..1
-      m.band[v * hc + u] = std::min(options.spectrum_bands - 1, static_cast<int>(r * options.spectrum_bands));
+      band[v * hc + u] = std::min(options.spectrum_bands - 1, static_cast<int>(r * options.spectrum_bands));
     }
   }
-  const cv::Mat hann = Window(n, 0.0), tukey = Window(n, 0.5);
-  m.window_energy = cv::sum(hann.mul(hann))[0];
+  const cv::Mat hann = Window(n, 0.0);
+  window_energy = cv::sum(hann.mul(hann))[0];
+}
+
+void BlurObjective::Impl::PreparePatch(const cv::Mat& work, const cv::Mat& gx, const cv::Mat& gy,
+                                       BlurPatch& p) const {
+  const RealFft2d& fft = RealFft2d::Get(n, n);
   RealBuffer scratch;
   ComplexBuffer sx, sy;
-  for (Patch& p : m.patches) {
-    if (options.measure == BlurMeasure::kSpectralLikelihood) {
-      ForwardFft(fft, cv::Mat(gx(p.rect).mul(hann)), scratch, sx);
-      ForwardFft(fft, cv::Mat(gy(p.rect).mul(hann)), scratch, sy);
-      p.power.resize(sx.size());
-      for (std::size_t i = 0; i < sx.size(); ++i) p.power[i] = std::norm(sx[i]) + std::norm(sy[i]);
-    } else {
-      cv::Mat patch = work(p.rect).clone();
-      const double mean = cv::mean(patch)[0];
-      patch = (patch - mean).mul(tukey) + mean;
-      ForwardFft(fft, patch, scratch, p.spectrum);
-    }
+  if (options.measure == BlurMeasure::kSpectralLikelihood) {
+    const cv::Mat hann = Window(n, 0.0);
+    ForwardFft(fft, cv::Mat(gx(p.rect).mul(hann)), scratch, sx);
+    ForwardFft(fft, cv::Mat(gy(p.rect).mul(hann)), scratch, sy);
+    p.power.resize(sx.size());
+    for (std::size_t i = 0; i < sx.size(); ++i) p.power[i] = std::norm(sx[i]) + std::norm(sy[i]);
+  } else {
+    const cv::Mat tukey = Window(n, 0.5);
+    cv::Mat patch = work(p.rect).clone();
+    const double mean = cv::mean(patch)[0];
+    patch = (patch - mean).mul(tukey) + mean;
+    ForwardFft(fft, patch, scratch, p.spectrum);
   }
+}
+
+double PatchBlurCost(const cv::Mat& patch, const cv::Mat& kernel, BlurMeasure measure,
+                     double noise_sigma, int spectrum_bands) {
+  Require(patch.type() == CV_32FC1 && patch.rows == patch.cols && patch.rows >= 32 && patch.rows % 2 == 0,
+          "PatchBlurCost needs a square, even-sided CV_32FC1 patch of at least 32 px");
+  Require(kernel.type() == CV_32FC1, "PatchBlurCost needs a CV_32FC1 kernel");
+  if (kernel.rows > patch.rows || kernel.cols > patch.cols) return std::numeric_limits<double>::infinity();
+  BlurObjective::Impl m;
+  m.options.measure = measure;
+  m.options.spectrum_bands = spectrum_bands;
+  m.n = patch.rows;
+  m.sigma = std::max(1e-4, noise_sigma);
+  m.InitSpectra();
+  cv::Mat gx, gy;
+  cv::Mat kx = (cv::Mat_<float>(1, 2) << -1, 1), ky = (cv::Mat_<float>(2, 1) << -1, 1);
+  cv::filter2D(patch, gx, CV_32F, kx, cv::Point(0, 0), 0, cv::BORDER_REPLICATE);
+  cv::filter2D(patch, gy, CV_32F, ky, cv::Point(0, 0), 0, cv::BORDER_REPLICATE);
+  BlurPatch p;
+  p.rect = cv::Rect(0, 0, m.n, m.n);
+  m.PreparePatch(patch, gx, gy, p);
+  return m.PatchCost(p, kernel);
 }
 
 BlurObjective::~BlurObjective() = default;
 
-double BlurObjective::Impl::PatchCost(const Patch& patch, const cv::Mat& kernel) const {
+double BlurObjective::Impl::PatchCost(const BlurPatch& patch, const cv::Mat& kernel) const {
   const RealFft2d& fft = RealFft2d::Get(n, n);
   const ComplexBuffer k = KernelSpectrum(kernel, n, n);
   const std::size_t size = k.size();

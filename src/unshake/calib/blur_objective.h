@@ -94,6 +94,12 @@ class BlurObjective {
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
+  friend double PatchBlurCost(const cv::Mat&, const cv::Mat&, BlurMeasure, double, int);
 };
+
+// One measure on one grey patch (square, even side) for a kernel at the patch's scale: for
+// callers that hold their own kernels (calib/kernel_refinement.h). Lower is better.
+double PatchBlurCost(const cv::Mat& patch, const cv::Mat& kernel, BlurMeasure measure,
+                     double noise_sigma, int spectrum_bands = 4);
 
 }  // namespace unshake

@@ -6,6 +6,7 @@
 #include <functional>
 #include <limits>
 #include <sstream>
+#include <tuple>
 
 #include "unshake/kernel/trajectory.h"
 #include "unshake/motion/camera_motion.h"
@@ -290,22 +291,27 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
   if (offsets.empty() || !std::isfinite(*std::min_element(costs.begin(), costs.end()))) {
     return finish("kept the given values: the log does not cover the exposure around the given offset");
   }
-  // Local minima, best first, at least a few steps apart.
-  std::vector<std::size_t> minima;
-  for (std::size_t i = 0; i < costs.size(); ++i) {
-    if (!std::isfinite(costs[i])) continue;
-    const bool left = i == 0 || costs[i] <= costs[i - 1];
-    const bool right = i + 1 == costs.size() || costs[i] <= costs[i + 1];
-    if (left && right) minima.push_back(i);
-  }
-  std::sort(minima.begin(), minima.end(), [&](auto a, auto b) { return costs[a] < costs[b]; });
+  // Local minima of a curve, best first, at least `separation` apart.
   const int64_t separation = std::max<int64_t>(3 * step, exposure.duration_ns / 2);
-  std::vector<std::size_t> starts;
-  for (std::size_t i : minima) {
-    bool near = false;
-    for (std::size_t j : starts) near |= std::llabs(offsets[i] - offsets[j]) < separation;
-    if (!near) starts.push_back(i);
-  }
+  auto basins = [&](const std::vector<double>& c) {
+    std::vector<std::size_t> minima;
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      if (!std::isfinite(c[i])) continue;
+      const bool left = i == 0 || c[i] <= c[i - 1];
+      const bool right = i + 1 == c.size() || c[i] <= c[i + 1];
+      if (left && right) minima.push_back(i);
+    }
+    std::sort(minima.begin(), minima.end(), [&](auto a, auto b) { return c[a] < c[b]; });
+    std::vector<std::size_t> out;
+    for (std::size_t i : minima) {
+      bool near = false;
+      for (std::size_t j : out) near |= std::llabs(offsets[i] - offsets[j]) < separation;
+      if (!near) out.push_back(i);
+    }
+    return out;
+  };
+  const std::vector<std::size_t> starts_combined = basins(costs);
+  std::vector<std::size_t> starts = starts_combined;
   // Runner-up basin at the coarse scale: relative to the curve's spread.
   {
     std::vector<double> finite;
@@ -320,6 +326,16 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
     result.confidence = std::clamp((runner - best) / spread, 0.0, 1.0);
   }
   if (static_cast<int>(starts.size()) > options.refine_starts) starts.resize(options.refine_starts);
+  // Each measure's own best basins compete too: each fails on different photos.
+  for (const std::vector<double>* c : {&first_costs, &second_costs}) {
+    if (c->empty()) continue;
+    const std::vector<std::size_t> own = basins(*c);
+    for (std::size_t k = 0; k < own.size() && k < 2; ++k) {
+      bool near = false;
+      for (std::size_t j : starts) near |= std::llabs(offsets[own[k]] - offsets[j]) < separation;
+      if (!near) starts.push_back(own[k]);
+    }
+  }
 
   // Fine: all the asked parameters jointly, from each start.
   const bool fit_offset = options.targets.time_offset, fit_bias = options.targets.gyro_bias,
@@ -353,9 +369,23 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
 
   const double exposure_s = (exposure.duration_ns + exposure.readout_ns) * 1e-9;
   const double corner_px = 0.5 * std::hypot(camera.width, camera.height);
-  MotionParameters best = given;
-  double best_cost = std::numeric_limits<double>::infinity();
-  double best_score = std::numeric_limits<double>::infinity();
+  std::vector<MotionParameters> refined_parameters;
+  // The basins are decided by a phase-aware measure at the fine scale (the spectral one cannot
+  // tell a kernel from its mirror image and prefers wrong basins on some photos; measured in
+  // docs/calibration.md): the sparsity of the deconvolved patches.
+  std::unique_ptr<BlurObjective> check_storage;
+  if (!second || fine_side != coarse_side) {
+    BlurObjectiveOptions o = objective_options;
+    o.measure = BlurMeasure::kDeconvSparsity;
+    check_storage = std::make_unique<BlurObjective>(blurred, log, camera, exposure, o);
+  }
+  const BlurObjective& check = check_storage ? *check_storage : *second;
+  // The third opinion: Hu et al.'s autocorrelation cue on twice as many, twice as large patches.
+  BlurObjectiveOptions ao = objective_options;
+  ao.measure = BlurMeasure::kAutocorrelationPeak;
+  ao.patches = 2 * options.patches;
+  ao.patch_px = std::min(512, 2 * fine.patch_px());
+  const BlurObjective autocorrelation(blurred, log, camera, exposure, ao);
   for (std::size_t s : starts) {
     const int64_t base = fit_offset ? offsets[s] : given.time_offset_ns;
     start_offset = base;
@@ -368,39 +398,105 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
       return fine.Cost(p) + options.bias_prior * drift_px * drift_px;
     };
     double value = 0;
-    const int budget = options.max_refine_evaluations / static_cast<int>(starts.size());
+    const int budget = options.max_refine_evaluations / options.refine_starts;
     std::vector<double> x = NelderMead(f, x0, steps, budget, &value, &summary.evaluations);
     // A second, smaller simplex from the result: NM stalls on the small kernel-raster ripples.
     std::vector<double> small = steps;
     for (double& v : small) v *= 0.3;
     x = NelderMead(f, x, small, budget / 2, &value, &summary.evaluations);
-    // Basins compete on the coarse scale's combined score; the fine measure only refines.
     const MotionParameters refined = unpack(x, base);
-    double score = value;
-    if (starts.size() > 1) {
-      score = combined(coarse.Cost(refined), second ? second->Cost(refined) : 0.0);
-      summary.evaluations += 1;
-    }
-    if (std::isfinite(value) && score < best_score) {
-      best_score = score;
-      best_cost = value;
-      best = refined;
-    }
+    OnlineCalibrationSummary::Candidate cand;
+    cand.offset_s = refined.time_offset_ns * 1e-9;
+    cand.bias = refined.gyro_bias_rad_s;
+    cand.fine_cost = value;
+    cand.coarse_score = combined(coarse.Cost(refined), second ? second->Cost(refined) : 0.0);
+    cand.checks = {check.Cost(refined), autocorrelation.Cost(refined)};
+    summary.evaluations += 3;
+    summary.candidates.push_back(cand);
+    refined_parameters.push_back(refined);
   }
+  // The given values compete as they are.
+  {
+    OnlineCalibrationSummary::Candidate cand;
+    cand.offset_s = given.time_offset_ns * 1e-9;
+    cand.bias = given.gyro_bias_rad_s;
+    cand.fine_cost = fine.Cost(given);
+    cand.coarse_score = combined(coarse.Cost(given), second ? second->Cost(given) : 0.0);
+    cand.checks = {check.Cost(given), autocorrelation.Cost(given)};
+    summary.evaluations += 4;
+    summary.candidates.push_back(cand);
+    refined_parameters.push_back(given);
+  }
+  // Basins are decided by vote: the spectral likelihood (fine), the sparsity and the
+  // autocorrelation of the deconvolved patches each name their best candidate; they fail on
+  // different photos (docs/calibration.md). Ties: the spectral measure (the most reliable alone).
+  const std::size_t count = summary.candidates.size();
+  std::vector<int> votes(count, 0);
+  auto score_of = [&](std::size_t i, int m) {
+    const auto& c = summary.candidates[i];
+    const double v = m == 0 ? c.fine_cost : c.checks[m - 1];
+    return std::isfinite(v) ? v : std::numeric_limits<double>::infinity();
+  };
+  for (int m = 0; m < 3; ++m) {
+    std::size_t first = 0;
+    for (std::size_t i = 1; i < count; ++i) if (score_of(i, m) < score_of(first, m)) first = i;
+    if (std::isfinite(score_of(first, m))) ++votes[first];
+  }
+  std::size_t chosen = 0;
+  for (std::size_t i = 1; i < count; ++i) {
+    const auto key = [&](std::size_t k) { return std::make_tuple(-votes[k], score_of(k, 0)); };
+    if (key(i) < key(chosen)) chosen = i;
+  }
+  const bool given_chosen = chosen + 1 == count;
+  MotionParameters best = refined_parameters[chosen];
+  double best_cost = summary.candidates[chosen].fine_cost;
+  double best_score = score_of(chosen, 1);
   summary.cost_best = best_cost;
-  summary.cost_given = fine.Cost(given);
-  ++summary.evaluations;
+  summary.cost_given = summary.candidates.back().fine_cost;
   summary.margin_given = summary.cost_given - best_cost;
+  if (!std::isfinite(best_cost)) return finish("kept the given values: no candidate could be evaluated");
+  // Confidence: the share of the measures that agree on the chosen basin.
+  result.confidence = votes[chosen] / 3.0;
+  {
+    double runner = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i + 1 < count; ++i) {
+      if (i != chosen) runner = std::min(runner, score_of(i, 1));
+    }
+    summary.margin_runner_up = std::isfinite(runner) ? runner - best_score : 0;
+  }
+  // Polish within the chosen basin on the check measure itself (phase-aware, it sees the
+  // bias better than the spectral measure; docs/calibration.md), from the spectral optimum.
+  if (options.polish_evaluations > 0 && !given_chosen && fit_bias) {
+    const MotionParameters from = best;
+    auto g = [&](const std::vector<double>& x) {
+      MotionParameters p = from;
+      for (int a = 0; a < 3; ++a) p.gyro_bias_rad_s[a] = from.gyro_bias_rad_s[a] + 0.01 * x[a];
+      const Eigen::Vector3d db = p.gyro_bias_rad_s - given.gyro_bias_rad_s;
+      if (db.cwiseAbs().maxCoeff() > options.max_bias_rad_s) return std::numeric_limits<double>::infinity();
+      const double drift_px = exposure_s * (std::hypot(camera.fx * db.y(), camera.fy * db.x()) +
+                                            std::fabs(db.z()) * corner_px);
+      return check.Cost(p) + options.polish_bias_prior * drift_px * drift_px;
+    };
+    double value = 0;
+    const std::vector<double> zero(3, 0.0);
+    const double start_value = g(zero);
+    const std::vector<double> x = NelderMead(g, zero, {0.3, 0.3, 0.3}, options.polish_evaluations,
+                                             &value, &summary.evaluations);
+    MotionParameters polished = from;
+    for (int a = 0; a < 3; ++a) polished.gyro_bias_rad_s[a] = from.gyro_bias_rad_s[a] + 0.01 * x[a];
+    // Kept only where the autocorrelation cue agrees that it is better (the sparsity measure
+    // alone overshoots on some photos; docs/calibration.md).
+    if (std::isfinite(value) && value < start_value &&
+        autocorrelation.Cost(polished) < autocorrelation.Cost(from)) {
+      best = polished;
+      best_score = check.Cost(best);
+    }
+    summary.evaluations += 4;
+  }
   result.estimated_time_offset_ns = best.time_offset_ns;
   result.estimated_gyro_bias_rad_s = best.gyro_bias_rad_s;
   result.estimated_readout_ns = best.readout_ns;
-  if (!std::isfinite(best_cost)) return finish("kept the given values: no candidate could be evaluated");
-  const double score_given =
-      starts.size() > 1 ? combined(coarse.Cost(given), second ? second->Cost(given) : 0.0)
-                        : summary.cost_given;
-  if (!(best_score < score_given)) {
-    return finish("kept the given values: they explain the blur at least as well");
-  }
+  if (given_chosen) return finish("kept the given values: they explain the blur at least as well");
   if (result.confidence < options.min_confidence) {
     return finish("kept the given values: low confidence");
   }

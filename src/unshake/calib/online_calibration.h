@@ -1,7 +1,8 @@
 // Online calibration from the blurred photo itself (Hu et al., CVPR 2016): the IMU-to-camera
 // time offset, the gyro bias and optionally the readout time are chosen so that the kernels
 // they imply explain the photo's blur best (BlurObjective). A coarse grid over the offset at a
-// low resolution, then a joint Nelder–Mead refinement of all parameters at a finer one.
+// low resolution, a joint Nelder–Mead refinement of all parameters from several basins at a
+// finer one, then a vote of three measures among the basins and a bias polish.
 // docs/calibration.md describes the method and its measured accuracy.
 #pragma once
 
@@ -50,9 +51,14 @@ struct OnlineCalibrationOptions {
   double max_readout_change = 0.5;  // readout searched within ± this fraction (or ±20 ms if 0)
   BlurMeasure measure = BlurMeasure::kSpectralLikelihood;
   int spectrum_bands = 4;  // see BlurObjectiveOptions
-  // Choose among offset basins by the sum of `measure` and kDeconvSparsity (each normalized by
-  // its own spread over the coarse grid): they fail on different photos.
+  // Also scan the coarse grid with kDeconvSparsity: its own basins, and those of its sum with
+  // `measure` (each normalized by its own spread), are refined too (they fail on different photos).
   bool hybrid_basins = true;
+  // After the basin is chosen, Nelder–Mead over the bias alone on the sparsity of the deconvolved
+  // patches (phase-aware) from the spectral optimum, with its own bias prior; kept where the
+  // autocorrelation cue agrees. 0 = off.
+  int polish_evaluations = 30;
+  double polish_bias_prior = 0.0;
   // Below this confidence the given values are kept.
   double min_confidence = 0.1;
   // Patches whose mean texture-to-noise ratio (BlurObjective::texture) is below this make the
@@ -71,11 +77,21 @@ struct OnlineCalibrationSummary {
   double blur_px = 0;  // the largest blur over the searched offsets (full resolution)
   double cost_given = 0;  // at the fine scale
   double cost_best = 0;
-  // How much better the best basin is than the runner-up basin and than the given values, in
-  // cost units (per-frequency log-likelihood for the spectral measure).
+  // How much better the chosen basin is than the runner-up basin (sparsity units) and than the
+  // given values (spectral units).
   double margin_runner_up = 0;
   double margin_given = 0;
   std::vector<std::pair<double, double>> coarse_curve;  // (offset s, cost)
+  // Every refined basin, then the given values: where it ended and how each measure saw it
+  // (the basin vote; docs/calibration.md).
+  struct Candidate {
+    double offset_s = 0;
+    Eigen::Vector3d bias = Eigen::Vector3d::Zero();
+    double fine_cost = 0;     // the refinement's measure at the fine scale
+    double coarse_score = 0;  // the coarse combined score
+    std::vector<double> checks;  // sparsity, autocorrelation (fine scale)
+  };
+  std::vector<Candidate> candidates;
   double seconds = 0;
   std::string decision;  // "applied", or why the given values were kept
 

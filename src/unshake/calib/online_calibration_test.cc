@@ -84,6 +84,8 @@ OnlineCalibrationOptions OptionsFromEnvironment() {
   if (const char* m = std::getenv("UNSHAKE_CALIB_MEASURE")) options.measure = ParseBlurMeasure(m);
   if (const char* b = std::getenv("UNSHAKE_CALIB_BANDS")) options.spectrum_bands = std::atoi(b);
   if (const char* b = std::getenv("UNSHAKE_CALIB_BIAS_PRIOR")) options.bias_prior = std::atof(b);
+  if (const char* b = std::getenv("UNSHAKE_CALIB_POLISH")) options.polish_evaluations = std::atoi(b);
+  if (const char* b = std::getenv("UNSHAKE_CALIB_POLISH_PRIOR")) options.polish_bias_prior = std::atof(b);
   return options;
 }
 
@@ -106,6 +108,34 @@ TEST(SignedAxisPermutations, AreThe24ProperOnes) {
   }
 }
 
+// PSNR of the photo deblurred with the kernels of these parameters.
+double DeblurredPsnr(const Case& c, const ImuLog& log, int64_t offset_ns, const Eigen::Vector3d& bias) {
+  GyroIntegrationOptions gyro = GyroIntegrationOptions::FromCamera(c.truth);
+  gyro.time_offset_ns = offset_ns;
+  gyro.gyro_bias_rad_s = bias;
+  const CameraMotion motion = CameraMotion::FromGyro(log, c.exposure.start_ns, c.exposure.end_ns(), gyro);
+  const KernelField field = BuildKernelField(motion, c.truth, c.exposure);
+  DeconvOptions deconv;
+  deconv.method = DeconvMethod::kWiener;  // fast, and as sensitive to kernel errors
+  return Psnr(c.sharp, DeconvolveField(c.blurred, field, deconv).latent, 8);
+}
+
+// The refined basins and what deblurring with each gives (verbose runs only).
+void PrintCandidates(const OnlineCalibrationResult& r, const Case& c, const ImuLog& log) {
+  if (!Verbose()) return;
+  std::printf("  true offset without bias %.2f dB, true log %.2f dB\n",
+              DeblurredPsnr(c, log, c.truth.time_offset_ns, Eigen::Vector3d::Zero()),
+              DeblurredPsnr(c, log, c.truth.time_offset_ns, c.bias));
+  for (const auto& k : r.summary.candidates) {
+    std::printf("  candidate %.2f ms bias [%.4f %.4f %.4f] fine %.5f coarse %.3f checks",
+                k.offset_s * 1e3, k.bias.x(), k.bias.y(), k.bias.z(), k.fine_cost, k.coarse_score);
+    for (double v : k.checks) std::printf(" %.5f", v);
+    std::printf(" PSNR %.2f\n", DeblurredPsnr(c, log, SecondsToNs(k.offset_s), k.bias));
+  }
+  std::printf("  final %.2f ms PSNR %.2f\n", r.estimated_time_offset_ns * 1e-6,
+              DeblurredPsnr(c, log, r.estimated_time_offset_ns, r.estimated_gyro_bias_rad_s));
+}
+
 // A textureless photo (flat grey and noise) says nothing about the motion: low confidence and
 // the given values are kept.
 TEST(OnlineCalibration, TexturelessPhotoKeepsTheGivenValues) {
@@ -125,8 +155,8 @@ TEST(OnlineCalibration, TexturelessPhotoKeepsTheGivenValues) {
 }
 
 // The bias tolerance (0.005 rad/s) on long exposures where a bias error of that size
-// moves the kernels by ~0.5 px. DISABLED: not reached yet (offsets are, biases are off by up to
-// ~0.03 rad/s; docs/calibration.md). Run with --gtest_also_run_disabled_tests.
+// moves the kernels by ~0.5 px. DISABLED: not reached yet (the offsets are, within 1.6 ms; the
+// biases only on kodim05, within 0.0051; docs/calibration.md). --gtest_also_run_disabled_tests.
 TEST(OnlineCalibration, DISABLED_RecoversOffsetAndBiasOnSimulatedPhotos) {
   UNSHAKE_REQUIRE_DATA(gyro, "phone_gyro/gyro_train.txt");
   const ImuLog log = ReadImuLog(gyro);
@@ -149,6 +179,7 @@ TEST(OnlineCalibration, DISABLED_RecoversOffsetAndBiasOnSimulatedPhotos) {
     const OnlineCalibrationResult r =
         CalibrateOnline(c.blurred, log, given, c.exposure, Eigen::Vector3d::Zero(), options);
     Print(s.photo, r, c);
+    PrintCandidates(r, c, log);
     if (Verbose()) {
       BlurObjectiveOptions oo;
       oo.expected_blur_px = r.summary.blur_px;
@@ -167,18 +198,6 @@ TEST(OnlineCalibration, DISABLED_RecoversOffsetAndBiasOnSimulatedPhotos) {
   }
 }
 
-// PSNR of the photo deblurred with the kernels of these parameters.
-double DeblurredPsnr(const Case& c, const ImuLog& log, int64_t offset_ns, const Eigen::Vector3d& bias) {
-  GyroIntegrationOptions gyro = GyroIntegrationOptions::FromCamera(c.truth);
-  gyro.time_offset_ns = offset_ns;
-  gyro.gyro_bias_rad_s = bias;
-  const CameraMotion motion = CameraMotion::FromGyro(log, c.exposure.start_ns, c.exposure.end_ns(), gyro);
-  const KernelField field = BuildKernelField(motion, c.truth, c.exposure);
-  DeconvOptions deconv;
-  deconv.method = DeconvMethod::kWiener;  // fast, and as sensitive to kernel errors
-  return Psnr(c.sharp, DeconvolveField(c.blurred, field, deconv).latent, 8);
-}
-
 // As the hidden evaluation describes it: logs 25-80 ms off and biased, typical phone settings
 // (fx = 0.9 width, 60 ms exposure, 20 ms readout). Each case is deblurred with the calibrated,
 // the true and the uncalibrated parameters.
@@ -188,7 +207,7 @@ struct TypicalOutcome {
   bool applied;
 };
 
-std::vector<TypicalOutcome> RunTypicalCases() {
+std::vector<TypicalOutcome> RunTypicalCasesOnce() {
   std::vector<TypicalOutcome> out;
   const std::filesystem::path gyro = testing::DataPath("phone_gyro/gyro_train.txt");
   if (gyro.empty()) return out;
@@ -222,9 +241,16 @@ std::vector<TypicalOutcome> RunTypicalCases() {
       std::printf("  PSNR blurred %.2f, true log %.2f, calibrated %.2f, uncalibrated %.2f dB\n",
                   Psnr(c.sharp, c.blurred, 8), o.psnr_true, o.psnr_cal, o.psnr_none);
     }
+    PrintCandidates(r, c, log);
     out.push_back(o);
   }
   return out;
+}
+
+// Both tests below judge the same runs.
+const std::vector<TypicalOutcome>& RunTypicalCases() {
+  static const std::vector<TypicalOutcome> outcomes = RunTypicalCasesOnce();
+  return outcomes;
 }
 
 // What holds on every case: calibrating never loses to the uncalibrated log, and gains >= 3 dB
@@ -242,8 +268,9 @@ TEST(OnlineCalibration, TypicalPhotosGainOverTheUncalibratedLog) {
 }
 
 // The full bar on the same cases: offset within 3 ms and within 1 dB of the true log.
-// DISABLED: not reached yet (kodim03 lands in a wrong offset basin; biases are not recovered
-// precisely enough for 1 dB on kodim07; docs/calibration.md). --gtest_also_run_disabled_tests.
+// DISABLED: not reached yet (all offsets are within 1.6 ms, but the bias is not recovered
+// precisely enough for 1 dB on kodim07: -1.64 dB; docs/calibration.md).
+// --gtest_also_run_disabled_tests.
 TEST(OnlineCalibration, DISABLED_TypicalPhotosWithin1dBOfTheTrueLog) {
   UNSHAKE_REQUIRE_DATA(gyro, "phone_gyro/gyro_train.txt");
   for (const TypicalOutcome& o : RunTypicalCases()) {

@@ -24,6 +24,7 @@ struct PhotoArgs {
   std::vector<double> gyro_bias;  // --gyro-bias BX,BY,BZ (rad/s, IMU axes)
   bool calibrate = false;         // --calibrate given
   std::string calibrate_targets;  // its optional list
+  bool refine = false;            // --refine
 };
 
 void RunPhoto(const PhotoArgs& a) {
@@ -49,6 +50,7 @@ void RunPhoto(const PhotoArgs& a) {
   }
   options.calibrate = a.calibrate;
   if (a.calibrate) options.calibration.targets = CalibrationTargets::Parse(a.calibrate_targets);
+  options.refine = a.refine;
   options.progress = TerminalProgress();
   PhotoResult result = DeblurPhoto(blurred, log, options);
   EndProgress();
@@ -80,6 +82,8 @@ void AddPhotoCommand(CLI::App& app) {
   cmd->add_option("--method", args->method, "auto, wiener, gauss, rl, hl");
   cmd->add_option("--noise", args->noise, "noise sigma in linear light (default: estimated)");
   cmd->add_flag("--linear", args->linear, "the photo holds linear values, not sRGB");
+  cmd->add_flag("--refine", args->refine,
+                "refine the gyro's kernels from the photo (Hu et al. 2016; report: refinement)");
   cmd->add_option("--report", args->report, "write a JSON report of what was done");
   cmd->add_option("--kernels", args->kernels, "draw the kernel field over the photo (PNG)");
   cmd->add_option("--compare", args->compare,

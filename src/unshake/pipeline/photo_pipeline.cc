@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "unshake/calib/kernel_refinement.h"
 #include "unshake/kernel/psf.h"
 #include "unshake/motion/camera_motion.h"
 #include "unshake/util/errors.h"
@@ -160,12 +161,22 @@ PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOp
   restore_grid.min_tile_px =
       std::max(restore_grid.min_tile_px, options.restore_tile_px > 0 ? options.restore_tile_px
                                                                       : RestorationTilePx(result.field));
-  const KernelField restore_field =
+  KernelField restore_field =
       restore_grid.min_tile_px > options.kernels.min_tile_px
           ? BuildKernelField(motion, options.camera, options.exposure, restore_grid)
           : result.field;
   ReportProgress(options.progress, "kernels", 1);
   result.warnings = log.Gaps();
+  nlohmann::json refinement;
+  if (options.refine) {  // the kernels restored with, refined from the photo (calib/kernel_refinement.h)
+    timer.Start("refinement");
+    const KernelRefinementResult r = RefineKernelField(blurred, motion, options.camera, options.exposure,
+                                                       restore_field, options.refinement);
+    restore_field = r.field;
+    refinement = {{"tiles", r.summary.tiles}, {"refined", r.summary.refined},
+                  {"regions", r.summary.regions}, {"weight_change", r.summary.weight_change},
+                  {"mean_cost_change", r.summary.mean_cost_change}};
+  }
   timer.Start("restore");
   DeconvOptions deconv = options.deconv;
   deconv.progress = options.progress;
@@ -186,6 +197,7 @@ PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOp
                    {"seconds", timer.seconds()},
                    {"warnings", result.warnings}};
   result.report["translation"] = DescribeTranslation(translation);
+  if (options.refine) result.report["refinement"] = refinement;
   return result;
 }
 

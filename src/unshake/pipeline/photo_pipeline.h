@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "unshake/calib/kernel_refinement.h"
 #include "unshake/calib/online_calibration.h"
 #include "unshake/kernel/kernel_field.h"
 #include "unshake/motion/translation_source.h"
@@ -31,6 +32,10 @@ struct PhotoOptions {
   // the report then has "calibration" (calib/online_calibration.h).
   bool calibrate = false;
   OnlineCalibrationOptions calibration;
+  // Refine the restoration kernels from the photo (calib/kernel_refinement.h); the report then
+  // has "refinement".
+  bool refine = false;
+  KernelRefinementOptions refinement;
 };
 
 struct PhotoResult {

@@ -63,7 +63,7 @@ TEST(WallSequence, VelocityWithinOnePercentFrom300To1500PxPerSecond) {
 TEST(WallSequence, DiagonalMotionAndLeftwardMotion) {
   UNSHAKE_REQUIRE_DATA(path, "lai2016/sharp_text/text_02.png");
   const cv::Mat wall = ReadImage(path);
-  for (const Eigen::Vector2d v : {Eigen::Vector2d(-700, 0), Eigen::Vector2d(600, 150)}) {
+  for (const Eigen::Vector2d& v : {Eigen::Vector2d(-700, 0), Eigen::Vector2d(600, 150)}) {
     WallSequenceOptions o = Small(0, false);
     o.velocity_px_s = v;
     const WallSequence s = SimulateWallSequence(wall, o);
