@@ -29,7 +29,7 @@ int FastFftSize(int n) {
 
 int EfficientFftSize(int n) {
   Require(n > 0, "FFT size must be positive");
-  for (int m = n;; ++m) {
+  for (int m = n + n % 2;; m += 2) {
     int r = m, sevens = 0;
     for (int p : {2, 3, 5, 7}) {
       while (r % p == 0) {

@@ -12,8 +12,9 @@ using Complex = std::complex<float>;
 
 // The smallest n' >= n whose prime factors are 2, 3, 5 and 7: FFTs of such sizes are fast.
 int FastFftSize(int n);
-// The same with at most one factor 7: FFTW's size-7 codelets are slower, and 7² sizes
-// measured ~1.7× slower per pixel than nearby 2·3·5 ones (1176×2016 vs 1152×2000).
+// The same, even and with at most one factor 7: FFTW's size-7 codelets are slower (7² sizes
+// measured ~1.7× slower per pixel than nearby 2·3·5 ones: 1176×2016 vs 1152×2000), and so
+// are odd sizes (a 3050×2187 window took 1.5× the time of 3200×2240).
 int EfficientFftSize(int n);
 
 // Aligned for SIMD; blocks of several MB are also 2 MB-aligned and advised as transparent

@@ -65,6 +65,8 @@ static constexpr double kAutoHlPixels = 3.2e6;
 // Up to here the masked border solve runs 8 CG iterations and hl refills the border data
 // every step (+0.1-0.5 dB); above, 4 and none (the 1080p speed bar).
 static constexpr double kRefillPixels = 1.1e6;
+// Above this, 2 (12 MP uniform gauss: -0.09 dB, 18% less time; docs/restore.md).
+static constexpr double kFewCgPixels = 6e6;
 
 DeconvMethod ChooseMethod(const KernelField& field, double /*noise_sigma*/) {
   const double pixels = static_cast<double>(field.width()) * field.height();
@@ -121,7 +123,8 @@ void TaperToMean(float* w, int rows, int cols, int taper) {
 }
 
 // The data mask of a window: 1 on observed, unclipped frame pixels at least the kernel's
-// radius inside the window's rim (so the periodic blur of the latent never wraps into them).
+// radius (and the taper) inside the window's rim (so the periodic blur of the latent never
+// wraps into them, and no faded pixel is trusted).
 void BuildMask(const cv::Mat& clipped, const cv::Rect& window, int rx, int ry, float* mask) {
   for (int y = 0; y < window.height; ++y) {
     float* row = mask + static_cast<std::size_t>(y) * window.width;
@@ -188,7 +191,10 @@ DeconvResult DeconvolveField(const cv::Mat& blurred, const KernelField& field,
   summary.regularization = hl ? 1.0 / hl_weight : lambda;
   const double pixels = static_cast<double>(field.width()) * field.height();
   const int cg_iterations =
-      options.cg_iterations >= 0 ? options.cg_iterations : (pixels <= kRefillPixels ? 8 : 4);
+      options.cg_iterations >= 0   ? options.cg_iterations
+      : pixels <= kRefillPixels     ? 8
+      : pixels <= kFewCgPixels      ? 4
+                                    : 2;
   const bool refill = options.hl_refill < 0 ? pixels <= kRefillPixels : options.hl_refill > 0;
   // hl continuation steps (all ending at the same β): measured, refilling the border data
   // needs the early steps (5 instead of 8 lose 0.2 dB on the issue-3 set), without refill 5
@@ -239,6 +245,7 @@ DeconvResult DeconvolveField(const cv::Mat& blurred, const KernelField& field,
       TileWindow win;
       ComplexBuffer otf;
       const PriorSpectra* prior = nullptr;
+      bool masked = false;  // solved with the masked (unknown-boundary) data term
     };
     std::vector<TileConstants> constants(tiles.size());
     const int ntiles = static_cast<int>(tiles.size());
@@ -249,7 +256,17 @@ DeconvResult DeconvolveField(const cv::Mat& blurred, const KernelField& field,
     for (int i = 0; i < ntiles; ++i) {
       const int tx = tiles[i] % field.tiles_x(), ty = tiles[i] / field.tiles_x();
       TileConstants& t = constants[i];
-      t.win = partition.Window(tx, ty, field.kernel(tx, ty));
+      const cv::Mat& kernel = field.kernel(tx, ty);
+      t.win = partition.Window(tx, ty, kernel);
+      // Clipped pixels matter where their wrong data can blur into the tile's support; those
+      // further out in the margin only cost the expensive masked solve.
+      const cv::Rect reach =
+          cv::Rect(t.win.support.x - kernel.cols / 2, t.win.support.y - kernel.rows / 2,
+                   t.win.support.width + kernel.cols - 1, t.win.support.height + kernel.rows - 1) &
+          frame;
+      t.masked = options.unknown_boundary &&
+                 ((t.win.window & frame) != t.win.window || cv::countNonZero(clipped(reach)) > 0);
+      if (t.masked) t.win = partition.Window(tx, ty, kernel, true);
       const int rows = t.win.window.height, cols = t.win.window.width;
       t.otf = KernelSpectrum(field.kernel(tx, ty), rows, cols);
       t.prior = &PriorSpectra::Get(rows, cols);
@@ -292,17 +309,9 @@ DeconvResult DeconvolveField(const cv::Mat& blurred, const KernelField& field,
       float* mask = mask_buffer.data();
       results[item]->resize(npix);
       float* data = results[item]->data();
-      const cv::Rect inside = win.window & frame;
-      // Clipped pixels matter where their wrong data can blur into the tile's support; those
-      // further out in the margin only cost the expensive masked solve.
-      const cv::Rect reach =
-          cv::Rect(win.support.x - kernel.cols / 2, win.support.y - kernel.rows / 2,
-                   win.support.width + kernel.cols - 1, win.support.height + kernel.rows - 1) &
-          frame;
-      const bool needs_mask = options.unknown_boundary &&
-                              (inside != win.window || cv::countNonZero(clipped(reach)) > 0);
-      if (needs_mask) {
-        BuildMask(clipped, win.window, kernel.cols / 2, kernel.rows / 2, mask);
+      if (tc.masked) {
+        BuildMask(clipped, win.window, std::max(kernel.cols / 2, win.taper),
+                  std::max(kernel.rows / 2, win.taper), mask);
         setup.mask = mask;
         masked[tile] = 1;
       }

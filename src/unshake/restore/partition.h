@@ -19,8 +19,9 @@ class Partition {
  public:
   explicit Partition(const KernelField& field);
 
-  // The window for tile (tx, ty) deconvolved with `kernel`.
-  TileWindow Window(int tx, int ty, const cv::Mat& kernel) const;
+  // The window for tile (tx, ty) deconvolved with `kernel`. A `masked` window (solved with the
+  // masked data term, whose rim of max(r, taper) is unobserved) needs no margin for the taper.
+  TileWindow Window(int tx, int ty, const cv::Mat& kernel, bool masked = false) const;
   // out(support) += weight · window data (window-sized, row-major).
   void Accumulate(int tx, int ty, const TileWindow& win, const float* data, cv::Mat& out) const;
   // The tile's weight at pixel (x, y); the weights of all tiles sum to 1 everywhere.
