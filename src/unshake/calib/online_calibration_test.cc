@@ -373,7 +373,10 @@ TEST(OnlineCalibration, DeepGyroCaptureOffsetAndAxes) {
                 r.estimated_gyro_bias_rad_s.z(), r.confidence, r.summary.decision.c_str());
     found.push_back(r.estimated_time_offset_ns);
   }
-  // A proper rotation agreeing with the stated reflection on the x/y swap.
+  // A proper rotation agreeing with the stated reflection on the x/y swap. Blur alone cannot
+  // choose between it and its half turn about z (the sparsity measure picks the half turn
+  // [[0,1,0],[1,0,0],[0,0,-1]] here); the inter-frame image motion does, and proves
+  // [[0,-1,0],[-1,0,0],[0,0,-1]] (tests/shield_tablet_capture_test.cc).
   EXPECT_NEAR(std::fabs(c.cam_from_imu(0, 1)), 1.0, 1e-12);
   EXPECT_NEAR(std::fabs(c.cam_from_imu(1, 0)), 1.0, 1e-12);
   // The per-frame offsets are printed, not asserted: they do not agree yet (docs/calibration.md).
