@@ -118,6 +118,19 @@ TEST_F(CliPhotoErrors, TheValidSetUpWorks) {
   EXPECT_TRUE(fs::exists(out));
 }
 
+// Asking to calibrate the rotation centre, which is accepted but not estimated yet, must not
+// pass silently: one warning on stderr, and the photo is still deblurred.
+TEST_F(CliPhotoErrors, RotationCentreCalibrationWarnsItIsNotEstimated) {
+  const fs::path out = dir_ / "out.png";
+  const ToolRun r = RunTool("photo " + photo_ + " -o " + out.string() + Motion() +
+                            " --calibrate time-offset,rotation-centre");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::exists(out));
+  EXPECT_NE(r.err.find("unshake: warning: calibration: the rotation centre is not estimated"),
+            std::string::npos)
+      << r.err;
+}
+
 TEST_F(CliPhotoErrors, MissingInputFile) {
   const fs::path out = dir_ / "out.png";
   ExpectError("photo " + (dir_ / "nope.png").string() + " -o " + out.string() + Motion(),

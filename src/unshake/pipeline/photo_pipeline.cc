@@ -146,6 +146,13 @@ PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOp
                                     {"evaluations", c.summary.evaluations},
                                     {"patches", c.summary.patches}};
     result.report["seconds"]["calibration"] = c.summary.seconds;
+    if (options.calibration.targets.rotation_centre) {  // accepted, not built yet: say so
+      const std::string w =
+          "calibration: the rotation centre is not estimated yet (docs/calibration.md); the "
+          "given one (--rotation-centre, or none) is used";
+      result.warnings.push_back(w);
+      result.report["warnings"].push_back(w);
+    }
     return result;
   }
   StageTimer timer;
