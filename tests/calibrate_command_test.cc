@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "tool_run.h"
 #include "unshake/image/image_io.h"
 #include "unshake/sensor/camera.h"
 #include "unshake/sensor/imu_readers.h"
@@ -25,15 +26,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct ToolRun {
-  int status;
-  std::string out, err;
-};
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
+using e2e::RunTool;
+using e2e::Slurp;
+using e2e::ToolRun;
 
 class CalibrateCommand : public ::testing::Test {
  protected:
@@ -43,13 +38,7 @@ class CalibrateCommand : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
 
-  ToolRun Run(const std::string& args) {
-    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string cmd = std::string(UNSHAKE_BINARY) + " calibrate " + args + " >" +
-                            out.string() + " 2>" + err.string();
-    const int raw = std::system(cmd.c_str());
-    return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, Slurp(out), Slurp(err)};
-  }
+  ToolRun Run(const std::string& args) { return RunTool("calibrate " + args); }
 
   // Renders `n` photos 0.35 s apart from 20 s into the log; returns their paths in order.
   std::string RenderSeries(const fs::path& world, const fs::path& log_path, const Camera& truth,

@@ -10,29 +10,15 @@
 #include <fstream>
 #include <string>
 
+#include "tool_run.h"
 #include "unshake/testing/test_data.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct ToolRun {
-  int status;
-  std::string err;
-};
-
-// Runs the tool with `args`, capturing stderr.
-ToolRun RunTool(const std::string& args) {
-  const fs::path err_file =
-      fs::temp_directory_path() / ("unshake_err_" + std::to_string(::getpid()));
-  const std::string cmd =
-      std::string(UNSHAKE_BINARY) + " " + args + " 2>" + err_file.string() + " >/dev/null";
-  const int raw = std::system(cmd.c_str());
-  std::ifstream in(err_file);
-  std::string err((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  fs::remove(err_file);
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, err};
-}
+using unshake::e2e::RunTool;
+using unshake::e2e::ToolRun;
 
 int CountLines(const std::string& s) {
   return static_cast<int>(std::count(s.begin(), s.end(), '\n'));

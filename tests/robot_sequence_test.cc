@@ -12,6 +12,7 @@
 #include "unshake/image/image_io.h"
 #include "unshake/image/metrics.h"
 #include "unshake/sim/wall_sequence.h"
+#include "tool_run.h"
 #include "unshake/testing/test_data.h"
 
 namespace unshake {
@@ -19,26 +20,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct ToolRun {
-  int status;
-  std::string out, err;
-};
-
-ToolRun RunTool(const std::string& args) {
-  const fs::path base = fs::temp_directory_path() / ("unshake_robot_" + std::to_string(::getpid()));
-  const std::string cmd = std::string(UNSHAKE_BINARY) + " " + args + " >" + base.string() +
-                          ".out 2>" + base.string() + ".err";
-  const int raw = std::system(cmd.c_str());
-  auto slurp = [](const fs::path& p) {
-    std::ifstream in(p);
-    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  };
-  ToolRun r{WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(base.string() + ".out"),
-            slurp(base.string() + ".err")};
-  fs::remove(base.string() + ".out");
-  fs::remove(base.string() + ".err");
-  return r;
-}
+using e2e::RunTool;
+using e2e::ToolRun;
 
 class RobotSequence : public ::testing::Test {
  protected:

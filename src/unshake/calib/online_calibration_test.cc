@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <limits>
 
 #include "unshake/image/image_io.h"
@@ -16,9 +15,9 @@
 #include "unshake/kernel/kernel_field.h"
 #include "unshake/restore/deconvolve.h"
 #include "unshake/motion/camera_motion.h"
+#include "unshake/sensor/deepgyro_capture.h"
 #include "unshake/sensor/imu_readers.h"
 #include "unshake/sim/simulate.h"
-#include "unshake/testing/cameras.h"
 #include "unshake/testing/test_data.h"
 
 namespace unshake {
@@ -294,13 +293,14 @@ namespace {
 TEST(OnlineCalibration, DeepGyroCaptureOffsetAndAxes) {
   UNSHAKE_REQUIRE_DATA(dir, "deepgyro/raw_shield_tablet");
   const ImuLog log = ReadImuLog(dir / "imu/imu.txt");
-  std::ifstream frames_file(dir / "images/images.txt");
-  std::vector<std::pair<int64_t, int64_t>> frames;
-  int64_t t, e;
-  while (frames_file >> t >> e) frames.emplace_back(t, e);
+  const std::vector<DeepGyroFrame> frames = ReadDeepGyroFrames(dir / "images/images.txt");
   ASSERT_EQ(frames.size(), 7u);
-  Camera cam = testing::ShieldTabletCamera();
-  const int64_t stated_ns = frames.front().first - log.begin_ns() + 22000000;
+  // calibration.txt's intrinsics and readout; its axes and offset are what this test works out.
+  Camera cam = ReadDeepGyroCalibration(dir / "calibration.txt", 1920, 1080, frames.front().start_ns,
+                                       log.begin_ns());
+  const int64_t stated_ns = cam.time_offset_ns;
+  cam.cam_from_imu = Eigen::Matrix3d::Identity();
+  cam.time_offset_ns = 0;
   const auto axes = SignedAxisPermutations();
   struct FrameData { std::string name; cv::Mat blurred; Exposure exposure; };
   std::vector<FrameData> data;
@@ -308,8 +308,8 @@ TEST(OnlineCalibration, DeepGyroCaptureOffsetAndAxes) {
     char name[32];
     std::snprintf(name, sizeof name, "images/%04d.jpg", i + 1);
     FrameData f{name, ReadImage(dir / name), {}};
-    f.exposure.start_ns = frames[i].first;
-    f.exposure.duration_ns = frames[i].second;
+    f.exposure.start_ns = frames[i].start_ns;
+    f.exposure.duration_ns = frames[i].exposure_ns;
     f.exposure.readout_ns = cam.readout_ns;
     data.push_back(f);
   }

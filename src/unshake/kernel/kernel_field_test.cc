@@ -6,6 +6,7 @@
 
 #include "unshake/kernel/psf.h"
 #include "unshake/testing/cameras.h"
+#include "unshake/testing/kernels.h"
 
 namespace unshake {
 namespace {
@@ -24,13 +25,8 @@ CameraMotion ConstantRate(const Eigen::Vector3d& rate) {
   return CameraMotion(t, w);
 }
 
-Exposure MakeExposure(int64_t start, int64_t duration, int64_t readout = 0) {
-  Exposure e;
-  e.start_ns = start;
-  e.duration_ns = duration;
-  e.readout_ns = readout;
-  return e;
-}
+using testing::MakeExposure;
+using testing::SupportWidth;
 
 TEST(KernelField, ZeroMotionIsADelta) {
   const Camera cam = TestCamera();
@@ -52,21 +48,11 @@ TEST(KernelField, ConstantYawIsAHorizontalLineOfKnownLength) {
   const Trajectory path = DenseTrajectory(motion, cam, e, {cam.cx, cam.cy});
   const cv::Mat k = RasterizePsf(path);
   ASSERT_EQ(k.rows % 2, 1);
-  // Support along x: first and last columns holding mass.
-  cv::Mat column_mass;
-  cv::reduce(k, column_mass, 0, cv::REDUCE_SUM);
-  int first = -1, last = -1;
-  for (int x = 0; x < k.cols; ++x) {
-    if (column_mass.at<float>(0, x) > 1e-4) {
-      if (first < 0) first = x;
-      last = x;
-    }
-  }
   // Extreme displacements span fx·ω·T minus one sample spacing; splatting adds one pixel.
   const double expected = cam.fx * omega * exposure_s;
   const Eigen::Vector2d d0 = path.displacement_px.front(), d1 = path.displacement_px.back();
   EXPECT_NEAR((d1 - d0).norm(), expected, 0.5);
-  EXPECT_NEAR(last - first, expected, 1.5);
+  EXPECT_NEAR(SupportWidth(k), expected, 1.5);
   // Rows: all mass on the centre row (a pure horizontal line through the centre).
   cv::Mat row_mass;
   cv::reduce(k, row_mass, 1, cv::REDUCE_SUM);

@@ -7,6 +7,7 @@
 #include "unshake/kernel/kernel_field.h"
 #include "unshake/kernel/psf.h"
 #include "unshake/testing/cameras.h"
+#include "unshake/testing/kernels.h"
 
 namespace unshake {
 namespace {
@@ -17,27 +18,8 @@ CameraMotion ConstantRate(const Eigen::Vector3d& rate) {
   return CameraMotion({0, 1000 * kMs}, {rate, rate});
 }
 
-Exposure MakeExposure(int64_t start, int64_t duration, int64_t readout = 0) {
-  Exposure e;
-  e.start_ns = start;
-  e.duration_ns = duration;
-  e.readout_ns = readout;
-  return e;
-}
-
-// The extent along x of a kernel's support (first to last column holding mass).
-int SupportWidth(const cv::Mat& k) {
-  cv::Mat column_mass;
-  cv::reduce(k, column_mass, 0, cv::REDUCE_SUM);
-  int first = -1, last = -1;
-  for (int x = 0; x < k.cols; ++x) {
-    if (column_mass.at<float>(0, x) > 1e-4) {
-      if (first < 0) first = x;
-      last = x;
-    }
-  }
-  return last - first;
-}
+using testing::MakeExposure;
+using testing::SupportWidth;
 
 // Sliding sideways at v in front of a wall at depth Z: the image slides by fx·v/Z px/s, the
 // same everywhere, so the kernel is a horizontal line of length fx·v·T/Z.

@@ -19,16 +19,22 @@ Camera CameraFor(const cv::Mat& image, double fx, double readout_s) {
   return testing::CentredCamera(image.cols, image.rows, fx, readout_s);
 }
 
+// The physics tests' exposure: 60 ms, 20 s into the phone gyro log, the camera's readout.
+Exposure PhoneGyroExposure(const ImuLog& log, const Camera& cam) {
+  Exposure e;
+  e.start_ns = log.begin_ns() + SecondsToNs(20.0);
+  e.duration_ns = SecondsToNs(0.06);
+  e.readout_ns = cam.readout_ns;
+  return e;
+}
+
 TEST(Simulate, AgreesWithTheKernelFieldOnARealPhotoAndRealGyro) {
   UNSHAKE_REQUIRE_DATA(photo, "demo_images/coffee.png");
   UNSHAKE_REQUIRE_DATA(gyro, "phone_gyro/gyro_train.txt");
   const cv::Mat sharp = ReadImage(photo);
   const ImuLog log = ReadImuLog(gyro);
   const Camera cam = CameraFor(sharp, 550, 0.02);
-  Exposure e;
-  e.start_ns = log.begin_ns() + SecondsToNs(20.0);
-  e.duration_ns = SecondsToNs(0.06);
-  e.readout_ns = cam.readout_ns;
+  const Exposure e = PhoneGyroExposure(log, cam);
   const CameraMotion motion = CameraMotion::FromGyro(log, e.start_ns, e.end_ns(), {});
   // A fine field, so that what is compared is the physics, not the tile approximation.
   KernelFieldOptions fine;
@@ -54,10 +60,7 @@ TEST(Simulate, AgreesWithTheKernelFieldWithTranslationAndADepthGrid) {
   const cv::Mat sharp = ReadImage(photo);
   const ImuLog log = ReadImuLog(gyro);
   const Camera cam = CameraFor(sharp, 550, 0.02);
-  Exposure e;
-  e.start_ns = log.begin_ns() + SecondsToNs(20.0);
-  e.duration_ns = SecondsToNs(0.06);
-  e.readout_ns = cam.readout_ns;
+  const Exposure e = PhoneGyroExposure(log, cam);
   const CameraMotion rotation = CameraMotion::FromGyro(log, e.start_ns, e.end_ns(), {});
   CameraMotion motion = rotation;
   motion.SetTranslation(CameraTranslation::AboutPivot({0.0, 0.08, -0.3}),
