@@ -9,6 +9,7 @@
 
 #include "unshake/image/fft.h"
 #include "unshake/image/image_io.h"
+#include "unshake/image/mat_allocator.h"
 #include "unshake/motion/camera_motion.h"
 #include "unshake/pipeline/photo_pipeline.h"
 #include "unshake/sensor/imu_readers.h"
@@ -126,6 +127,7 @@ BENCHMARK(BM_Photo12MpJpegEndToEnd)->Unit(benchmark::kMillisecond)->UseRealTime(
 int main(int argc, char** argv) {
   mallopt(M_MMAP_THRESHOLD, 256 << 20);
   mallopt(M_TRIM_THRESHOLD, 512 << 20);
+  unshake::UseHugePageMatAllocator();
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

@@ -8,6 +8,7 @@
 
 #include "unshake/exe/commands.h"
 #include "unshake/exe/common.h"
+#include "unshake/image/mat_allocator.h"
 
 static bool IsCommand(const CLI::App& app, const std::string& name) {
   for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
@@ -21,6 +22,7 @@ int main(int argc, char** argv) {
   // each one (page faults were 12% of a 12 MP run). Keep freed memory for reuse instead.
   mallopt(M_MMAP_THRESHOLD, 256 << 20);
   mallopt(M_TRIM_THRESHOLD, 512 << 20);
+  unshake::UseHugePageMatAllocator();  // and large images on huge pages (fewer page faults)
   CLI::App app{"unshake: remove motion blur using the motion itself (gyro logs, adjacent frames)"};
   app.require_subcommand(1);
   unshake::cli::AddPhotoCommand(app);

@@ -1,2 +1,5 @@
-unshake_add_stage(image DEPS unshake_util opencv_core opencv_imgproc opencv_imgcodecs
-                  PkgConfig::FFTW3F ${FFTW3F_OMP_LIBRARY})
+# The codecs directly (codecs.cc), not opencv_imgcodecs: its ~140 shared libraries cost every
+# CLI call ~0.15 s of start-up. Tests and benchmarks that call cv::imread link it themselves.
+unshake_add_stage(image DEPS unshake_util opencv_core opencv_imgproc PNG::PNG JPEG::JPEG TIFF::TIFF
+                  PkgConfig::LIBDEFLATE
+                  PkgConfig::FFTW3F ${FFTW3F_OMP_LIBRARY} TEST_DEPS opencv_imgcodecs)

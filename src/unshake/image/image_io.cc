@@ -2,9 +2,9 @@
 
 #include <array>
 #include <cmath>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "unshake/image/codecs.h"
 #include "unshake/image/color.h"
 #include "unshake/util/atomic_file.h"
 #include "unshake/util/errors.h"
@@ -66,7 +66,8 @@ cv::Mat Encode(const cv::Mat& image, bool linear) {
         const float a = f - j;
         v = curve[j] + a * (curve[j + 1] - curve[j]);
       }
-      dst[i] = static_cast<T>(std::lround(v * levels));
+      // v ≥ 0, so floor(x + 0.5) is lround(x) (exact in double), without lround's libm call.
+      dst[i] = static_cast<T>(static_cast<int>(v * levels + 0.5));
     }
   }
   return out;
@@ -75,11 +76,7 @@ cv::Mat Encode(const cv::Mat& image, bool linear) {
 }  // namespace
 
 cv::Mat ReadImage(const std::filesystem::path& path, bool linear) {
-  if (!std::filesystem::exists(path)) throw IoError(path.string(), "no such file");
-  cv::Mat raw = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
-  if (raw.empty()) throw IoError(path.string(), "not a readable image (PNG, JPEG or TIFF)");
-  if (raw.channels() == 4) cv::cvtColor(raw, raw, cv::COLOR_BGRA2BGR);
-  if (raw.channels() == 2) cv::cvtColor(raw, raw, cv::COLOR_GRAY2BGR);  // never seen, be safe
+  const cv::Mat raw = ReadEncodedImage(path);  // 1 or 3 channels
   switch (raw.depth()) {
     case CV_8U:
       return Decode<uint8_t>(raw, linear);
@@ -110,22 +107,12 @@ cv::Mat QuantizeLikeFile(const cv::Mat& image, const WriteImageOptions& options)
 
 void WriteImage(const std::filesystem::path& path, const cv::Mat& image,
                 const WriteImageOptions& options) {
+  const ImageFormat format = FormatFromExtension(path);
+  Require(format != ImageFormat::kJpeg || options.bit_depth == 8,
+          path.string() + ": JPEG holds only 8 bits");
   const cv::Mat encoded = EncodeForWriting(image, options);
-  std::vector<int> params;
-  std::string ext = path.extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(c));
-  if (ext == ".jpg" || ext == ".jpeg") {
-    Require(options.bit_depth == 8, path.string() + ": JPEG holds only 8 bits");
-    params = {cv::IMWRITE_JPEG_QUALITY, options.jpeg_quality};
-  } else if (ext == ".png") {
-    params = {cv::IMWRITE_PNG_COMPRESSION, 1};
-  } else if (ext != ".tif" && ext != ".tiff") {
-    throw IoError(path.string(), "unknown image extension (use .png, .jpg or .tif)");
-  }
   WriteAtomically(path, [&](const std::filesystem::path& temp) {
-    if (!cv::imwrite(temp.string(), encoded, params)) {
-      throw IoError(path.string(), "could not write the image");
-    }
+    WriteEncodedImage(temp, encoded, format, options.jpeg_quality);
   });
 }
 

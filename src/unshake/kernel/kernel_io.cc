@@ -3,8 +3,9 @@
 #include <cmath>
 #include <fstream>
 #include <iomanip>
-#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
+#include "unshake/image/codecs.h"
 #include "unshake/sensor/text_table.h"
 #include "unshake/util/atomic_file.h"
 #include "unshake/util/errors.h"
@@ -55,8 +56,13 @@ cv::Mat ReadKernel(const std::filesystem::path& path) {
     }
     return Normalize(path, k);
   }
-  cv::Mat raw = cv::imread(path.string(), cv::IMREAD_ANYDEPTH | cv::IMREAD_GRAYSCALE);
-  if (raw.empty()) throw IoError(path.string(), "not a readable kernel image (CSV or PNG)");
+  cv::Mat raw;
+  try {
+    raw = ReadEncodedImage(path);
+  } catch (const IoError&) {
+    throw IoError(path.string(), "not a readable kernel image (CSV or PNG)");
+  }
+  if (raw.channels() == 3) cv::cvtColor(raw, raw, cv::COLOR_BGR2GRAY);
   cv::Mat k;
   raw.convertTo(k, CV_32F);
   return Normalize(path, k);
@@ -79,7 +85,7 @@ void WriteKernel(const std::filesystem::path& path, const cv::Mat& kernel) {
       cv::minMaxLoc(kernel, nullptr, &max_value);
       cv::Mat png;
       kernel.convertTo(png, CV_8U, max_value > 0 ? 255.0 / max_value : 0.0);
-      if (!cv::imwrite(temp.string(), png)) throw IoError(path.string(), "could not write");
+      WriteEncodedImage(temp, png, FormatFromExtension(path));
     }
   });
 }

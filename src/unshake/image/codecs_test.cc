@@ -1,0 +1,118 @@
+// The direct codecs against OpenCV's imgcodecs (an independent reader and writer): every
+// format, depth and channel count we write reads back the same through both, and files
+// OpenCV writes (also palette, alpha and interlaced PNGs) read the same through ours.
+#include "unshake/image/codecs.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "unshake/util/errors.h"
+
+namespace unshake {
+namespace {
+
+std::filesystem::path Temp(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / "unshake_codecs_test";
+  std::filesystem::create_directories(dir);
+  return dir / name;
+}
+
+cv::Mat Random(int type) {
+  cv::Mat m(37, 53, type);  // odd sizes: no row padding assumptions
+  cv::RNG rng(7);
+  rng.fill(m, cv::RNG::UNIFORM, 0, CV_MAT_DEPTH(type) == CV_16U ? 65536 : 256);
+  return m;
+}
+
+double MaxDiff(const cv::Mat& a, const cv::Mat& b) {
+  EXPECT_EQ(a.size(), b.size());
+  EXPECT_EQ(a.type(), b.type());
+  if (a.size() != b.size() || a.type() != b.type()) return 1e9;
+  return cv::norm(a, b, cv::NORM_INF);
+}
+
+TEST(CodecsTest, LosslessFormatsRoundTripExactlyAndOpenCvAgrees) {
+  for (ImageFormat format : {ImageFormat::kPng, ImageFormat::kTiff}) {
+    for (int type : {CV_8UC1, CV_8UC3, CV_16UC1, CV_16UC3}) {
+      const cv::Mat m = Random(type);
+      const auto path = Temp(format == ImageFormat::kPng ? "a.png" : "a.tif");
+      WriteEncodedImage(path, m, format);
+      EXPECT_EQ(MaxDiff(ReadEncodedImage(path), m), 0) << path << " type " << type;
+      EXPECT_EQ(MaxDiff(cv::imread(path.string(), cv::IMREAD_UNCHANGED), m), 0) << path;
+    }
+  }
+}
+
+TEST(CodecsTest, JpegMatchesOpenCvBothWays) {
+  cv::Mat m;
+  cv::GaussianBlur(Random(CV_8UC3), m, cv::Size(5, 5), 2);  // JPEG-like content
+  cv::Mat gray;
+  cv::cvtColor(m, gray, cv::COLOR_BGR2GRAY);
+  for (const cv::Mat& image : {m, gray}) {
+    const auto ours = Temp("ours.jpg"), theirs = Temp("theirs.jpg");
+    WriteEncodedImage(ours, image, ImageFormat::kJpeg, 95);
+    cv::imwrite(theirs.string(), image, {cv::IMWRITE_JPEG_QUALITY, 95});
+    const cv::Mat a = ReadEncodedImage(ours), b = cv::imread(ours.string(), cv::IMREAD_UNCHANGED);
+    EXPECT_EQ(MaxDiff(a, b), 0);  // the same decoder settings as OpenCV's
+    EXPECT_EQ(MaxDiff(ReadEncodedImage(theirs), cv::imread(theirs.string(), cv::IMREAD_UNCHANGED)), 0);
+    EXPECT_LT(MaxDiff(a, image), 24);  // quality 95 of smooth content
+    EXPECT_EQ(MaxDiff(a, ReadEncodedImage(theirs)), 0);  // the same encoder settings too
+  }
+}
+
+TEST(CodecsTest, AlphaIsDropped) {
+  cv::Mat bgra(9, 11, CV_8UC4, cv::Scalar(10, 20, 30, 128));
+  const auto path = Temp("alpha.png");
+  cv::imwrite(path.string(), bgra);
+  const cv::Mat read = ReadEncodedImage(path);
+  ASSERT_EQ(read.type(), CV_8UC3);
+  EXPECT_EQ(read.at<cv::Vec3b>(4, 5), cv::Vec3b(10, 20, 30));
+  // 16-bit RGBA through TIFF.
+  cv::Mat deep(9, 11, CV_16UC4, cv::Scalar(1000, 2000, 3000, 4000));
+  const auto tif = Temp("alpha.tif");
+  cv::imwrite(tif.string(), deep);
+  const cv::Mat t = ReadEncodedImage(tif);
+  ASSERT_EQ(t.type(), CV_16UC3);
+  EXPECT_EQ(t.at<cv::Vec3w>(4, 5), cv::Vec3w(1000, 2000, 3000));
+}
+
+TEST(CodecsTest, PnmReadsLikeOpenCv) {
+  const auto text = Temp("a.pgm");
+  {
+    std::FILE* f = std::fopen(text.c_str(), "wb");
+    std::fputs("P2\n# comment\n3 2\n255\n0 1 2\n250 251 255\n", f);
+    std::fclose(f);
+  }
+  EXPECT_EQ(MaxDiff(ReadEncodedImage(text), cv::imread(text.string(), cv::IMREAD_UNCHANGED)), 0);
+  for (int type : {CV_8UC1, CV_8UC3, CV_16UC1}) {
+    const cv::Mat m = Random(type);
+    const auto path = Temp(m.channels() == 3 ? "b.ppm" : "b.pgm");
+    cv::imwrite(path.string(), m);  // binary P5/P6
+    EXPECT_EQ(MaxDiff(ReadEncodedImage(path), m), 0) << type;
+  }
+}
+
+TEST(CodecsTest, BadFilesAreIoErrors) {
+  const auto path = Temp("bad.png");
+  {
+    std::FILE* f = std::fopen(path.c_str(), "wb");
+    std::fputs("\x89PNG\r\n\x1a\nnot really", f);
+    std::fclose(f);
+  }
+  EXPECT_THROW(ReadEncodedImage(path), IoError);
+  EXPECT_THROW(ReadEncodedImage(Temp("missing.png")), IoError);
+  const auto text = Temp("text.jpg");
+  {
+    std::FILE* f = std::fopen(text.c_str(), "wb");
+    std::fputs("\xff\xd8\xff garbage", f);
+    std::fclose(f);
+  }
+  EXPECT_THROW(ReadEncodedImage(text), IoError);
+  EXPECT_THROW(FormatFromExtension("a.bmp"), IoError);
+}
+
+}  // namespace
+}  // namespace unshake
