@@ -80,8 +80,49 @@ void BM_BareFft(benchmark::State& state) {
   state.counters["MP"] = size.area() / 1e6;
 }
 
+// A field whose kernels turn and stretch from tile to tile (8×6 tiles of 7-31 px lines): the
+// tiled model against the exact EFF refinement (docs/restore.md, "Exact forward model across
+// tiles"), hl, RGB; arg 0: 0.25 MP (512×512) or 1 MP, arg 1: ForwardModel (1 tiles, 2 eff).
+KernelField VaryingField(cv::Size size) {
+  std::vector<cv::Mat> kernels;
+  for (int ty = 0; ty < 6; ++ty) {
+    for (int tx = 0; tx < 8; ++tx) {
+      const int length = 7 + 8 * ((tx + 2 * ty) % 4);
+      const double angle = 0.4 * tx + 0.7 * ty;
+      cv::Mat k = cv::Mat::zeros(length, length, CV_32F);
+      const double c = length / 2;
+      for (int i = 0; i < 4 * length; ++i) {
+        const double t = (i / (4.0 * length) - 0.5) * (length - 1);
+        k.at<float>(static_cast<int>(std::lround(c + t * std::sin(angle))),
+                    static_cast<int>(std::lround(c + t * std::cos(angle)))) += 1;
+      }
+      kernels.push_back(k / cv::sum(k)[0]);
+    }
+  }
+  return KernelField(size.width, size.height, 8, 6, kernels);
+}
+
+void BM_ForwardModel(benchmark::State& state) {
+  const cv::Size size = state.range(0) == 0 ? cv::Size(512, 512) : SizeOf(1);
+  const cv::Mat image = TestImage(size);
+  const KernelField field = VaryingField(size);
+  DeconvOptions options;
+  options.method = DeconvMethod::kHl;
+  options.noise_sigma = 0.005;
+  options.forward_model = static_cast<ForwardModel>(state.range(1));
+  for (auto _ : state) benchmark::DoNotOptimize(DeconvolveField(image, field, options));
+  state.counters["MP"] = size.area() / 1e6;
+  state.SetLabel(ForwardModelName(options.forward_model));
+}
+
 }  // namespace
 
+BENCHMARK(BM_ForwardModel)
+    ->ArgsProduct({{0, 1},
+                   {static_cast<int>(ForwardModel::kTiles), static_cast<int>(ForwardModel::kEff)}})
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->Iterations(2);
 BENCHMARK(BM_BareFft)->Arg(1)->Arg(2)->Arg(8)->Arg(12)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Restore)
     ->ArgsProduct({{1, 2, 8, 12},

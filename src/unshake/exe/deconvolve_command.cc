@@ -12,9 +12,9 @@ namespace unshake::cli {
 
 namespace {
 struct DeconvolveArgs {
-  std::string input, kernel, output, method = "auto", colour = "auto";
+  std::string input, kernel, output, method = "auto", colour = "auto", forward_model = "auto";
   double noise = -1, regularization = -1, alpha = 2.0 / 3.0;
-  int iterations = 0, cg_iterations = -1;
+  int iterations = 0, cg_iterations = -1, polish = 1;
   bool no_boundary = false, summary = false, no_refill = false;
   bool linear = false;
 };
@@ -29,7 +29,9 @@ void RunDeconvolve(const DeconvolveArgs& a) {
   options.hl_alpha = a.alpha;
   options.cg_iterations = a.cg_iterations;
   options.unknown_boundary = !a.no_boundary;
+  options.forward_model = ParseForwardModel(a.forward_model);
   if (a.no_refill) options.hl_refill = 0;
+  options.hl_polish = a.polish;
   options.colour = a.colour == "rgb"           ? DeconvColour::kPerChannel
                    : a.colour == "luma-chroma" ? DeconvColour::kLumaChroma
                                                : DeconvColour::kAuto;
@@ -44,9 +46,9 @@ void RunDeconvolve(const DeconvolveArgs& a) {
     std::printf(
         "{\"method\": \"%s\", \"noise_sigma\": %.6g, \"regularization\": %.6g, "
         "\"windows\": %d, \"masked_windows\": %d, \"cg_iterations\": %d, "
-        "\"cg_residual\": %.3g, \"clipped_pixels\": %d}\n",
+        "\"cg_residual\": %.3g, \"clipped_pixels\": %d, \"forward_model\": \"%s\"}\n",
         MethodName(s.method).c_str(), s.noise_sigma, s.regularization, s.windows, s.masked_windows,
-        s.cg_iterations, s.cg_residual, s.clipped_pixels);
+        s.cg_iterations, s.cg_residual, s.clipped_pixels, ForwardModelName(s.forward_model).c_str());
   }
 }
 }  // namespace
@@ -77,6 +79,11 @@ void AddDeconvolveCommand(CLI::App& app) {
   cmd->add_flag("--no-boundary", args->no_boundary,
                 "reflect and taper at the frame instead of the masked unknown-boundary model");
   cmd->add_flag("--no-refill", args->no_refill, "hl: keep the border data of the first solve");
+  cmd->add_option("--polish", args->polish,
+                  "hl: Richardson-Lucy iterations from its result (default 1; 0: none)");
+  cmd->add_option("--forward-model", args->forward_model,
+                  "auto, tiles or eff (refine on the exact model across tiles)")
+      ->check(CLI::IsMember({"auto", "tiles", "eff"}));
   cmd->add_flag("--summary", args->summary, "print what the restore did as JSON");
   cmd->add_flag("--linear", args->linear, "the images hold linear values, not sRGB");
   cmd->callback([args] { RunDeconvolve(*args); });

@@ -17,6 +17,7 @@ namespace unshake::cli {
 namespace {
 struct PhotoArgs {
   std::string input, output, report, kernels, compare, method = "auto";
+  std::string forward_model = "auto";
   bool linear = false;
   double noise = -1;
   ExposureArgs exposure;
@@ -35,6 +36,7 @@ void RunPhoto(const PhotoArgs& a) {
   PhotoOptions options;
   options.deconv.method = ParseDeconvMethod(a.method);
   options.deconv.noise_sigma = a.noise;
+  options.deconv.forward_model = ParseForwardModel(a.forward_model);
   const Camera camera = a.exposure.LoadCamera();
   options.exposure = a.exposure.MakeExposure(camera);
   options.translation = a.translation.Make();
@@ -81,6 +83,9 @@ void AddPhotoCommand(CLI::App& app) {
   args->translation.Add(*cmd);
   cmd->add_option("--method", args->method, "auto, wiener, gauss, rl, hl");
   cmd->add_option("--noise", args->noise, "noise sigma in linear light (default: estimated)");
+  cmd->add_option("--forward-model", args->forward_model,
+                  "auto, tiles (per-tile windows blended) or eff (then the exact model across tiles)")
+      ->check(CLI::IsMember({"auto", "tiles", "eff"}));
   cmd->add_flag("--linear", args->linear, "the photo holds linear values, not sRGB");
   cmd->add_flag("--refine", args->refine,
                 "refine the gyro's kernels from the photo (Hu et al. 2016; report: refinement)");

@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "unshake/image/convolve.h"
+#include "unshake/restore/eff_solve.h"
 #include "unshake/restore/noise.h"
 #include "unshake/restore/partition.h"
 #include "unshake/restore/window_solvers.h"
@@ -57,6 +58,11 @@ void DeconvOptions::Validate() const {
   Require(chroma_regularization_scale > 0 && chroma_regularization_scale <= 1e4,
           "deconvolution: chroma regularization scale must be in (0, 1e4]");
   Require(rl_tv_weight >= 0 && rl_tv_weight < 0.1, "deconvolution: TV weight must be in [0, 0.1)");
+  Require(forward_model == ForwardModel::kAuto || forward_model == ForwardModel::kTiles ||
+              forward_model == ForwardModel::kEff,
+          "deconvolution: unknown forward model");
+  Require(hl_polish >= 0 && hl_polish <= 50, "deconvolution: hl polish must be in [0, 50]");
+  Require(eff_iterations <= 200, "deconvolution: EFF iterations must be at most 200");
 }
 
 // Measured (docs/restore.md): hl beats gauss by 1.5-3 dB on every case of the issue-3 set,
@@ -298,6 +304,7 @@ DeconvResult DeconvolveField(const cv::Mat& blurred, const KernelField& field,
       setup.cg_iterations = cg_iterations;
       setup.rl_tv = options.rl_tv;
       setup.hl_refill = refill;
+      setup.hl_polish = options.hl_polish;
       setup.boundary_regularization_scale = options.boundary_regularization_scale;
       setup.rl_tv_weight = options.rl_tv_weight;
       const int thread = omp_get_thread_num();
@@ -336,6 +343,10 @@ DeconvResult DeconvolveField(const cv::Mat& blurred, const KernelField& field,
     summary.masked_windows += nch;
     summary.cg_iterations = std::max(summary.cg_iterations, stats[t].cg_iterations);
     summary.cg_residual = std::max(summary.cg_residual, stats[t].cg_residual);
+  }
+  // The exact forward model across tiles, warm-started from the blend (eff_solve.h).
+  if (UseEffModel(options.forward_model, field, summary.method)) {
+    RefineOnEff(channels, clipped, field, options, lambda, hl_weight, summary, outputs);
   }
   if (summary.luma_chroma) OpponentTransform(outputs, true);
   DeconvResult result;

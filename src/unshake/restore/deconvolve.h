@@ -30,6 +30,15 @@ enum class DeconvColour {
   kLumaChroma,
 };
 
+// The model inverted across tiles (docs/restore.md, "Exact forward model across tiles").
+enum class ForwardModel {
+  kAuto,   // the measured rule (UseEffModel in eff_solve.h)
+  kTiles,  // every tile's window solved on its own, blended by the partition of unity
+  kEff,    // that, then refined on the exact model B = Σ_r k_r ⊛ (w_r·L) over the whole frame
+};
+ForwardModel ParseForwardModel(const std::string& name);
+std::string ForwardModelName(ForwardModel model);
+
 struct DeconvOptions {
   DeconvMethod method = DeconvMethod::kAuto;
   double noise_sigma = -1;      // < 0: estimated from the image
@@ -54,6 +63,12 @@ struct DeconvOptions {
   double chroma_regularization_scale = 30;  // λ of the chroma channels over λ (measured)
   bool rl_tv = false;  // total-variation regularized Richardson–Lucy
   double rl_tv_weight = 0.002;
+  // hl: Richardson–Lucy iterations from its result (tiles and EFF alike). Measured: one
+  // gains +0.18 dB on the issue-3 set (66 cases, −0.17 … +1.25) and +0.21 dB on the end-to-end
+  // gyro photos for ~7% more CPU at 1080p (docs/restore.md, "Richardson–Lucy polish").
+  int hl_polish = 1;
+  ForwardModel forward_model = ForwardModel::kAuto;
+  int eff_iterations = -1;  // CG iterations per EFF x-step (rl: EFF iterations); < 0: automatic
   ProgressCallback progress;
 
   void Validate() const;
@@ -70,6 +85,8 @@ struct DeconvSummary {
   double cg_residual = 0;  // the largest final relative CG residual
   int clipped_pixels = 0;  // pixels left out of the data term as clipped
   bool luma_chroma = false;  // colour restored as luminance/chroma (DeconvColour)
+  ForwardModel forward_model = ForwardModel::kTiles;  // what ran: kTiles or kEff
+  int eff_cg_iterations = 0;  // EFF refinement: CG iterations (rl: iterations), all channels
   std::string note;
 };
 

@@ -275,6 +275,28 @@ TEST(DeconvolveTest, LevinPsnrFloors) {
   }
 }
 
+// One Richardson–Lucy iteration after hl (DeconvOptions::hl_polish) must pay on the issue-3
+// protocol: measured +0.137 dB mean, worst case −0.002 dB, on Levin's 32 cases (docs/restore.md).
+TEST(DeconvolveTest, RichardsonLucyPolishRaisesHyperLaplacianPsnr) {
+  UNSHAKE_REQUIRE_DATA(path, "levin2009/sharp/im1.png");
+  double gain = 0, worst = 1e9;
+  const std::vector<Case> cases = LevinCases();
+  for (const Case& c : cases) {
+    DeconvOptions options;
+    options.method = DeconvMethod::kHl;
+    options.hl_polish = 0;
+    const double plain = SrgbPsnr(c.sharp, Deconvolve(c.blurred, c.kernel, options).latent);
+    options.hl_polish = 1;
+    const double polished = SrgbPsnr(c.sharp, Deconvolve(c.blurred, c.kernel, options).latent);
+    gain += (polished - plain) / cases.size();
+    worst = std::min(worst, polished - plain);
+  }
+  std::printf("hl polish: mean gain %.3f dB, worst %.3f dB over %zu cases\n", gain, worst,
+              cases.size());
+  EXPECT_GT(gain, 0.07);
+  EXPECT_GT(worst, -0.1);
+}
+
 // Lai et al.'s text images: exact fftconvolve 'same' (zero outside the frame, no flip) of the
 // 8-bit values, noise-free; restored treating the values as linear.
 TEST(DeconvolveTest, LaiTextPsnrFloors) {

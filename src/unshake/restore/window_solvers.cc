@@ -155,75 +155,91 @@ float PriorPower(const WindowSetup& s, std::size_t i) {
   return (*s.gradient_power)[i] + second * (*s.curvature_power)[i];
 }
 
-// The closed-form quadratic-prior solution's spectrum: X = conj(K) Y / (|K|² + λ P).
-void QuadraticSpectrum(const WindowSetup& s, const float* window, Complex* X) {
-  s.fft->Forward(window, X);
+// Σ w |a|² over the half spectrum, as SpectralDot counts it.
+double WeightedNorm(const RealFft2d& fft, const Complex* a, const float* w) {
+  const int half = fft.spectrum_cols();
+  const int last = fft.cols() % 2 == 0 ? half - 1 : -1;
+  double total = 0;
+  for (int v = 0; v < fft.rows(); ++v) {
+    const std::size_t o = static_cast<std::size_t>(v) * half;
+    double row = 0;
+    for (int u = 0; u < half; ++u) row += w[o + u] * std::norm(a[o + u]);
+    double edge = w[o] * std::norm(a[o]);
+    if (last > 0) edge += w[o + last] * std::norm(a[o + last]);
+    total += 2 * row - edge;
+  }
+  return total;
+}
+
+// The closed-form quadratic-prior solution's spectrum: X = conj(K) Y / (|K|² + λ P); X may be Y.
+void ClosedForm(const WindowSetup& s, const Complex* Y, Complex* X) {
   const Complex* K = s.otf->data();
   const float lambda = static_cast<float>(s.regularization);
   const std::size_t n = s.fft->spectrum_size();
   for (std::size_t i = 0; i < n; ++i) {
-    X[i] = std::conj(K[i]) * X[i] / (std::norm(K[i]) + lambda * PriorPower(s, i));
+    X[i] = std::conj(K[i]) * Y[i] / (std::norm(K[i]) + lambda * PriorPower(s, i));
   }
 }
 
-// Q = (Kᵀ M K + λ DᵀD) X in the Fourier domain: one inverse and one forward transform.
-void ApplyMaskedNormal(const WindowSetup& s, const Complex* X, Complex* Q, Complex* tmp,
-                       float* real) {
-  const RealFft2d& fft = *s.fft;
-  const Complex* K = s.otf->data();
-  const std::size_t n = fft.spectrum_size(),
-                    npix = static_cast<std::size_t>(fft.rows()) * fft.cols();
-  for (std::size_t i = 0; i < n; ++i) tmp[i] = K[i] * X[i];
-  fft.Inverse(tmp, real);
-  const float scale = 1.0f / static_cast<float>(npix);
-  for (std::size_t i = 0; i < npix; ++i) real[i] *= s.mask[i] * scale;
-  fft.Forward(real, Q);
-  const float lambda = static_cast<float>(s.regularization);
-  for (std::size_t i = 0; i < n; ++i)
-    Q[i] = std::conj(K[i]) * Q[i] + lambda * PriorPower(s, i) * X[i];
-}
-
 // Refines X (a spectrum) towards the minimizer of ‖M(k⊛x − d)‖² + λ‖Dx‖² by conjugate
-// gradients preconditioned with the periodic solve (|K|² + λP)⁻¹ (Reeves 2005's idea).
-WindowStats MaskedCg(const WindowSetup& s, const float* data, Complex* X, WindowScratch& scratch) {
+// gradients preconditioned with the periodic solve (|K|² + λP)⁻¹ (Reeves 2005's idea), and
+// leaves in `extended` the spectrum of the data extended by the result, M d + (1 − M) k⊛x.
+// E = FFT(M(d − k⊛x)) is carried along the iterations (E −= a·FFT(M k⊛p), from the transform
+// each iteration computes anyway), so the extension costs no transform: K X + E.
+WindowStats MaskedCg(const WindowSetup& s, const float* data, Complex* X, Complex* extended,
+                     WindowScratch& scratch) {
   const RealFft2d& fft = *s.fft;
   const std::size_t n = fft.spectrum_size(),
                     npix = static_cast<std::size_t>(fft.rows()) * fft.cols();
   const Complex* K = s.otf->data();
   const float lambda = static_cast<float>(s.regularization);
+  const float scale = 1.0f / static_cast<float>(npix);
   Complex* R = scratch.spectrum[1].data();
   Complex* P = scratch.spectrum[2].data();
   Complex* Q = scratch.spectrum[3].data();
-  Complex* tmp = scratch.spectrum[4].data();
+  Complex* F = scratch.spectrum[4].data();
+  Complex* E = extended;
   float* real = scratch.real[1].data();
-  // R = Kᵀ M d − A X.
-  for (std::size_t i = 0; i < npix; ++i) real[i] = s.mask[i] * data[i];
-  fft.Forward(real, R);
-  ApplyMaskedNormal(s, X, Q, tmp, real);
-  for (std::size_t i = 0; i < n; ++i) R[i] = std::conj(K[i]) * R[i] - Q[i];
-  auto precondition = [&](std::size_t i) {
-    return 1.0f / (std::norm(K[i]) + lambda * PriorPower(s, i));
-  };
-  for (std::size_t i = 0; i < n; ++i) P[i] = R[i] * precondition(i);
+  float* prec = scratch.real[2].data();  // spectrum-sized; fits in a window-sized buffer
+  for (std::size_t i = 0; i < n; ++i) {
+    prec[i] = 1.0f / (std::norm(K[i]) + lambda * PriorPower(s, i));
+  }
+  // E = FFT(M (d − k⊛x)); R = Kᵀ E − λ P X, the residual of the normal equations.
+  for (std::size_t i = 0; i < n; ++i) F[i] = K[i] * X[i];
+  fft.Inverse(F, real);
+  for (std::size_t i = 0; i < npix; ++i) real[i] = s.mask[i] * (data[i] - real[i] * scale);
+  fft.Forward(real, E);
+  for (std::size_t i = 0; i < n; ++i) {
+    R[i] = std::conj(K[i]) * E[i] - lambda * PriorPower(s, i) * X[i];
+    P[i] = R[i] * prec[i];
+  }
   double rz = SpectralDot(fft, R, P);
   const double rz0 = rz;
   WindowStats stats;
   for (int it = 0; it < s.cg_iterations && rz > 1e-12 * rz0 && rz > 0; ++it) {
-    ApplyMaskedNormal(s, P, Q, tmp, real);
+    // F = FFT(M k⊛p), Q = (Kᵀ M K + λ DᵀD) P.
+    for (std::size_t i = 0; i < n; ++i) F[i] = K[i] * P[i];
+    fft.Inverse(F, real);
+    for (std::size_t i = 0; i < npix; ++i) real[i] *= s.mask[i] * scale;
+    fft.Forward(real, F);
+    for (std::size_t i = 0; i < n; ++i) {
+      Q[i] = std::conj(K[i]) * F[i] + lambda * PriorPower(s, i) * P[i];
+    }
     const double pq = SpectralDot(fft, P, Q);
     if (!(pq > 0)) break;
     const float a = static_cast<float>(rz / pq);
     for (std::size_t i = 0; i < n; ++i) {
       X[i] += a * P[i];
       R[i] -= a * Q[i];
-      tmp[i] = R[i] * precondition(i);  // Z
+      E[i] -= a * F[i];
     }
-    const double rz_new = SpectralDot(fft, R, tmp);
+    const double rz_new = WeightedNorm(fft, R, prec);
     const float b = static_cast<float>(rz_new / rz);
-    for (std::size_t i = 0; i < n; ++i) P[i] = tmp[i] + b * P[i];
+    for (std::size_t i = 0; i < n; ++i) P[i] = R[i] * prec[i] + b * P[i];
     rz = rz_new;
     ++stats.cg_iterations;
   }
+  for (std::size_t i = 0; i < n; ++i) E[i] += K[i] * X[i];
   stats.cg_residual = rz0 > 0 ? std::sqrt(std::max(rz, 0.0) / rz0) : 0;
   return stats;
 }
@@ -237,18 +253,22 @@ void ToImage(const RealFft2d& fft, Complex* X, float* out) {
 }
 
 // The quadratic-prior solve of a window: closed form, refined by masked CG when a mask is set.
-// Leaves the solution's spectrum in scratch.spectrum[0] and its image in `out`.
-// `out` may be nullptr when only the spectrum is wanted.
-WindowStats SolveQuadratic(const WindowSetup& s, const float* window, float* out,
-                           WindowScratch& scratch) {
+// Leaves the solution's spectrum in scratch.spectrum[0] and the data's spectrum (extended by
+// the solution where the mask is 0) in scratch.spectrum[5], for the solvers that follow.
+WindowStats SolveQuadratic(const WindowSetup& s, const float* window, WindowScratch& scratch) {
   Complex* X = scratch.spectrum[0].data();
-  QuadraticSpectrum(s, window, X);
-  WindowStats stats;
-  if (s.mask != nullptr) stats = MaskedCg(s, window, X, scratch);
-  if (out == nullptr) return stats;
-  std::copy(X, X + s.fft->spectrum_size(), scratch.spectrum[5].data());
-  ToImage(*s.fft, scratch.spectrum[5].data(), out);
-  return stats;
+  Complex* Y = scratch.spectrum[5].data();
+  s.fft->Forward(window, Y);
+  ClosedForm(s, Y, X);
+  if (s.mask == nullptr) return {};
+  return MaskedCg(s, window, X, Y, scratch);
+}
+
+// The image of scratch.spectrum[0] (kept) in `out`.
+void SolutionImage(const RealFft2d& fft, WindowScratch& scratch, float* out) {
+  Complex* tmp = scratch.spectrum[4].data();
+  std::copy(scratch.spectrum[0].data(), scratch.spectrum[0].data() + fft.spectrum_size(), tmp);
+  ToImage(fft, tmp, out);
 }
 
 // Replaces the unobserved pixels of `window` (mask 0) by the blur of the solution whose
@@ -266,8 +286,10 @@ void ExtendData(const WindowSetup& s, const Complex* X, float* window, WindowScr
 }
 
 // Krishnan & Fergus 2009: min weight/2 ‖k⊛x − y‖² + Σ |∇x|^α by half-quadratic splitting,
-// β rising by factors of 2√2 to ≈ 1448, one x- and one w-step per β; `x` holds the start.
-void SolveHyperLaplacian(const WindowSetup& s, float* y, float* x, WindowScratch& scratch) {
+// β rising by factors of 2√2 to ≈ 1448, one x- and one w-step per β; `x` holds the start and
+// `Y` the spectrum of y (y itself is read only to refill the border data).
+void SolveHyperLaplacian(const WindowSetup& s, float* y, const Complex* Y, float* x,
+                         WindowScratch& scratch) {
   const RealFft2d& fft = *s.fft;
   const int rows = fft.rows(), cols = fft.cols();
   const std::size_t n = fft.spectrum_size(), npix = static_cast<std::size_t>(rows) * cols;
@@ -280,11 +302,10 @@ void SolveHyperLaplacian(const WindowSetup& s, float* y, float* x, WindowScratch
   float* blur = scratch.real[2].data();
   const float weight = static_cast<float>(s.hl_weight);
   const float scale = 1.0f / static_cast<float>(npix);
-  auto data_spectrum = [&] {
-    fft.Forward(y, KtY);
-    for (std::size_t i = 0; i < n; ++i) KtY[i] = weight * std::conj(K[i]) * KtY[i];
+  auto data_spectrum = [&](const Complex* spectrum) {
+    for (std::size_t i = 0; i < n; ++i) KtY[i] = weight * std::conj(K[i]) * spectrum[i];
   };
-  data_spectrum();
+  data_spectrum(Y);
   // The continuation always ends at β = (2√2)⁷ ≈ 1448; fewer steps skip the first, small β
   // (from the gauss start they matter little, docs/restore.md).
   const int steps = s.iterations > 0 ? s.iterations : 8;
@@ -297,7 +318,8 @@ void SolveHyperLaplacian(const WindowSetup& s, float* y, float* x, WindowScratch
       for (std::size_t i = 0; i < n; ++i) tmp[i] *= K[i] * scale;
       fft.Inverse(tmp, blur);
       for (std::size_t i = 0; i < npix; ++i) y[i] = s.mask[i] * y[i] + (1 - s.mask[i]) * blur[i];
-      data_spectrum();
+      fft.Forward(y, KtY);
+      data_spectrum(KtY);
     }
     const ShrinkTable& shrink = ShrinkTable::Get(s.hl_alpha, beta);
     // w = shrink(∇x); div = Dxᵀ wx + Dyᵀ wy, with Dᵀ w (p) = w(p − e) − w(p), periodic.
@@ -318,10 +340,11 @@ void SolveHyperLaplacian(const WindowSetup& s, float* y, float* x, WindowScratch
     }
     fft.Forward(div, W);
     const float b = static_cast<float>(beta);
+    // The inverse transform's 1/N goes into the spectrum: one pass over the window fewer.
     for (std::size_t i = 0; i < n; ++i) {
-      W[i] = (KtY[i] + b * W[i]) / (weight * std::norm(K[i]) + b * G[i]);
+      W[i] = (KtY[i] + b * W[i]) * (scale / (weight * std::norm(K[i]) + b * G[i]));
     }
-    ToImage(fft, W, x);
+    fft.Inverse(W, x);
   }
 }
 
@@ -397,20 +420,19 @@ WindowStats SolveWindow(const WindowSetup& setup, float* window, WindowScratch& 
     case DeconvMethod::kWiener:
     case DeconvMethod::kGauss: {
       if (setup.mask == nullptr) {
-        SolveQuadratic(setup, window, solution, scratch);
-        std::copy(solution, solution + npix, window);
+        SolveQuadratic(setup, window, scratch);
+        ToImage(*setup.fft, scratch.spectrum[0].data(), window);
         return {};
       }
       // The border data come from a smoother masked solve (they are blurred values, and a
       // larger λ converges much faster); the closed form then runs on the extended data.
       WindowSetup border = setup;
       border.regularization = setup.regularization * setup.boundary_regularization_scale;
-      const WindowStats stats = SolveQuadratic(border, window, nullptr, scratch);
-      ExtendData(setup, scratch.spectrum[0].data(), window, scratch);
+      const WindowStats stats = SolveQuadratic(border, window, scratch);
       WindowSetup plain = setup;
       plain.mask = nullptr;
-      SolveQuadratic(plain, window, solution, scratch);
-      std::copy(solution, solution + npix, window);
+      ClosedForm(plain, scratch.spectrum[5].data(), scratch.spectrum[0].data());
+      ToImage(*setup.fft, scratch.spectrum[0].data(), window);
       return stats;
     }
     case DeconvMethod::kHl:
@@ -420,10 +442,26 @@ WindowStats SolveWindow(const WindowSetup& setup, float* window, WindowScratch& 
       WindowSetup quadratic = setup;
       quadratic.method = DeconvMethod::kGauss;
       quadratic.regularization = setup.regularization * setup.boundary_regularization_scale;
-      const WindowStats stats = SolveQuadratic(quadratic, window, solution, scratch);
-      if (setup.mask != nullptr) ExtendData(setup, scratch.spectrum[0].data(), window, scratch);
+      const WindowStats stats = SolveQuadratic(quadratic, window, scratch);
+      SolutionImage(*setup.fft, scratch, solution);
+      // The periodic iterations read the extended data as an image only to refill it (hl)
+      // or at every iteration (rl and the polish); hl alone without refill needs only its
+      // spectrum.
+      const bool image =
+          setup.method == DeconvMethod::kRl || setup.hl_refill || setup.hl_polish > 0;
+      if (setup.mask != nullptr && image) {
+        ExtendData(setup, scratch.spectrum[0].data(), window, scratch);
+      }
       if (setup.method == DeconvMethod::kHl) {
-        SolveHyperLaplacian(setup, window, solution, scratch);
+        SolveHyperLaplacian(setup, window, scratch.spectrum[5].data(), solution, scratch);
+        if (setup.hl_polish > 0) {
+          // The sparse prior flattens low-contrast detail and lets dark areas ring below zero;
+          // a multiplicative, non-negative data step restores some of both (measured).
+          WindowSetup polish = setup;
+          polish.iterations = setup.hl_polish;
+          polish.rl_tv = false;
+          SolveRichardsonLucy(polish, window, solution, scratch);
+        }
       } else {
         std::copy(window, window + npix, solution);  // RL starts from the (extended) data
         SolveRichardsonLucy(setup, window, solution, scratch);

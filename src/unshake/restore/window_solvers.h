@@ -27,6 +27,7 @@ struct WindowSetup {
   int cg_iterations = 12;                    // preconditioned CG iterations of the masked solve
   double boundary_regularization_scale = 1;  // λ of the masked border solve, over λ
   bool hl_refill = true;  // hl: refill the unobserved data from the latent every step
+  int hl_polish = 0;      // hl: Richardson–Lucy iterations from its result
   bool rl_tv = false;
   double rl_tv_weight = 0.002;
 };

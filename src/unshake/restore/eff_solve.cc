@@ -1,0 +1,362 @@
+#include "unshake/restore/eff_solve.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <opencv2/imgproc.hpp>
+#include <vector>
+
+#include "unshake/restore/window_solvers.h"
+#include "unshake/util/errors.h"
+#include "unshake/util/progress.h"
+
+namespace unshake {
+
+ForwardModel ParseForwardModel(const std::string& name) {
+  if (name == "auto") return ForwardModel::kAuto;
+  if (name == "tiles") return ForwardModel::kTiles;
+  if (name == "eff") return ForwardModel::kEff;
+  throw std::invalid_argument("unknown forward model \"" + name + "\" (auto, tiles, eff)");
+}
+
+std::string ForwardModelName(ForwardModel model) {
+  switch (model) {
+    case ForwardModel::kAuto:
+      return "auto";
+    case ForwardModel::kTiles:
+      return "tiles";
+    case ForwardModel::kEff:
+      return "eff";
+  }
+  return "?";
+}
+
+namespace {
+
+// Measured defaults (docs/restore.md, "Exact forward model across tiles").
+constexpr int kEffHlSteps = 5;       // half-quadratic steps, from β = 22.6 to the final 1448
+constexpr int kEffHlCg = 3;          // CG iterations per hl x-step
+constexpr int kEffQuadraticCg = 10;  // CG iterations of the gauss/wiener solve
+constexpr int kEffRlIterations = 10;
+// ForwardModel::kAuto refines up to this many pixels (photos of about 700×700: where its
+// 3.5-4× of the tiled CPU time stays a few seconds).
+constexpr double kEffAutoPixels = 0.5e6;
+
+// Element-wise passes below this size run on one thread: they are memory-bound, and on a
+// loaded machine a parallel region per pass costs more than it saves (the 320×240 solve of
+// eff_test.cc: 0.4 s on one thread, 2-4 s on two at load average 9).
+constexpr std::size_t kParallelPixels = 1 << 20;
+
+// Σ a·b, summed per row and then in row order: the same for any thread count.
+double Dot(const cv::Mat& a, const cv::Mat& b) {
+  std::vector<double> rows(a.rows);
+#pragma omp parallel for schedule(static) if (a.total() > kParallelPixels)
+  for (int y = 0; y < a.rows; ++y) {
+    const float* pa = a.ptr<float>(y);
+    const float* pb = b.ptr<float>(y);
+    double s = 0;
+    for (int x = 0; x < a.cols; ++x) s += static_cast<double>(pa[x]) * pb[x];
+    rows[y] = s;
+  }
+  double total = 0;
+  for (double r : rows) total += r;
+  return total;
+}
+
+// Forward differences with no difference across the last column/row (the latent ends there),
+// and their adjoints.
+cv::Mat Dx(const cv::Mat& x) {
+  cv::Mat g = cv::Mat::zeros(x.size(), CV_32F);
+#pragma omp parallel for schedule(static) if (x.total() > kParallelPixels)
+  for (int y = 0; y < x.rows; ++y) {
+    const float* s = x.ptr<float>(y);
+    float* d = g.ptr<float>(y);
+    for (int c = 0; c + 1 < x.cols; ++c) d[c] = s[c + 1] - s[c];
+  }
+  return g;
+}
+cv::Mat Dy(const cv::Mat& x) {
+  cv::Mat g = cv::Mat::zeros(x.size(), CV_32F);
+#pragma omp parallel for schedule(static) if (x.total() > kParallelPixels)
+  for (int y = 0; y < x.rows - 1; ++y) {
+    const float* s = x.ptr<float>(y);
+    const float* s1 = x.ptr<float>(y + 1);
+    float* d = g.ptr<float>(y);
+    for (int c = 0; c < x.cols; ++c) d[c] = s1[c] - s[c];
+  }
+  return g;
+}
+cv::Mat DxT(const cv::Mat& g) {  // (Dxᵀg)(c) = g(c − 1) − g(c), g zero in the last column
+  cv::Mat x(g.size(), CV_32F);
+#pragma omp parallel for schedule(static) if (g.total() > kParallelPixels)
+  for (int y = 0; y < g.rows; ++y) {
+    const float* s = g.ptr<float>(y);
+    float* d = x.ptr<float>(y);
+    for (int c = 0; c < g.cols; ++c) {
+      d[c] = (c > 0 ? s[c - 1] : 0.0f) - (c + 1 < g.cols ? s[c] : 0.0f);
+    }
+  }
+  return x;
+}
+cv::Mat DyT(const cv::Mat& g) {
+  cv::Mat x(g.size(), CV_32F);
+#pragma omp parallel for schedule(static) if (g.total() > kParallelPixels)
+  for (int y = 0; y < g.rows; ++y) {
+    const float* up = y > 0 ? g.ptr<float>(y - 1) : nullptr;
+    const float* s = y + 1 < g.rows ? g.ptr<float>(y) : nullptr;
+    float* d = x.ptr<float>(y);
+    for (int c = 0; c < g.cols; ++c) d[c] = (up ? up[c] : 0.0f) - (s ? s[c] : 0.0f);
+  }
+  return x;
+}
+
+// The prior's normal operator: ∇ᵀ∇ x, plus the Gaussian prior's ¼ (DxxᵀDxx + DyyᵀDyy +
+// 2 DxyᵀDxy) x when `curvature` (the tiled solver's PriorPower, with the same stencils).
+cv::Mat PriorNormal(const cv::Mat& x, bool curvature) {
+  // ∇ᵀ∇ x in one pass: Σ over the pixel's neighbours inside the latent of x(p) − x(q).
+  cv::Mat out(x.size(), CV_32F);
+  const int rows = x.rows, cols = x.cols;
+#pragma omp parallel for schedule(static) if (out.total() > kParallelPixels)
+  for (int y = 0; y < rows; ++y) {
+    const float* up = y > 0 ? x.ptr<float>(y - 1) : nullptr;
+    const float* row = x.ptr<float>(y);
+    const float* down = y + 1 < rows ? x.ptr<float>(y + 1) : nullptr;
+    float* o = out.ptr<float>(y);
+    for (int c = 0; c < cols; ++c) {
+      const float v = row[c];
+      float s = 0;
+      if (c > 0) s += v - row[c - 1];
+      if (c + 1 < cols) s += v - row[c + 1];
+      if (up) s += v - up[c];
+      if (down) s += v - down[c];
+      o[c] = s;
+    }
+  }
+  if (curvature) {
+    const cv::Mat gx = Dx(x), gy = Dy(x);
+    const cv::Mat xx = DxT(DxT(Dx(gx))), yy = DyT(DyT(Dy(gy))), xy = DxT(DyT(Dy(gx)));
+    out += 0.25f * (xx + yy + 2.0f * xy);
+  }
+  return out;
+}
+
+// A lookup table of HyperLaplacianShrink for one (α, β) over |v| ≤ 1 (gradients in linear
+// light; beyond it the exact shrink), like the tiled solver's.
+class Shrink {
+ public:
+  Shrink(double alpha, double beta) : alpha_(alpha), beta_(beta), table_(kSteps + 2) {
+    for (int i = 0; i <= kSteps + 1; ++i) {
+      table_[i] = static_cast<float>(HyperLaplacianShrink(static_cast<double>(i) / kSteps, alpha, beta));
+    }
+  }
+  float operator()(float v) const {
+    const float a = std::fabs(v) * kSteps;
+    if (a >= kSteps) return static_cast<float>(HyperLaplacianShrink(v, alpha_, beta_));
+    const int i = static_cast<int>(a);
+    const float w = table_[i] + (a - i) * (table_[i + 1] - table_[i]);
+    return v < 0 ? -w : w;
+  }
+  cv::Mat operator()(const cv::Mat& g) const {
+    cv::Mat out(g.size(), CV_32F);
+#pragma omp parallel for schedule(static) if (g.total() > kParallelPixels)
+    for (int y = 0; y < g.rows; ++y) {
+      const float* s = g.ptr<float>(y);
+      float* d = out.ptr<float>(y);
+      for (int c = 0; c < g.cols; ++c) d[c] = (*this)(s[c]);
+    }
+    return out;
+  }
+
+ private:
+  static constexpr int kSteps = 1 << 12;
+  double alpha_, beta_;
+  std::vector<float> table_;
+};
+
+struct Problem {
+  const EffOperator& op;
+  cv::Mat mask;  // CV_32F, frame
+  double data_weight, prior_weight;
+  bool curvature;
+  EffInverseWeights inverse() const {
+    return {data_weight, prior_weight, curvature ? 0.25 * prior_weight : 0.0};
+  }
+  cv::Mat Normal(const cv::Mat& x) const {
+    cv::Mat ax = op.Apply(x);
+    ax = ax.mul(mask);
+    cv::Mat out = op.ApplyAdjoint(ax);
+    out *= data_weight;
+    out += prior_weight * PriorNormal(x, curvature);
+    return out;
+  }
+};
+
+// Preconditioned CG on Normal(x) = rhs from x, `iterations` steps.
+int Pcg(const Problem& p, const cv::Mat& rhs, cv::Mat& x, int iterations) {
+  cv::Mat r = rhs - p.Normal(x);
+  cv::Mat z = p.op.ApplyInverse(r, p.inverse());
+  cv::Mat d = z.clone();
+  double rz = Dot(r, z);
+  int it = 0;
+  for (; it < iterations && rz > 0; ++it) {
+    const cv::Mat q = p.Normal(d);
+    const double dq = Dot(d, q);
+    if (!(dq > 0)) break;
+    const double a = rz / dq;
+    cv::scaleAdd(d, a, x, x);
+    cv::scaleAdd(q, -a, r, r);
+    z = p.op.ApplyInverse(r, p.inverse());
+    const double rz_new = Dot(r, z);
+    cv::scaleAdd(d, rz_new / rz, z, d);
+    rz = rz_new;
+  }
+  return it;
+}
+
+double MaskedResidual(const EffOperator& op, const cv::Mat& y, const cv::Mat& mask,
+                      const cv::Mat& x) {
+  const cv::Mat e = (op.Apply(x) - y).mul(mask);
+  const cv::Mat my = y.mul(mask);
+  const double den = Dot(my, my);
+  return den > 0 ? std::sqrt(Dot(e, e) / den) : 0;
+}
+
+}  // namespace
+
+cv::Mat SolveOnEff(const EffOperator& op, const cv::Mat& blurred, const cv::Mat& observed,
+                   const cv::Mat& start, const EffSolveSettings& s, EffSolveStats* stats) {
+  Require(blurred.type() == CV_32FC1 && blurred.size() == op.blurred_size(),
+          "EFF solve: the blurred channel must be CV_32FC1 of the frame's size");
+  Require(start.type() == CV_32FC1 && start.size() == op.blurred_size(),
+          "EFF solve: the start must be CV_32FC1 of the frame's size");
+  Require(observed.type() == CV_8UC1 && observed.size() == op.blurred_size(),
+          "EFF solve: the observed mask must be CV_8UC1 of the frame's size");
+  Require(s.outer_steps >= 0 && s.cg_iterations >= 0, "EFF solve: negative iteration count");
+  const cv::Size pad = op.pad();
+  cv::Mat x;
+  cv::copyMakeBorder(start, x, pad.height, pad.height, pad.width, pad.width, cv::BORDER_REPLICATE);
+  cv::Mat mask;
+  observed.convertTo(mask, CV_32F);
+  cv::threshold(mask, mask, 0, 1, cv::THRESH_BINARY);
+  const cv::Mat my = blurred.mul(mask);
+  EffSolveStats st;
+  st.residual_start = MaskedResidual(op, blurred, mask, x);
+  switch (s.method) {
+    case DeconvMethod::kHl: {
+      Require(s.hl_weight > 0, "EFF solve: hl needs a positive data weight");
+      if (s.quadratic_start) {
+        Require(s.regularization > 0, "EFF solve: the Gaussian start needs a positive λ");
+        const Problem q{op, mask, 1.0, s.regularization, true};
+        st.cg_iterations += Pcg(q, op.ApplyAdjoint(my), x, s.cg_iterations);
+      }
+      // The schedule ends at the tiled solver's last β, (2√2)⁷.
+      const cv::Mat data_rhs = s.hl_weight * op.ApplyAdjoint(my);
+      for (int step = 0; step < s.outer_steps; ++step) {
+        const double beta = std::pow(2 * std::numbers::sqrt2, 7 - (s.outer_steps - 1 - step));
+        const Problem p{op, mask, s.hl_weight, beta, false};
+        const Shrink shrink(s.hl_alpha, beta);
+        const cv::Mat rhs = data_rhs + beta * (DxT(shrink(Dx(x))) + DyT(shrink(Dy(x))));
+        st.cg_iterations += Pcg(p, rhs, x, s.cg_iterations);
+      }
+      break;
+    }
+    case DeconvMethod::kGauss:
+    case DeconvMethod::kWiener: {
+      Require(s.regularization > 0, "EFF solve: the quadratic priors need a positive λ");
+      const Problem p{op, mask, 1.0, s.regularization, s.method == DeconvMethod::kGauss};
+      st.cg_iterations += Pcg(p, op.ApplyAdjoint(my), x, s.cg_iterations);
+      break;
+    }
+    case DeconvMethod::kRl: {
+      // x ← x · Aᵀ(My / Ax) / AᵀM1; where no observed pixel sees x (AᵀM1 ≈ 0) it stays.
+      const cv::Mat norm = op.ApplyAdjoint(mask);
+      x = cv::max(x, 1e-4f);
+      for (int it = 0; it < s.outer_steps; ++it) {
+        cv::Mat ratio = my / cv::max(op.Apply(x), 1e-6f);
+        const cv::Mat up = op.ApplyAdjoint(ratio);
+#pragma omp parallel for schedule(static) if (x.total() > kParallelPixels)
+        for (int y = 0; y < x.rows; ++y) {
+          float* px = x.ptr<float>(y);
+          const float* pu = up.ptr<float>(y);
+          const float* pn = norm.ptr<float>(y);
+          for (int c = 0; c < x.cols; ++c) {
+            if (pn[c] > 1e-3f) px[c] *= std::max(pu[c], 0.0f) / pn[c];
+          }
+        }
+      }
+      break;
+    }
+    default:
+      throw std::invalid_argument("EFF solve: no solver for method " + MethodName(s.method));
+  }
+  st.residual_end = MaskedResidual(op, blurred, mask, x);
+  if (stats != nullptr) *stats = st;
+  return x(cv::Rect(pad.width, pad.height, blurred.cols, blurred.rows)).clone();
+}
+
+double EffDataResidual(const EffOperator& op, const cv::Mat& blurred, const cv::Mat& latent,
+                       int margin) {
+  Require(latent.type() == CV_32FC1 && latent.size() == op.blurred_size(),
+          "EFF residual: the latent must be CV_32FC1 of the frame's size");
+  const cv::Size pad = op.pad();
+  cv::Mat x;
+  cv::copyMakeBorder(latent, x, pad.height, pad.height, pad.width, pad.width,
+                     cv::BORDER_REPLICATE);
+  const cv::Rect inner(margin, margin, blurred.cols - 2 * margin, blurred.rows - 2 * margin);
+  Require(inner.width > 0 && inner.height > 0, "EFF residual: margin larger than the frame");
+  const cv::Mat e = op.Apply(x)(inner) - blurred(inner);
+  const cv::Mat y = blurred(inner).clone(), ec = e.clone();
+  return std::sqrt(Dot(ec, ec) / Dot(y, y));
+}
+
+void RefineOnEff(const std::vector<cv::Mat>& channels, const cv::Mat& clipped,
+                 const KernelField& field, const DeconvOptions& options, double lambda,
+                 double hl_weight, DeconvSummary& summary, std::vector<cv::Mat>& outputs) {
+  const EffOperator op(field, {field.MaxRadiusX(), field.MaxRadiusY()});
+  const cv::Mat observed = clipped == 0;
+  for (std::size_t c = 0; c < channels.size(); ++c) {
+    EffSolveSettings s;
+    // As the tiles: luminance/chroma restores the chroma with the Gaussian prior.
+    const bool chroma = summary.luma_chroma && c > 0;
+    s.method = chroma && summary.method != DeconvMethod::kWiener ? DeconvMethod::kGauss
+                                                                  : summary.method;
+    s.regularization = lambda * (chroma ? options.chroma_regularization_scale : 1.0);
+    s.hl_weight = hl_weight;
+    s.hl_alpha = options.hl_alpha;
+    const bool rl = s.method == DeconvMethod::kRl;
+    s.outer_steps = rl ? kEffRlIterations : kEffHlSteps;
+    s.cg_iterations = s.method == DeconvMethod::kHl ? kEffHlCg : kEffQuadraticCg;
+    if (options.eff_iterations >= 0) {
+      (rl ? s.outer_steps : s.cg_iterations) = options.eff_iterations;
+    }
+    EffSolveStats st;
+    outputs[c] = SolveOnEff(op, channels[c], observed, outputs[c], s, &st);
+    summary.eff_cg_iterations += rl ? s.outer_steps : st.cg_iterations;
+    if (s.method == DeconvMethod::kHl && options.hl_polish > 0) {  // as the tiles do
+      EffSolveSettings polish = s;
+      polish.method = DeconvMethod::kRl;
+      polish.outer_steps = options.hl_polish;
+      outputs[c] = SolveOnEff(op, channels[c], observed, outputs[c], polish);
+    }
+    ReportProgress(options.progress, "exact model", static_cast<double>(c + 1) / channels.size());
+  }
+  summary.forward_model = ForwardModel::kEff;
+}
+
+bool UseEffModel(ForwardModel model, const KernelField& field, DeconvMethod method) {
+  if (model == ForwardModel::kTiles) return false;
+  if (model == ForwardModel::kEff) return true;
+  // Measured (hl): +0.3 to +0.75 dB on simulated strong roll, +0.8 to +3.9 dB on 5 of the 7
+  // end-to-end gyro cases (the others ±0.1), for 3.5-5× the tiled CPU time: only where that
+  // time is small. One kernel everywhere is restored exactly by the tiles.
+  if (static_cast<double>(field.width()) * field.height() > kEffAutoPixels) return false;
+  if (method != DeconvMethod::kHl) return false;
+  const cv::Mat& first = field.kernels().front();
+  for (const cv::Mat& k : field.kernels()) {
+    if (k.size() != first.size() || cv::norm(k, first, cv::NORM_INF) > 0) return true;
+  }
+  return false;
+}
+
+}  // namespace unshake
