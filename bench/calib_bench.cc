@@ -94,6 +94,12 @@ void BM_Calibration12MP(benchmark::State& state) {
       std::fprintf(stderr, "candidate %.2f ms: spectral %.5f sparsity %.5f autocorrelation %.6f\n",
                    c.offset_s * 1e3, c.fine_cost, c.checks[0], c.checks[1]);
     }
+    const auto& s = r.summary;
+    if (!s.patch_agreement.empty()) {
+      std::fprintf(stderr, "detail %.4f, patch agreement %.2f %.2f %.2f, beats given %.2f %.2f %.2f; texture %.3g\n",
+                   s.detail, s.patch_agreement[0], s.patch_agreement[1], s.patch_agreement[2],
+                   s.patch_beats_given[0], s.patch_beats_given[1], s.patch_beats_given[2], s.texture);
+    }
   }
 }
 

@@ -104,17 +104,17 @@ TEST_F(CliPhotoErrors, TheValidSetUpWorks) {
   EXPECT_TRUE(fs::exists(out));
 }
 
-// Asking to calibrate the rotation centre, which is accepted but not estimated yet, must not
-// pass silently: one warning on stderr, and the photo is still deblurred.
-TEST_F(CliPhotoErrors, RotationCentreCalibrationWarnsItIsNotEstimated) {
-  const fs::path out = dir_ / "out.png";
+// Calibrating the rotation centre reports what it found (r/Z, whether it changed the kernels
+// enough to apply) and still deblurs the photo.
+TEST_F(CliPhotoErrors, RotationCentreCalibrationIsReported) {
+  const fs::path out = dir_ / "out.png", report = dir_ / "report.json";
   const ToolRun r = RunTool("photo " + photo_ + " -o " + out.string() + Motion() +
-                            " --calibrate time-offset,rotation-centre");
+                            " --calibrate time-offset,rotation-centre --report " + report.string());
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(fs::exists(out));
-  EXPECT_NE(r.err.find("unshake: warning: calibration: the rotation centre is not estimated"),
-            std::string::npos)
-      << r.err;
+  const std::string json = unshake::e2e::Slurp(report);
+  EXPECT_NE(json.find("\"rotation_centre\""), std::string::npos) << json;
+  EXPECT_NE(json.find("\"pivot_over_depth\""), std::string::npos) << json;
 }
 
 TEST_F(CliPhotoErrors, MissingInputFile) {

@@ -86,7 +86,10 @@ struct BlurObjective::Impl {
   std::vector<int> band;  // radial band of each frequency
   double window_energy = 0;
 
-  double PatchCost(const BlurPatch& patch, const cv::Mat& kernel) const;
+  // `sharp_levels`, when given (spectral measure only), receives the fitted sharp gradient
+  // spectrum's level per band.
+  double PatchCost(const BlurPatch& patch, const cv::Mat& kernel,
+                   std::vector<double>* sharp_levels = nullptr) const;
   void InitSpectra();  // d2, band, window_energy for the patch side n
   void PreparePatch(const cv::Mat& work, const cv::Mat& gx, const cv::Mat& gy, BlurPatch& p) const;
 };
@@ -239,7 +242,8 @@ double PatchBlurCost(const cv::Mat& patch, const cv::Mat& kernel, BlurMeasure me
 
 BlurObjective::~BlurObjective() = default;
 
-double BlurObjective::Impl::PatchCost(const BlurPatch& patch, const cv::Mat& kernel) const {
+double BlurObjective::Impl::PatchCost(const BlurPatch& patch, const cv::Mat& kernel,
+                                      std::vector<double>* sharp_levels) const {
   const RealFft2d& fft = RealFft2d::Get(n, n);
   const ComplexBuffer k = KernelSpectrum(kernel, n, n);
   const std::size_t size = k.size();
@@ -285,6 +289,7 @@ double BlurObjective::Impl::PatchCost(const BlurPatch& patch, const cv::Mat& ker
       }
       for (int b = 0; b < bands; ++b) s2[b] = std::max(1e-12, s2[b] * num[b] / std::max(1e-300, den[b]));
     }
+    if (sharp_levels) *sharp_levels = s2;
     double nll = 0, total_p = 0;
     for (std::size_t i = 1; i < size; ++i) {
       const double d = s2[band[i]] * k2[i] + noise * d2[i];
@@ -350,8 +355,14 @@ double BlurObjective::Impl::PatchCost(const BlurPatch& patch, const cv::Mat& ker
 }
 
 std::vector<double> BlurObjective::PatchCosts(const MotionParameters& parameters) const {
+  return PatchCostsAndLevels(parameters, nullptr);
+}
+
+std::vector<double> BlurObjective::PatchCostsAndLevels(const MotionParameters& parameters,
+                                                       std::vector<std::vector<double>>* levels) const {
   const Impl& m = *impl_;
   std::vector<double> costs(m.patches.size(), std::numeric_limits<double>::infinity());
+  if (levels) levels->assign(m.patches.size(), {});
   if (parameters.time_offset_ns < MinOffsetNs() || parameters.time_offset_ns > MaxOffsetNs()) {
     return costs;
   }
@@ -378,9 +389,27 @@ std::vector<double> BlurObjective::PatchCosts(const MotionParameters& parameters
     for (auto& d : trajectory.displacement_px) d -= mean;
     const cv::Mat kernel = RasterizePsf(trajectory);
     if (kernel.rows > m.n || kernel.cols > m.n) continue;  // infinite: blur beyond the patch
-    costs[i] = m.PatchCost(m.patches[i], kernel);
+    costs[i] = m.PatchCost(m.patches[i], kernel, levels ? &(*levels)[i] : nullptr);
   }
   return costs;
+}
+
+double BlurObjective::Detail(const MotionParameters& parameters) const {
+  const int bands = impl_->options.spectrum_bands;
+  if (impl_->options.measure != BlurMeasure::kSpectralLikelihood || bands < 2) return 1;
+  std::vector<std::vector<double>> levels;
+  PatchCostsAndLevels(parameters, &levels);
+  std::vector<double> ratios;
+  for (const std::vector<double>& s2 : levels) {
+    if (s2.size() != static_cast<std::size_t>(bands)) continue;  // not evaluated
+    double low = 0, high = 0;
+    for (int b = 0; b < bands; ++b) (2 * b < bands ? low : high) += s2[b];
+    const int low_bands = (bands + 1) / 2, high_bands = bands / 2;  // the mean level of each
+    ratios.push_back((high / high_bands) / std::max(1e-300, low / low_bands));
+  }
+  if (ratios.empty()) return 0;
+  std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
+  return ratios[ratios.size() / 2];
 }
 
 double BlurObjective::Cost(const MotionParameters& parameters) const {

@@ -76,6 +76,12 @@ class BlurObjective {
   double Cost(const MotionParameters& parameters) const;
   // Per-patch costs (same units), for diagnostics.
   std::vector<double> PatchCosts(const MotionParameters& parameters) const;
+  // The photo's own detail under these parameters (kSpectralLikelihood with >= 2 bands; 1
+  // otherwise): the sharp gradient spectrum the likelihood fits, its mean level in the upper half
+  // of the frequencies over the lower half, median over patches. Sharp photos' gradients are
+  // close to white (~0.1-1); an upscaled or smooth photo has next to nothing at the pixel scale,
+  // and then the kernels' fine structure, which tells the parameters apart, cannot be seen.
+  double Detail(const MotionParameters& parameters) const;
 
   // Offsets for which the log covers the whole exposure: [min, max].
   int64_t MinOffsetNs() const;
@@ -92,6 +98,8 @@ class BlurObjective {
   std::vector<cv::Rect> patch_rects() const;  // at the working scale
 
  private:
+  std::vector<double> PatchCostsAndLevels(const MotionParameters& parameters,
+                                          std::vector<std::vector<double>>* levels) const;
   struct Impl;
   std::unique_ptr<Impl> impl_;
   friend double PatchBlurCost(const cv::Mat&, const cv::Mat&, BlurMeasure, double, int);

@@ -5,9 +5,11 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <sstream>
 #include <tuple>
 
+#include "unshake/calib/light_streak_objective.h"
 #include "unshake/kernel/trajectory.h"
 #include "unshake/motion/camera_motion.h"
 #include "unshake/util/errors.h"
@@ -60,6 +62,8 @@ void OnlineCalibrationOptions::Validate() const {
   Require(max_readout_change >= 0, "max_readout_change must not be negative");
   Require(min_confidence >= 0 && min_confidence <= 1, "min_confidence must be in [0, 1]");
   Require(min_texture >= 0, "min_texture must not be negative");
+  Require(min_detail >= 0, "min_detail must not be negative");
+  Require(min_streak_confidence >= 0, "min_streak_confidence must not be negative");
 }
 
 std::string OnlineCalibrationSummary::BriefReport() const {
@@ -141,6 +145,29 @@ std::vector<double> NelderMead(const std::function<double(const std::vector<doub
   *best_value = value[best];
   *evaluations += used;
   return simplex[best];
+}
+
+double Mean(const std::vector<double>& v) {
+  double sum = 0;
+  for (double x : v) sum += x;
+  return v.empty() ? std::numeric_limits<double>::infinity() : sum / v.size();
+}
+
+// The least-squares slope of the raw gyro over [begin, end] (IMU time), rad/s².
+Eigen::Vector3d MeanAngularAcceleration(const ImuLog& log, int64_t begin_ns, int64_t end_ns) {
+  const SensorSeries& g = log.gyro_rad_s();
+  double st = 0, stt = 0;
+  Eigen::Vector3d sw = Eigen::Vector3d::Zero(), stw = Eigen::Vector3d::Zero();
+  int count = 0;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    if (g.t_ns[i] < begin_ns || g.t_ns[i] > end_ns) continue;
+    const double t = (g.t_ns[i] - begin_ns) * 1e-9;
+    st += t; stt += t * t; sw += g.values[i]; stw += t * g.values[i];
+    ++count;
+  }
+  const double denominator = count * stt - st * st;
+  if (count < 3 || denominator <= 0) return Eigen::Vector3d::Zero();
+  return (count * stw - st * sw) / denominator;
 }
 
 // The largest blur (px at full resolution) over the frame for these parameters, or 0.
@@ -249,6 +276,29 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
   summary.fine_patch_px = fine.patch_px();
   summary.texture = fine.texture();
   summary.blur_px = blur_px;
+  // Light streaks: point lights drawn by the motion, where the photo has them.
+  std::unique_ptr<LightStreakObjective> streaks;
+  if (options.min_streak_confidence <= 1 && !options.extra_measure) {
+    streaks = std::make_unique<LightStreakObjective>(blurred, log, camera, exposure);
+    summary.light_streaks = static_cast<int>(streaks->streaks().size());
+    summary.streak_confidence = streaks->confidence();
+    if (streaks->confidence() < options.min_streak_confidence) streaks.reset();
+  }
+  // Where confident streaks exist they are the direct cue (Hu et al. use them first): on
+  // simulated night photos the blur measures' vote picked wrong basins that the streaks'
+  // offset curve (one basin, its minimum within 1 ms) does not have. The bias stays as given:
+  // the streaks barely see it.
+  if (streaks && options.targets.time_offset) {
+    const MotionParameters best =
+        FitOffsetOnStreaks(*streaks, given, range, step, &summary.evaluations);
+    result.estimated_time_offset_ns = best.time_offset_ns;
+    if (!std::isfinite(streaks->Cost(best))) return finish("kept the given values: no streak fit");
+    result.confidence = streaks->confidence();
+    result.applied = true;
+    result.camera.time_offset_ns = best.time_offset_ns;
+    return finish("applied: light streaks");
+  }
+  const std::function<double(const MotionParameters&)>& extra_measure = options.extra_measure;
   if (fine.texture() < options.min_texture) return finish("kept the given values: textureless photo");
   if (blur_px < 1.5) return finish("kept the given values: the gyro shows almost no motion");
 
@@ -343,6 +393,7 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
   const double readout_reach_ms = options.max_readout_change > 0 && exposure.readout_ns > 0
                                       ? options.max_readout_change * exposure.readout_ns * 1e-6
                                       : 20.0;
+  Eigen::Vector3d acceleration = Eigen::Vector3d::Zero();  // rad/s², at the current start
   auto unpack = [&](const std::vector<double>& x, int64_t base_offset) {
     MotionParameters p = given;
     std::size_t k = 0;
@@ -350,6 +401,9 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
     if (fit_offset) p.time_offset_ns = base_offset + std::llround(x[k++] * 1e6);
     if (fit_bias) {
       for (int a = 0; a < 3; ++a) p.gyro_bias_rad_s[a] = given.gyro_bias_rad_s[a] + x[k++] * 0.01;
+      // camera = imu + offset: a later offset reads earlier samples, ω(t - δ) ≈ ω(t) - α δ,
+      // which a bias change of -α δ undoes in the kernels' linear drift.
+      p.gyro_bias_rad_s -= acceleration * ((p.time_offset_ns - base_offset) * 1e-9);
     }
     if (fit_readout) p.readout_ns = given.readout_ns + std::llround(x[k++] * 1e6);
     return p;
@@ -389,6 +443,10 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
   for (std::size_t s : starts) {
     const int64_t base = fit_offset ? offsets[s] : given.time_offset_ns;
     start_offset = base;
+    if (options.decorrelate_bias && fit_offset && fit_bias) {
+      acceleration = MeanAngularAcceleration(log, exposure.start_ns - base,
+                                             exposure.end_ns() - base);
+    }
     auto f = [&](const std::vector<double>& x) {
       const MotionParameters p = unpack(x, base);
       if (!in_bounds(p)) return std::numeric_limits<double>::infinity();
@@ -410,7 +468,10 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
     cand.bias = refined.gyro_bias_rad_s;
     cand.fine_cost = value;
     cand.coarse_score = combined(coarse.Cost(refined), second ? second->Cost(refined) : 0.0);
-    cand.checks = {check.Cost(refined), autocorrelation.Cost(refined)};
+    cand.patch_costs = {fine.PatchCosts(refined), check.PatchCosts(refined),
+                        autocorrelation.PatchCosts(refined)};
+    cand.checks = {Mean(cand.patch_costs[1]), Mean(cand.patch_costs[2])};
+    if (extra_measure) cand.checks.push_back(extra_measure(refined));
     summary.evaluations += 3;
     summary.candidates.push_back(cand);
     refined_parameters.push_back(refined);
@@ -420,9 +481,12 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
     OnlineCalibrationSummary::Candidate cand;
     cand.offset_s = given.time_offset_ns * 1e-9;
     cand.bias = given.gyro_bias_rad_s;
-    cand.fine_cost = fine.Cost(given);
+    cand.patch_costs = {fine.PatchCosts(given), check.PatchCosts(given),
+                        autocorrelation.PatchCosts(given)};
+    cand.fine_cost = Mean(cand.patch_costs[0]);
     cand.coarse_score = combined(coarse.Cost(given), second ? second->Cost(given) : 0.0);
-    cand.checks = {check.Cost(given), autocorrelation.Cost(given)};
+    cand.checks = {Mean(cand.patch_costs[1]), Mean(cand.patch_costs[2])};
+    if (extra_measure) cand.checks.push_back(extra_measure(given));
     summary.evaluations += 4;
     summary.candidates.push_back(cand);
     refined_parameters.push_back(given);
@@ -437,7 +501,8 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
     const double v = m == 0 ? c.fine_cost : c.checks[m - 1];
     return std::isfinite(v) ? v : std::numeric_limits<double>::infinity();
   };
-  for (int m = 0; m < 3; ++m) {
+  const int measures = extra_measure ? 4 : 3;
+  for (int m = 0; m < measures; ++m) {
     std::size_t first = 0;
     for (std::size_t i = 1; i < count; ++i) if (score_of(i, m) < score_of(first, m)) first = i;
     if (std::isfinite(score_of(first, m))) ++votes[first];
@@ -456,7 +521,24 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
   summary.margin_given = summary.cost_given - best_cost;
   if (!std::isfinite(best_cost)) return finish("kept the given values: no candidate could be evaluated");
   // Confidence: the share of the measures that agree on the chosen basin.
-  result.confidence = votes[chosen] / 3.0;
+  result.confidence = votes[chosen] / static_cast<double>(measures);
+  summary.detail = fine.Detail(refined_parameters[chosen]);
+  // How many patches agree, per measure: the share whose own best candidate is the chosen one,
+  // and the share on which the chosen candidate beats the given values.
+  for (int m = 0; m < 3; ++m) {
+    const std::size_t patches = summary.candidates[chosen].patch_costs[m].size();
+    int best_here = 0, beats_given = 0;
+    for (std::size_t i = 0; i < patches; ++i) {
+      std::size_t first = 0;
+      for (std::size_t k = 1; k < count; ++k) {
+        if (summary.candidates[k].patch_costs[m][i] < summary.candidates[first].patch_costs[m][i]) first = k;
+      }
+      best_here += first == chosen;
+      beats_given += summary.candidates[chosen].patch_costs[m][i] < summary.candidates.back().patch_costs[m][i];
+    }
+    summary.patch_agreement.push_back(patches ? static_cast<double>(best_here) / patches : 0.0);
+    summary.patch_beats_given.push_back(patches ? static_cast<double>(beats_given) / patches : 0.0);
+  }
   {
     double runner = std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i + 1 < count; ++i) {
@@ -466,28 +548,47 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
   }
   // Polish within the chosen basin on the check measure itself (phase-aware, it sees the
   // bias better than the spectral measure; docs/calibration.md), from the spectral optimum.
+  // (Equal first steps in pixels of kernel drift measured worse than equal steps in rad/s, and
+  // more patches, a joint offset or no gate did not help: docs/calibration.md.)
   if (options.polish_evaluations > 0 && !given_chosen && fit_bias) {
+    std::unique_ptr<BlurObjective> polish_storage;
+    if (options.polish_patches > 0 && options.polish_patches != options.patches) {
+      BlurObjectiveOptions o = objective_options;
+      o.measure = BlurMeasure::kDeconvSparsity;
+      o.patches = options.polish_patches;
+      o.patch_px = fine.patch_px();
+      polish_storage = std::make_unique<BlurObjective>(blurred, log, camera, exposure, o);
+    }
+    const BlurObjective& polish = polish_storage ? *polish_storage : check;
     const MotionParameters from = best;
-    auto g = [&](const std::vector<double>& x) {
+    const bool polish_offset = fit_offset && options.polish_offset_ms > 0;
+    auto unpack_polish = [&](const std::vector<double>& x) {
       MotionParameters p = from;
-      for (int a = 0; a < 3; ++a) p.gyro_bias_rad_s[a] = from.gyro_bias_rad_s[a] + 0.01 * x[a];
+      for (int a = 0; a < 3; ++a) p.gyro_bias_rad_s[a] = from.gyro_bias_rad_s[a] + x[a];
+      if (polish_offset) p.time_offset_ns = from.time_offset_ns + std::llround(x[3] * 1e6);
+      return p;
+    };
+    auto g = [&](const std::vector<double>& x) {
+      const MotionParameters p = unpack_polish(x);
       const Eigen::Vector3d db = p.gyro_bias_rad_s - given.gyro_bias_rad_s;
       if (db.cwiseAbs().maxCoeff() > options.max_bias_rad_s) return std::numeric_limits<double>::infinity();
+      if (polish_offset && std::fabs(x[3]) > options.polish_offset_ms) return std::numeric_limits<double>::infinity();
       const double drift_px = exposure_s * (std::hypot(camera.fx * db.y(), camera.fy * db.x()) +
                                             std::fabs(db.z()) * corner_px);
-      return check.Cost(p) + options.polish_bias_prior * drift_px * drift_px;
+      return polish.Cost(p) + options.polish_bias_prior * drift_px * drift_px;
     };
     double value = 0;
-    const std::vector<double> zero(3, 0.0);
+    const std::vector<double> zero(polish_offset ? 4 : 3, 0.0);
+    std::vector<double> steps(zero.size(), options.polish_step_rad_s);
+    if (polish_offset) steps[3] = 0.5 * options.polish_offset_ms;
     const double start_value = g(zero);
-    const std::vector<double> x = NelderMead(g, zero, {0.3, 0.3, 0.3}, options.polish_evaluations,
+    const std::vector<double> x = NelderMead(g, zero, steps, options.polish_evaluations,
                                              &value, &summary.evaluations);
-    MotionParameters polished = from;
-    for (int a = 0; a < 3; ++a) polished.gyro_bias_rad_s[a] = from.gyro_bias_rad_s[a] + 0.01 * x[a];
+    const MotionParameters polished = unpack_polish(x);
     // Kept only where the autocorrelation cue agrees that it is better (the sparsity measure
     // alone overshoots on some photos; docs/calibration.md).
     if (std::isfinite(value) && value < start_value &&
-        autocorrelation.Cost(polished) < autocorrelation.Cost(from)) {
+        (!options.polish_gate || autocorrelation.Cost(polished) < autocorrelation.Cost(from))) {
       best = polished;
       best_score = check.Cost(best);
     }
@@ -497,6 +598,10 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
   result.estimated_gyro_bias_rad_s = best.gyro_bias_rad_s;
   result.estimated_readout_ns = best.readout_ns;
   if (given_chosen) return finish("kept the given values: they explain the blur at least as well");
+  if (summary.detail < options.min_detail) {
+    result.confidence = 0;
+    return finish("kept the given values: too little detail at the pixel scale");
+  }
   if (result.confidence < options.min_confidence) {
     return finish("kept the given values: low confidence");
   }

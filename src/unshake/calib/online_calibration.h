@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <functional>
 #include <opencv2/core.hpp>
 #include <string>
 #include <vector>
@@ -23,7 +24,7 @@ struct CalibrationTargets {
   bool time_offset = true;
   bool gyro_bias = true;
   bool readout = false;
-  bool rotation_centre = false;  // accepted; not estimated yet (needs translation, see docs)
+  bool rotation_centre = false;  // r/Z, by the photo pipeline (calib/rotation_centre.h)
 
   // Parses a comma-separated list; "" means the default (time offset and gyro bias).
   static CalibrationTargets Parse(const std::string& list);
@@ -48,6 +49,11 @@ struct OnlineCalibrationOptions {
   // bias_prior * drift², drift = the kernel drift (px) the change causes over the exposure at the
   // frame corner. Keeps an unobservable bias at its given value.
   double bias_prior = 0.002;
+  // The refinement moves the bias with the offset by the log's mean angular acceleration over
+  // the exposure, so that an offset step leaves the kernels' linear drift alone (an offset
+  // change and a bias change are otherwise nearly the same kernel change; docs/calibration.md).
+  // Off: it moved coffee's offset by +6 ms and kodim07's by -2.5 ms (docs/calibration.md).
+  bool decorrelate_bias = false;
   double max_readout_change = 0.5;  // readout searched within ± this fraction (or ±20 ms if 0)
   BlurMeasure measure = BlurMeasure::kSpectralLikelihood;
   int spectrum_bands = 4;  // see BlurObjectiveOptions
@@ -59,11 +65,31 @@ struct OnlineCalibrationOptions {
   // autocorrelation cue agrees. 0 = off.
   int polish_evaluations = 30;
   double polish_bias_prior = 0.0;
+  // The polish's own sparsity patches (0 = the fine patches), its offset reach (ms; 0 = the
+  // offset stays fixed) and whether it is kept only where the autocorrelation cue agrees.
+  int polish_patches = 0;
+  double polish_offset_ms = 0.0;
+  bool polish_gate = true;
+  double polish_step_rad_s = 0.003;  // the polish's first simplex step per bias component
+  // An optional fourth opinion in the basin vote (e.g. a light-streak cue): lower is better,
+  // +infinity = no opinion. It votes for its best candidate like the three built-in measures, and
+  // the confidence becomes the share of four.
+  std::function<double(const MotionParameters&)> extra_measure;
+  // Light streaks (calib/light_streaks.h): with at least this streak confidence (daylight
+  // photos: <= 0.18, simulated night photos ~0.8) and no extra_measure, the offset comes from
+  // the streaks' shapes alone (the bias stays as given). > 1: off.
+  double min_streak_confidence = 0.4;
   // Below this confidence the given values are kept.
   double min_confidence = 0.1;
   // Patches whose mean texture-to-noise ratio (BlurObjective::texture) is below this make the
   // photo "textureless".
   double min_texture = 1.5;
+  // Below this BlurObjective::Detail (at the chosen candidate) the photo is "low-detail": nothing
+  // at the pixel scale shows the kernels' fine structure, so the measures' choice is not trusted
+  // (confidence 0, the given values kept). Measured: 0.17-0.82 on the simulated cases made from
+  // real photos, 0.016 on the benchmark's 8x upscale, 0.005 on a photo shrunk 8x and blown up
+  // again (docs/calibration.md).
+  double min_detail = 0.05;
 
   void Validate() const;
 };
@@ -74,6 +100,9 @@ struct OnlineCalibrationSummary {
   double coarse_scale = 1, fine_scale = 1;
   int coarse_patch_px = 0, fine_patch_px = 0;
   double texture = 0;
+  double detail = 0;   // BlurObjective::Detail at the chosen candidate (fine scale)
+  int light_streaks = 0;  // streaks found (used when their confidence is high enough)
+  double streak_confidence = 0;
   double blur_px = 0;  // the largest blur over the searched offsets (full resolution)
   double cost_given = 0;  // at the fine scale
   double cost_best = 0;
@@ -89,9 +118,13 @@ struct OnlineCalibrationSummary {
     Eigen::Vector3d bias = Eigen::Vector3d::Zero();
     double fine_cost = 0;     // the refinement's measure at the fine scale
     double coarse_score = 0;  // the coarse combined score
-    std::vector<double> checks;  // sparsity, autocorrelation (fine scale)
+    std::vector<double> checks;  // sparsity, autocorrelation (fine scale)[, extra_measure]
+    std::vector<std::vector<double>> patch_costs;  // spectral, sparsity, autocorrelation
   };
   std::vector<Candidate> candidates;
+  // Per measure (spectral, sparsity, autocorrelation): the share of patches whose best candidate
+  // is the chosen one, and the share on which it beats the given values.
+  std::vector<double> patch_agreement, patch_beats_given;
   double seconds = 0;
   std::string decision;  // "applied", or why the given values were kept
 

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <opencv2/imgproc.hpp>
 
 #include "unshake/image/image_io.h"
 #include "unshake/image/metrics.h"
@@ -24,6 +25,22 @@ namespace unshake {
 namespace {
 
 bool Verbose() { return std::getenv("UNSHAKE_CALIB_VERBOSE") != nullptr; }
+
+// UNSHAKE_CALIB_ONLY=<substring>: experiments on one photo (the tests then judge that one only).
+bool Skipped(const char* photo) {
+  const char* only = std::getenv("UNSHAKE_CALIB_ONLY");
+  return only != nullptr && std::string(photo).find(only) == std::string::npos;
+}
+
+// One line per case for docs/calibration.md's table (verbose runs).
+void PrintRow(const char* photo, double true_offset_ms, const Eigen::Vector3d& true_bias,
+              const OnlineCalibrationResult& r, double psnr_true, double psnr_cal, double psnr_none) {
+  if (!Verbose()) return;
+  std::printf("ROW | %s | %.2f | %+.2f | %.4f | %.2f | %.2f | %+.2f | %+.2f | %.2f | %s |\n", photo,
+              true_offset_ms, r.camera.time_offset_ns * 1e-6 - true_offset_ms,
+              (r.gyro_bias_rad_s - true_bias).cwiseAbs().maxCoeff(), psnr_true, psnr_cal,
+              psnr_cal - psnr_true, psnr_cal - psnr_none, r.confidence, r.summary.decision.c_str());
+}
 
 struct Case {
   cv::Mat sharp, blurred;
@@ -71,6 +88,11 @@ void Print(const char* name, const OnlineCalibrationResult& r, const Case& c) {
   std::printf("  patches %d of %d px (coarse %d px), scales %.3f / %.3f, texture %.3g, blur %.1f px\n",
               r.summary.patches, r.summary.fine_patch_px, r.summary.coarse_patch_px,
               r.summary.coarse_scale, r.summary.fine_scale, r.summary.texture, r.summary.blur_px);
+  if (!r.summary.patch_agreement.empty()) {
+    std::printf("  detail %.4f, patch agreement %.2f %.2f %.2f, beats given %.2f %.2f %.2f\n", r.summary.detail,
+                r.summary.patch_agreement[0], r.summary.patch_agreement[1], r.summary.patch_agreement[2],
+                r.summary.patch_beats_given[0], r.summary.patch_beats_given[1], r.summary.patch_beats_given[2]);
+  }
   if (std::getenv("UNSHAKE_CALIB_CURVE")) {
     for (const auto& [t, v] : r.summary.coarse_curve) std::printf("    %.4f %.6f\n", t, v);
   }
@@ -85,6 +107,12 @@ OnlineCalibrationOptions OptionsFromEnvironment() {
   if (const char* b = std::getenv("UNSHAKE_CALIB_BIAS_PRIOR")) options.bias_prior = std::atof(b);
   if (const char* b = std::getenv("UNSHAKE_CALIB_POLISH")) options.polish_evaluations = std::atoi(b);
   if (const char* b = std::getenv("UNSHAKE_CALIB_POLISH_PRIOR")) options.polish_bias_prior = std::atof(b);
+  if (const char* b = std::getenv("UNSHAKE_CALIB_POLISH_PATCHES")) options.polish_patches = std::atoi(b);
+  if (const char* b = std::getenv("UNSHAKE_CALIB_POLISH_OFFSET")) options.polish_offset_ms = std::atof(b);
+  if (const char* b = std::getenv("UNSHAKE_CALIB_POLISH_GATE")) options.polish_gate = std::atoi(b) != 0;
+  if (const char* b = std::getenv("UNSHAKE_CALIB_POLISH_STEP")) options.polish_step_rad_s = std::atof(b);
+  if (const char* b = std::getenv("UNSHAKE_CALIB_DECORRELATE")) options.decorrelate_bias = std::atoi(b) != 0;
+  if (const char* b = std::getenv("UNSHAKE_CALIB_MIN_DETAIL")) options.min_detail = std::atof(b);
   return options;
 }
 
@@ -120,8 +148,24 @@ double DeblurredPsnr(const Case& c, const ImuLog& log, int64_t offset_ns, const 
 }
 
 // The refined basins and what deblurring with each gives (verbose runs only).
+// UNSHAKE_CALIB_BIAS_SWEEP: PSNR at the true offset against the bias error along each axis
+// (how much the bias matters to the deblurred result; docs/calibration.md).
+void PrintBiasSweep(const char* photo, const Case& c, const ImuLog& log) {
+  if (!Verbose() || !std::getenv("UNSHAKE_CALIB_BIAS_SWEEP")) return;
+  const double truth = DeblurredPsnr(c, log, c.truth.time_offset_ns, c.bias);
+  for (int a = 0; a < 3; ++a) {
+    std::printf("SWEEP | %s | axis %d |", photo, a);
+    for (double e : {-0.02, -0.01, -0.005, 0.005, 0.01, 0.02}) {
+      Eigen::Vector3d b = c.bias;
+      b[a] += e;
+      std::printf(" %+.2f", DeblurredPsnr(c, log, c.truth.time_offset_ns, b) - truth);
+    }
+    std::printf(" |\n");
+  }
+}
+
 void PrintCandidates(const OnlineCalibrationResult& r, const Case& c, const ImuLog& log) {
-  if (!Verbose()) return;
+  if (!Verbose() || !std::getenv("UNSHAKE_CALIB_CANDIDATES")) return;
   std::printf("  true offset without bias %.2f dB, true log %.2f dB\n",
               DeblurredPsnr(c, log, c.truth.time_offset_ns, Eigen::Vector3d::Zero()),
               DeblurredPsnr(c, log, c.truth.time_offset_ns, c.bias));
@@ -153,6 +197,36 @@ TEST(OnlineCalibration, TexturelessPhotoKeepsTheGivenValues) {
   EXPECT_EQ(r.gyro_bias_rad_s, bias);
 }
 
+// A low-detail photo: kodim05 shrunk 8x and blown up again (like the photo benchmark's 12 MP
+// upscale), blurred by a real gyro window 40 ms off. Its few smooth edges leave the offset open,
+// so the calibration must say so (low confidence) and keep the given values. Setting
+// UNSHAKE_CALIB_LOW_DETAIL_SHRINK=1 runs the same case at full detail (for comparison).
+TEST(OnlineCalibration, LowDetailPhotoKeepsTheGivenValues) {
+  UNSHAKE_REQUIRE_DATA(gyro, "phone_gyro/gyro_train.txt");
+  UNSHAKE_REQUIRE_DATA(path, "kodak24/kodim05.png");
+  const ImuLog log = ReadImuLog(gyro);
+  const cv::Mat photo = ReadImage(path);
+  const char* env = std::getenv("UNSHAKE_CALIB_LOW_DETAIL_SHRINK");
+  const int shrink = env ? std::atoi(env) : 8;
+  cv::Mat small, sharp;
+  cv::resize(photo, small, cv::Size(photo.cols / shrink, photo.rows / shrink), 0, 0, cv::INTER_AREA);
+  cv::resize(small, sharp, photo.size(), 0, 0, cv::INTER_CUBIC);
+  const Eigen::Vector3d bias(0.01, -0.01, 0.0);
+  const Case c = MakeCase(sharp, log, log.begin_ns() + SecondsToNs(83.0), SecondsToNs(0.04), bias,
+                          0.06, 0.9 * sharp.cols, 0.02, 5);
+  Camera given = c.truth;
+  given.time_offset_ns = 0;
+  const OnlineCalibrationResult r =
+      CalibrateOnline(c.blurred, log, given, c.exposure, Eigen::Vector3d::Zero(), OptionsFromEnvironment());
+  Print("kodim05 low detail", r, c);
+  if (shrink > 1) {
+    EXPECT_FALSE(r.applied) << r.summary.decision;
+    EXPECT_LT(r.confidence, 0.5);
+    EXPECT_EQ(r.camera.time_offset_ns, 0);
+    EXPECT_EQ(r.gyro_bias_rad_s, Eigen::Vector3d::Zero());
+  }
+}
+
 // The bias tolerance (0.005 rad/s) on long exposures where a bias error of that size
 // moves the kernels by ~0.5 px. DISABLED: not reached yet (the offsets are, within 1.6 ms; the
 // biases only on kodim05, within 0.0051; docs/calibration.md). --gtest_also_run_disabled_tests.
@@ -167,6 +241,7 @@ TEST(OnlineCalibration, DISABLED_RecoversOffsetAndBiasOnSimulatedPhotos) {
   };
   int seed = 0;
   for (const Setup& s : setups) {
+    if (Skipped(s.photo)) continue;
     UNSHAKE_REQUIRE_DATA(path, s.photo);
     const cv::Mat sharp = ReadImage(path);
     const Case c = MakeCase(sharp, log, log.begin_ns() + SecondsToNs(s.at_s),
@@ -179,6 +254,7 @@ TEST(OnlineCalibration, DISABLED_RecoversOffsetAndBiasOnSimulatedPhotos) {
         CalibrateOnline(c.blurred, log, given, c.exposure, Eigen::Vector3d::Zero(), options);
     Print(s.photo, r, c);
     PrintCandidates(r, c, log);
+    PrintBiasSweep(s.photo, c, log);
     if (Verbose()) {
       BlurObjectiveOptions oo;
       oo.expected_blur_px = r.summary.blur_px;
@@ -190,6 +266,9 @@ TEST(OnlineCalibration, DISABLED_RecoversOffsetAndBiasOnSimulatedPhotos) {
       MotionParameters nobias = truth;
       nobias.gyro_bias_rad_s.setZero();
       std::printf("  cost truth %.5f, estimate %.5f, truth without bias %.5f\n", f.Cost(truth), f.Cost(est), f.Cost(nobias));
+      PrintRow(s.photo, s.offset_ms, s.bias, r, DeblurredPsnr(c, log, c.truth.time_offset_ns, c.bias),
+               DeblurredPsnr(c, log, r.camera.time_offset_ns, r.gyro_bias_rad_s),
+               DeblurredPsnr(c, log, 0, Eigen::Vector3d::Zero()));
     }
     EXPECT_TRUE(r.applied) << s.photo << ": " << r.summary.decision;
     EXPECT_NEAR(r.camera.time_offset_ns * 1e-6, s.offset_ms, 3.0) << s.photo;
@@ -220,6 +299,7 @@ std::vector<TypicalOutcome> RunTypicalCasesOnce() {
   };
   int seed = 10;
   for (const Setup& s : setups) {
+    if (Skipped(s.photo)) continue;
     const std::filesystem::path path = testing::DataPath(s.photo);
     if (path.empty()) continue;
     const cv::Mat sharp = ReadImage(path);
@@ -240,6 +320,8 @@ std::vector<TypicalOutcome> RunTypicalCasesOnce() {
       std::printf("  PSNR blurred %.2f, true log %.2f, calibrated %.2f, uncalibrated %.2f dB\n",
                   Psnr(c.sharp, c.blurred, 8), o.psnr_true, o.psnr_cal, o.psnr_none);
     }
+    PrintRow(s.photo, s.offset_ms, s.bias, r, o.psnr_true, o.psnr_cal, o.psnr_none);
+    PrintBiasSweep(s.photo, c, log);
     PrintCandidates(r, c, log);
     out.push_back(o);
   }
@@ -268,7 +350,7 @@ TEST(OnlineCalibration, TypicalPhotosGainOverTheUncalibratedLog) {
 
 // The full bar on the same cases: offset within 3 ms and within 1 dB of the true log.
 // DISABLED: not reached yet (all offsets are within 1.6 ms, but the bias is not recovered
-// precisely enough for 1 dB on kodim07: -1.64 dB; docs/calibration.md).
+// precisely enough for 1 dB on kodim07: -1.57 dB; what was tried is in docs/calibration.md).
 // --gtest_also_run_disabled_tests.
 TEST(OnlineCalibration, DISABLED_TypicalPhotosWithin1dBOfTheTrueLog) {
   UNSHAKE_REQUIRE_DATA(gyro, "phone_gyro/gyro_train.txt");

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "unshake/calib/kernel_refinement.h"
+#include "unshake/calib/rotation_centre.h"
 #include "unshake/kernel/psf.h"
 #include "unshake/motion/camera_motion.h"
 #include "unshake/util/errors.h"
@@ -115,6 +116,39 @@ nlohmann::json DescribeKernelField(const KernelField& field) {
           {"tiles", tiles}};
 }
 
+namespace {
+// Estimates r/Z from the photo (calib/rotation_centre.h) with `options`' calibrated offset and
+// bias, and where it changes the kernels (by ≥ 1 px, for a lower cost) turns `options`'
+// translation into that swing: only r/Z is observable, so a given constant depth Z gives
+// r = (r/Z)·Z, and without one the scene is put at 1 m (the same warps).
+nlohmann::json CalibrateRotationCentre(const cv::Mat& blurred, const ImuLog& log,
+                                       PhotoOptions& options) {
+  PhotoOptions rotation_only = options;
+  rotation_only.translation = {};
+  const CameraMotion motion = PhotoMotion(log, rotation_only);
+  const RotationCentreEstimate e =
+      EstimateRotationCentre(blurred, motion, options.camera, options.exposure);
+  // The accelerometer's translation, when asked for, is measured and stays.
+  const bool apply = e.kernel_change_px >= 1.0 && e.cost < e.cost_rotation_only &&
+                     options.translation.source != TranslationOptions::Source::kAccelerometer;
+  const double depth_m =
+      options.translation.depth.is_far() ? 1.0 : 1.0 / options.translation.depth.MaxInverseDepth();
+  const Eigen::Vector3d r = e.PivotAt(depth_m), q = e.pivot_over_depth;
+  if (apply) {
+    if (options.translation.depth.is_far()) options.translation.depth = SceneDepth::Constant(1.0);
+    options.translation.source = TranslationOptions::Source::kRotationCentre;
+    options.translation.rotation_centre_cam_m = r;
+  }
+  return {{"pivot_over_depth", {q.x(), q.y(), q.z()}},
+          {"rotation_centre_m", {r.x(), r.y(), r.z()}},
+          {"depth_m", depth_m},
+          {"kernel_change_px", e.kernel_change_px},
+          {"cost", e.cost},
+          {"cost_rotation_only", e.cost_rotation_only},
+          {"applied", apply}};
+}
+}  // namespace
+
 PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOptions& options) {
   Require(blurred.cols == options.camera.width && blurred.rows == options.camera.height,
           "photo size differs from the camera's (use CameraForImage)");
@@ -129,6 +163,10 @@ PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOp
     calibrated.camera = c.camera;
     calibrated.exposure = c.exposure;
     calibrated.gyro_bias_rad_s = c.gyro_bias_rad_s;
+    nlohmann::json centre;
+    if (options.calibration.targets.rotation_centre) {
+      centre = CalibrateRotationCentre(blurred, log, calibrated);
+    }
     PhotoResult result = DeblurPhoto(blurred, log, calibrated);
     const Eigen::Vector3d& b = c.gyro_bias_rad_s;
     const Eigen::Vector3d& eb = c.estimated_gyro_bias_rad_s;
@@ -146,13 +184,7 @@ PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOp
                                     {"evaluations", c.summary.evaluations},
                                     {"patches", c.summary.patches}};
     result.report["seconds"]["calibration"] = c.summary.seconds;
-    if (options.calibration.targets.rotation_centre) {  // accepted, not built yet: say so
-      const std::string w =
-          "calibration: the rotation centre is not estimated yet (docs/calibration.md); the "
-          "given one (--rotation-centre, or none) is used";
-      result.warnings.push_back(w);
-      result.report["warnings"].push_back(w);
-    }
+    if (!centre.is_null()) result.report["calibration"]["rotation_centre"] = centre;
     return result;
   }
   StageTimer timer;
