@@ -42,8 +42,9 @@ Gain Deblur(const GyroCase& g, const ImuLog& log) {
 }
 
 // Judged like issue 2: every case at least +3 dB, and the mean at least the +6.5 dB that
-// scikit-image's Richardson-Lucy reaches with the exact per-tile kernels. (kodim01 @12 s, a long
-// straight pan over dense texture, gains only +3.0 dB: the others gain 6-14 dB.)
+// scikit-image's Richardson-Lucy reaches with the exact per-tile kernels. The floors here are
+// our measured level less a margin (+3.96 … +14.05 dB, mean 9.53, with the exact model across
+// tiles and the RL polish; kodim01 @12 s, a long straight pan over dense texture, is the least).
 TEST(PhotoGyro, PhoneGyroWindowsGain) {
   UNSHAKE_REQUIRE_DATA(gyro, "phone_gyro/gyro_train.txt");
   const ImuLog log = ReadImuLog(gyro);
@@ -61,12 +62,12 @@ TEST(PhotoGyro, PhoneGyroWindowsGain) {
         file + " @" + std::to_string(static_cast<int>(at_s)) + "s", sharp, log,
         log.begin_ns() + SecondsToNs(at_s), 0.06, 0.9 * sharp.cols, 0.02, 0.002, n);
     const Gain gain = Deblur(g, log);
-    EXPECT_GE(gain.after - gain.before, 3.0) << g.name;
+    EXPECT_GE(gain.after - gain.before, 3.5) << g.name;
     total += gain.after - gain.before;
     ++n;
   }
   std::printf("mean gain %.2f dB over %d cases\n", total / n, n);
-  EXPECT_GE(total / n, 6.5);
+  EXPECT_GE(total / n, 8.0);
 }
 
 // Lai et al.'s recordings: their info.txt gives the exposure (end = t_a - 0.08 s).
