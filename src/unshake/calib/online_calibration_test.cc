@@ -113,6 +113,7 @@ OnlineCalibrationOptions OptionsFromEnvironment() {
   if (const char* b = std::getenv("UNSHAKE_CALIB_POLISH_STEP")) options.polish_step_rad_s = std::atof(b);
   if (const char* b = std::getenv("UNSHAKE_CALIB_DECORRELATE")) options.decorrelate_bias = std::atoi(b) != 0;
   if (const char* b = std::getenv("UNSHAKE_CALIB_MIN_DETAIL")) options.min_detail = std::atof(b);
+  if (const char* b = std::getenv("UNSHAKE_CALIB_TARGETS")) options.targets = CalibrationTargets::Parse(b);
   return options;
 }
 
@@ -143,7 +144,7 @@ double DeblurredPsnr(const Case& c, const ImuLog& log, int64_t offset_ns, const 
   const CameraMotion motion = CameraMotion::FromGyro(log, c.exposure.start_ns, c.exposure.end_ns(), gyro);
   const KernelField field = BuildKernelField(motion, c.truth, c.exposure);
   DeconvOptions deconv;
-  deconv.method = DeconvMethod::kWiener;  // fast, and as sensitive to kernel errors
+  if (!std::getenv("UNSHAKE_CALIB_PIPELINE")) deconv.method = DeconvMethod::kWiener;
   return Psnr(c.sharp, DeconvolveField(c.blurred, field, deconv).latent, 8);
 }
 
