@@ -94,6 +94,20 @@ struct BlurObjective::Impl {
   void PreparePatch(const cv::Mat& work, const cv::Mat& gx, const cv::Mat& gy, BlurPatch& p) const;
 };
 
+std::optional<CameraMotion> MotionForParameters(const ImuLog& log, Exposure& exposure,
+                                                const MotionParameters& parameters) {
+  exposure.readout_ns = std::max<int64_t>(0, parameters.readout_ns);
+  GyroIntegrationOptions gyro;
+  gyro.cam_from_imu = parameters.cam_from_imu;
+  gyro.time_offset_ns = parameters.time_offset_ns;
+  gyro.gyro_bias_rad_s = parameters.gyro_bias_rad_s;
+  try {
+    return CameraMotion::FromGyro(log, exposure.start_ns, exposure.end_ns(), gyro);
+  } catch (const std::invalid_argument&) {
+    return std::nullopt;
+  }
+}
+
 BlurObjective::BlurObjective(const cv::Mat& blurred, const ImuLog& log, const Camera& camera,
                              const Exposure& exposure, const BlurObjectiveOptions& options)
     : impl_(std::make_unique<Impl>()) {
@@ -367,17 +381,8 @@ std::vector<double> BlurObjective::PatchCostsAndLevels(const MotionParameters& p
     return costs;
   }
   Exposure exposure = m.exposure;
-  exposure.readout_ns = std::max<int64_t>(0, parameters.readout_ns);
-  GyroIntegrationOptions gyro;
-  gyro.cam_from_imu = parameters.cam_from_imu;
-  gyro.time_offset_ns = parameters.time_offset_ns;
-  gyro.gyro_bias_rad_s = parameters.gyro_bias_rad_s;
-  std::optional<CameraMotion> motion;
-  try {
-    motion.emplace(CameraMotion::FromGyro(*m.log, exposure.start_ns, exposure.end_ns(), gyro));
-  } catch (const std::invalid_argument&) {
-    return costs;  // not covered, or a gap inside the exposure
-  }
+  const std::optional<CameraMotion> motion = MotionForParameters(*m.log, exposure, parameters);
+  if (!motion) return costs;
 #pragma omp parallel for schedule(dynamic) num_threads(2)
   for (std::size_t i = 0; i < m.patches.size(); ++i) {
     Trajectory trajectory =

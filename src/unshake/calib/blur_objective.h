@@ -9,10 +9,12 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <opencv2/core.hpp>
 #include <string>
 #include <vector>
 
+#include "unshake/motion/camera_motion.h"
 #include "unshake/sensor/camera.h"
 #include "unshake/sensor/imu_log.h"
 
@@ -42,6 +44,12 @@ struct MotionParameters {
   int64_t readout_ns = 0;
   Eigen::Matrix3d cam_from_imu = Eigen::Matrix3d::Identity();
 };
+
+// The gyro's motion over `exposure` under `parameters` (offset, bias, readout, axes), with
+// `exposure`'s readout set to theirs; nullopt where the log does not cover it or has a gap
+// inside it (a candidate the searches then score +infinity).
+std::optional<CameraMotion> MotionForParameters(const ImuLog& log, Exposure& exposure,
+                                                const MotionParameters& parameters);
 
 struct BlurObjectiveOptions {
   BlurMeasure measure = BlurMeasure::kSpectralLikelihood;

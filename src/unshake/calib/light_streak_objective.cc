@@ -45,17 +45,8 @@ LightStreakScore LightStreakObjective::Score(const MotionParameters& parameters)
     return score;
   }
   Exposure exposure = exposure_;
-  exposure.readout_ns = std::max<int64_t>(0, parameters.readout_ns);
-  GyroIntegrationOptions gyro;
-  gyro.cam_from_imu = parameters.cam_from_imu;
-  gyro.time_offset_ns = parameters.time_offset_ns;
-  gyro.gyro_bias_rad_s = parameters.gyro_bias_rad_s;
-  std::optional<CameraMotion> motion;
-  try {
-    motion.emplace(CameraMotion::FromGyro(*log_, exposure.start_ns, exposure.end_ns(), gyro));
-  } catch (const std::invalid_argument&) {
-    return score;  // not covered, or a gap inside the exposure
-  }
+  const std::optional<CameraMotion> motion = MotionForParameters(*log_, exposure, parameters);
+  if (!motion) return score;
   return ScoreLightStreaks(streaks_, MotionKernelAt(*motion, camera_, exposure), match_);
 }
 

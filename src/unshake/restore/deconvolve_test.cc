@@ -14,29 +14,16 @@
 #include "unshake/kernel/kernel_io.h"
 #include "unshake/restore/blur_field.h"
 #include "unshake/restore/window_solvers.h"
+#include "unshake/testing/kernels.h"
 #include "unshake/testing/test_data.h"
 
 namespace unshake {
 namespace {
 
-cv::Mat RandomImage(cv::Size size, int type, uint64_t seed) {
-  cv::Mat m(size, type);
-  cv::RNG rng(seed);
-  rng.fill(m, cv::RNG::UNIFORM, 0.0, 1.0);
-  return m;
-}
+using testing::LineKernel;
+using testing::RandomImage;
 
-cv::Mat LineKernel(int length, double angle) {
-  const int size = length | 1;
-  cv::Mat k = cv::Mat::zeros(size, size, CV_32F);
-  const double c = size / 2;
-  for (int i = 0; i < 4 * size; ++i) {
-    const double t = (i / (4.0 * size) - 0.5) * (length - 1);
-    k.at<float>(static_cast<int>(std::lround(c + t * std::sin(angle))),
-                static_cast<int>(std::lround(c + t * std::cos(angle)))) += 1;
-  }
-  return k / cv::sum(k)[0];
-}
+
 
 double Dot(const cv::Mat& a, const cv::Mat& b) {
   cv::Mat a64, b64;

@@ -141,38 +141,17 @@ cv::Mat PriorNormal(const cv::Mat& x, bool curvature) {
   return out;
 }
 
-// A lookup table of HyperLaplacianShrink for one (α, β) over |v| ≤ 1 (gradients in linear
-// light; beyond it the exact shrink), like the tiled solver's.
-class Shrink {
- public:
-  Shrink(double alpha, double beta) : alpha_(alpha), beta_(beta), table_(kSteps + 2) {
-    for (int i = 0; i <= kSteps + 1; ++i) {
-      table_[i] = static_cast<float>(HyperLaplacianShrink(static_cast<double>(i) / kSteps, alpha, beta));
-    }
-  }
-  float operator()(float v) const {
-    const float a = std::fabs(v) * kSteps;
-    if (a >= kSteps) return static_cast<float>(HyperLaplacianShrink(v, alpha_, beta_));
-    const int i = static_cast<int>(a);
-    const float w = table_[i] + (a - i) * (table_[i + 1] - table_[i]);
-    return v < 0 ? -w : w;
-  }
-  cv::Mat operator()(const cv::Mat& g) const {
-    cv::Mat out(g.size(), CV_32F);
+// The shrink applied to every pixel of a gradient image.
+cv::Mat Shrink(const ShrinkTable& shrink, const cv::Mat& g) {
+  cv::Mat out(g.size(), CV_32F);
 #pragma omp parallel for schedule(static) if (g.total() > kParallelPixels)
-    for (int y = 0; y < g.rows; ++y) {
-      const float* s = g.ptr<float>(y);
-      float* d = out.ptr<float>(y);
-      for (int c = 0; c < g.cols; ++c) d[c] = (*this)(s[c]);
-    }
-    return out;
+  for (int y = 0; y < g.rows; ++y) {
+    const float* s = g.ptr<float>(y);
+    float* d = out.ptr<float>(y);
+    for (int c = 0; c < g.cols; ++c) d[c] = shrink(s[c]);
   }
-
- private:
-  static constexpr int kSteps = 1 << 12;
-  double alpha_, beta_;
-  std::vector<float> table_;
-};
+  return out;
+}
 
 struct Problem {
   const EffOperator& op;
@@ -255,8 +234,9 @@ cv::Mat SolveOnEff(const EffOperator& op, const cv::Mat& blurred, const cv::Mat&
       for (int step = 0; step < s.outer_steps; ++step) {
         const double beta = std::pow(2 * std::numbers::sqrt2, 7 - (s.outer_steps - 1 - step));
         const Problem p{op, mask, s.hl_weight, beta, false};
-        const Shrink shrink(s.hl_alpha, beta);
-        const cv::Mat rhs = data_rhs + beta * (DxT(shrink(Dx(x))) + DyT(shrink(Dy(x))));
+        const ShrinkTable& shrink = ShrinkTable::Get(s.hl_alpha, beta);
+        const cv::Mat rhs =
+            data_rhs + beta * (DxT(Shrink(shrink, Dx(x))) + DyT(Shrink(shrink, Dy(x))));
         st.cg_iterations += Pcg(p, rhs, x, s.cg_iterations);
       }
       break;

@@ -11,28 +11,15 @@
 #include "unshake/restore/deconvolve.h"
 #include "unshake/restore/eff_operator.h"
 #include "unshake/restore/eff_solve.h"
+#include "unshake/testing/kernels.h"
 
 namespace unshake {
 namespace {
 
-cv::Mat RandomImage(cv::Size size, uint64_t seed) {
-  cv::Mat m(size, CV_32F);
-  cv::RNG rng(seed);
-  rng.fill(m, cv::RNG::UNIFORM, 0.0, 1.0);
-  return m;
-}
+using testing::LineKernel;
+using testing::RandomImage;
 
-cv::Mat LineKernel(int length, double angle) {
-  const int size = length | 1;
-  cv::Mat k = cv::Mat::zeros(size, size, CV_32F);
-  const double c = size / 2;
-  for (int i = 0; i < 4 * size; ++i) {
-    const double t = (i / (4.0 * size) - 0.5) * (length - 1);
-    k.at<float>(static_cast<int>(std::lround(c + t * std::sin(angle))),
-                static_cast<int>(std::lround(c + t * std::cos(angle)))) += 1;
-  }
-  return k / cv::sum(k)[0];
-}
+
 
 // A field whose kernel length and direction change quickly from tile to tile.
 KernelField VaryingField(int w, int h, int tiles_x, int tiles_y, double vary = 1) {
@@ -60,7 +47,7 @@ double RelativeError(const cv::Mat& a, const cv::Mat& ref) {
 TEST(EffOperatorTest, MatchesDirectReference) {
   const KernelField field = VaryingField(131, 97, 4, 3);
   const EffOperator op(field);
-  const cv::Mat x = RandomImage({131, 97}, 1), y = RandomImage({131, 97}, 2);
+  const cv::Mat x = RandomImage({131, 97}, CV_32F, 1), y = RandomImage({131, 97}, CV_32F, 2);
   EXPECT_LT(RelativeError(op.Apply(x), ApplyEff(x, field)), 1e-5);
   EXPECT_LT(RelativeError(op.ApplyAdjoint(y), ApplyEffAdjoint(y, field)), 1e-5);
 }
@@ -71,10 +58,10 @@ TEST(EffOperatorTest, PaddedOperatorIsAdjointAndExtendsTheFrame) {
   const cv::Size pad(field.MaxRadiusX(), field.MaxRadiusY());
   const EffOperator op(field, pad);
   ASSERT_EQ(op.latent_size(), cv::Size(120 + 2 * pad.width, 90 + 2 * pad.height));
-  const cv::Mat x = RandomImage(op.latent_size(), 3), y = RandomImage({120, 90}, 4);
+  const cv::Mat x = RandomImage(op.latent_size(), CV_32F, 3), y = RandomImage({120, 90}, CV_32F, 4);
   const double lhs = Dot(op.Apply(x), y), rhs = Dot(x, op.ApplyAdjoint(y));
   EXPECT_NEAR(lhs, rhs, 1e-5 * std::fabs(lhs));
-  cv::Mat inner = RandomImage({120, 90}, 5), padded = cv::Mat::zeros(op.latent_size(), CV_32F);
+  cv::Mat inner = RandomImage({120, 90}, CV_32F, 5), padded = cv::Mat::zeros(op.latent_size(), CV_32F);
   inner.copyTo(padded(cv::Rect(pad.width, pad.height, 120, 90)));
   EXPECT_LT(RelativeError(op.Apply(padded), ApplyEff(inner, field)), 1e-5);
   // The padding is seen: a latent that is non-zero only there blurs into the frame's rim.
@@ -87,7 +74,7 @@ TEST(EffOperatorTest, PaddedOperatorIsAdjointAndExtendsTheFrame) {
 TEST(EffOperatorTest, IndependentOfThreadCount) {
   const KernelField field = VaryingField(150, 110, 4, 3);
   const EffOperator op(field, {6, 6});
-  const cv::Mat x = RandomImage(op.latent_size(), 8), y = RandomImage({150, 110}, 9);
+  const cv::Mat x = RandomImage(op.latent_size(), CV_32F, 8), y = RandomImage({150, 110}, CV_32F, 9);
   const int threads = omp_get_max_threads();
   omp_set_num_threads(1);
   const cv::Mat a1 = op.Apply(x), t1 = op.ApplyAdjoint(y);
@@ -121,7 +108,7 @@ TEST(EffOperatorTest, InverseIsSymmetricPositive) {
   const KernelField field = VaryingField(100, 80, 3, 2);
   const EffOperator op(field, {5, 5});
   const EffInverseWeights w{2000, 1448, 0};
-  const cv::Mat a = RandomImage(op.latent_size(), 6) - 0.5, b = RandomImage(op.latent_size(), 7);
+  const cv::Mat a = RandomImage(op.latent_size(), CV_32F, 6) - 0.5, b = RandomImage(op.latent_size(), CV_32F, 7);
   const double ab = Dot(op.ApplyInverse(a, w), b), ba = Dot(a, op.ApplyInverse(b, w));
   EXPECT_NEAR(ab, ba, 1e-4 * std::fabs(ab));
   EXPECT_GT(Dot(a, op.ApplyInverse(a, w)), 0);

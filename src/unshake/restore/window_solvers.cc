@@ -95,42 +95,24 @@ double HyperLaplacianShrink(double v, double alpha, double beta) {
   return fw < 0.5 * beta * a * a ? std::copysign(w, v) : 0.0;
 }
 
+const ShrinkTable& ShrinkTable::Get(double alpha, double beta) {
+  static std::mutex mutex;
+  static std::map<std::pair<double, double>, std::unique_ptr<ShrinkTable>> cache;
+  std::lock_guard<std::mutex> lock(mutex);
+  auto& slot = cache[{alpha, beta}];
+  if (!slot) slot = std::make_unique<ShrinkTable>(alpha, beta);
+  return *slot;
+}
+
+ShrinkTable::ShrinkTable(double alpha, double beta)
+    : alpha_(alpha), beta_(beta), table_(kSteps + 2) {
+  for (int i = 0; i <= kSteps + 1; ++i) {
+    table_[i] = static_cast<float>(HyperLaplacianShrink(i * kRange / kSteps, alpha, beta));
+  }
+}
+
 namespace {
 
-// A lookup table of HyperLaplacianShrink over v ∈ [−range, range], shared by all windows.
-class ShrinkTable {
- public:
-  static constexpr double kRange = 1.0;  // gradients in linear light; beyond: exact
-  static constexpr int kSteps = 1 << 12;
-
-  static const ShrinkTable& Get(double alpha, double beta) {
-    static std::mutex mutex;
-    static std::map<std::pair<double, double>, std::unique_ptr<ShrinkTable>> cache;
-    std::lock_guard<std::mutex> lock(mutex);
-    auto& slot = cache[{alpha, beta}];
-    if (!slot) slot = std::make_unique<ShrinkTable>(alpha, beta);
-    return *slot;
-  }
-
-  ShrinkTable(double alpha, double beta) : alpha_(alpha), beta_(beta), table_(kSteps + 2) {
-    for (int i = 0; i <= kSteps + 1; ++i) {
-      table_[i] = static_cast<float>(HyperLaplacianShrink(i * kRange / kSteps, alpha, beta));
-    }
-  }
-
-  float operator()(float v) const {
-    const float a = std::fabs(v) * static_cast<float>(kSteps / kRange);
-    if (a >= kSteps) return static_cast<float>(HyperLaplacianShrink(v, alpha_, beta_));
-    const int i = static_cast<int>(a);
-    const float t = a - i;
-    const float w = table_[i] + t * (table_[i + 1] - table_[i]);
-    return v < 0 ? -w : w;
-  }
-
- private:
-  double alpha_, beta_;
-  std::vector<float> table_;
-};
 
 // ⟨x, y⟩ of two real images from their half spectra (up to the factor 1/N): the columns
 // other than 0 and cols/2 stand for their mirror images too.

@@ -2,6 +2,9 @@
 // spatially-variant driver (deconvolve.cc) runs on every window and channel.
 #pragma once
 
+#include <cmath>
+#include <vector>
+
 #include "unshake/image/fft.h"
 #include "unshake/restore/deconvolve.h"
 
@@ -88,6 +91,29 @@ ComplexBuffer ForwardDifferenceY(int rows, int cols);
 // The hyper-Laplacian shrinkage w* = argmin_w |w|^α + β/2 (w − v)², exact (bisection on the
 // stationarity condition, then the comparison with w = 0).
 double HyperLaplacianShrink(double v, double alpha, double beta);
+
+// A lookup table of HyperLaplacianShrink over v ∈ [−1, 1] (gradients in linear light; beyond
+// it the exact shrink), one per (α, β), cached and shared by every window and the EFF solve.
+class ShrinkTable {
+ public:
+  static const ShrinkTable& Get(double alpha, double beta);
+  ShrinkTable(double alpha, double beta);
+
+  float operator()(float v) const {
+    const float a = std::fabs(v) * static_cast<float>(kSteps / kRange);
+    if (a >= kSteps) return static_cast<float>(HyperLaplacianShrink(v, alpha_, beta_));
+    const int i = static_cast<int>(a);
+    const float t = a - i;
+    const float w = table_[i] + t * (table_[i + 1] - table_[i]);
+    return v < 0 ? -w : w;
+  }
+
+ private:
+  static constexpr double kRange = 1.0;
+  static constexpr int kSteps = 1 << 12;
+  double alpha_, beta_;
+  std::vector<float> table_;
+};
 
 // The hyper-Laplacian energy the hl solver decreases, of a periodic rows x cols image x with
 // blurred data y and transfer function otf: weight/2 ‖k⊛x − y‖² + Σ |∇x|^α.

@@ -1,6 +1,7 @@
-// Exposures and kernel measures the kernel tests share.
+// Exposures, kernels, kernel measures and random images the tests share.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <opencv2/core.hpp>
 
@@ -26,6 +27,27 @@ inline int SupportWidth(const cv::Mat& k) {
     }
   }
   return last - first;
+}
+
+// A straight motion blur: `length` px at `angle` (radians), odd size, sum 1.
+inline cv::Mat LineKernel(int length, double angle) {
+  const int size = length | 1;
+  cv::Mat k = cv::Mat::zeros(size, size, CV_32F);
+  const double c = size / 2;
+  for (int i = 0; i < 4 * size; ++i) {
+    const double t = (i / (4.0 * size) - 0.5) * (length - 1);
+    k.at<float>(static_cast<int>(std::lround(c + t * std::sin(angle))),
+                static_cast<int>(std::lround(c + t * std::cos(angle)))) += 1;
+  }
+  return k / cv::sum(k)[0];
+}
+
+// Uniform noise in [0, 1).
+inline cv::Mat RandomImage(cv::Size size, int type, uint64_t seed) {
+  cv::Mat m(size, type);
+  cv::RNG rng(seed);
+  rng.fill(m, cv::RNG::UNIFORM, 0.0, 1.0);
+  return m;
 }
 
 }  // namespace unshake::testing
