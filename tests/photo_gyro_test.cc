@@ -70,6 +70,30 @@ TEST(PhotoGyro, PhoneGyroWindowsGain) {
   EXPECT_GE(total / n, 8.0);
 }
 
+// Rotation-centre calibration on a photo blurred by rotation alone must not invent a swing:
+// a spurious one (found −1.1% cost, 1.1 px) cost this photo 2.2 dB before the apply rule.
+TEST(PhotoGyro, RotationCentreCalibrationLeavesARotationOnlyBlurAlone) {
+  UNSHAKE_REQUIRE_DATA(gyro, "phone_gyro/gyro_train.txt");
+  UNSHAKE_REQUIRE_DATA(path, "kodak24/kodim01.png");
+  const ImuLog log = ReadImuLog(gyro);
+  const cv::Mat sharp = ReadImage(path);
+  const GyroCase g = testing::MakeGyroCase("kodim01 @12s", sharp, log,
+                                           log.begin_ns() + SecondsToNs(12.0), 0.06,
+                                           0.9 * sharp.cols, 0.02, 0.002, 0);
+  PhotoOptions o;
+  o.camera = g.camera;
+  o.exposure = g.exposure;
+  const double plain = Psnr(g.sharp, DeblurPhoto(g.blurred, log, o).latent);
+  o.calibrate = true;
+  o.calibration.targets = CalibrationTargets::Parse("rotation-centre");
+  const PhotoResult r = DeblurPhoto(g.blurred, log, o);
+  const nlohmann::json& centre = r.report["calibration"]["rotation_centre"];
+  std::printf("rotation centre: %s, PSNR %.2f (rotation only %.2f)\n", centre.dump().c_str(),
+              Psnr(g.sharp, r.latent), plain);
+  EXPECT_FALSE(centre["applied"].get<bool>());
+  EXPECT_GE(Psnr(g.sharp, r.latent), plain - 0.05);
+}
+
 // Lai et al.'s recordings: their info.txt gives the exposure (end = t_a - 0.08 s).
 TEST(PhotoGyro, LaiRecordingsGainAtLeast4dB) {
   for (const char* rec : {"lai2016/gyro/gyro_01", "lai2016/gyro/gyro_02"}) {

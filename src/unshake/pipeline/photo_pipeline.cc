@@ -118,9 +118,15 @@ nlohmann::json DescribeKernelField(const KernelField& field) {
 
 namespace {
 // Estimates r/Z from the photo (calib/rotation_centre.h) with `options`' calibrated offset and
-// bias, and where it changes the kernels (by ≥ 1 px, for a lower cost) turns `options`'
-// translation into that swing: only r/Z is observable, so a given constant depth Z gives
-// r = (r/Z)·Z, and without one the scene is put at 1 m (the same warps).
+// bias, and where it clearly explains the blur better turns `options`' translation into that
+// swing: only r/Z is observable, so a given depth Z gives r = (r/Z)·Z (the nearest depth of a
+// grid), and without one the scene is put at 1 m (the same warps).
+//
+// "Clearly" was measured. Simulated pivots 0.3–0.5 m behind the lens lowered the cost by
+// 4.6–10% and moved the kernels by 4–10 px. kodim01 blurred by rotation alone got a spurious
+// pivot at −1.1% and 1.1 px, which cost 2.2 dB when applied.
+constexpr double kMinCentreCostDrop = 0.02;  // relative
+constexpr double kMinCentreKernelChangePx = 2.0;
 nlohmann::json CalibrateRotationCentre(const cv::Mat& blurred, const ImuLog& log,
                                        PhotoOptions& options) {
   PhotoOptions rotation_only = options;
@@ -129,8 +135,10 @@ nlohmann::json CalibrateRotationCentre(const cv::Mat& blurred, const ImuLog& log
   const RotationCentreEstimate e =
       EstimateRotationCentre(blurred, motion, options.camera, options.exposure);
   // The accelerometer's translation, when asked for, is measured and stays.
-  const bool apply = e.kernel_change_px >= 1.0 && e.cost < e.cost_rotation_only &&
-                     options.translation.source != TranslationOptions::Source::kAccelerometer;
+  const bool apply =
+      e.kernel_change_px >= kMinCentreKernelChangePx &&
+      e.cost < e.cost_rotation_only - kMinCentreCostDrop * std::fabs(e.cost_rotation_only) &&
+      options.translation.source != TranslationOptions::Source::kAccelerometer;
   const double depth_m =
       options.translation.depth.is_far() ? 1.0 : 1.0 / options.translation.depth.MaxInverseDepth();
   const Eigen::Vector3d r = e.PivotAt(depth_m), q = e.pivot_over_depth;
