@@ -9,10 +9,12 @@
 #include "unshake/image/metrics.h"
 #include "unshake/image/montage.h"
 #include "unshake/pipeline/photo_pipeline.h"
+#include "unshake/testing/cameras.h"
 
 namespace unshake {
 namespace {
 
+using testing::CentredCamera;
 using testing::GyroCase;
 
 struct Gain {
@@ -92,6 +94,38 @@ TEST(PhotoGyro, RotationCentreCalibrationLeavesARotationOnlyBlurAlone) {
               Psnr(g.sharp, r.latent), plain);
   EXPECT_FALSE(centre["applied"].get<bool>());
   EXPECT_GE(Psnr(g.sharp, r.latent), plain - 0.05);
+}
+
+// ... and where the camera did swing about a pivot behind the lens (0.4 m, scene at 1.5 m), the
+// calibration applies it and the photo comes out sharper than with rotation alone.
+TEST(PhotoGyro, RotationCentreCalibrationAppliesARealSwing) {
+  UNSHAKE_REQUIRE_DATA(gyro, "phone_gyro/gyro_train.txt");
+  UNSHAKE_REQUIRE_DATA(path, "kodak24/kodim05.png");
+  const ImuLog log = ReadImuLog(gyro);
+  const cv::Mat sharp = ReadImage(path);
+  PhotoOptions o;
+  o.camera = CentredCamera(sharp.cols, sharp.rows, 1.2 * sharp.cols, 0.02);
+  o.exposure.start_ns = log.begin_ns() + SecondsToNs(83.0);
+  o.exposure.duration_ns = SecondsToNs(0.08);
+  o.exposure.readout_ns = o.camera.readout_ns;
+  PhotoOptions swing = o;
+  swing.translation.source = TranslationOptions::Source::kRotationCentre;
+  swing.translation.rotation_centre_cam_m = Eigen::Vector3d(0.0, 0.05, -0.4);
+  swing.translation.depth = SceneDepth::Constant(1.5);
+  SimulateOptions sim;
+  sim.noise_sigma = 0.003;
+  sim.seed = 5;
+  const cv::Mat blurred = QuantizeLikeFile(
+      SimulateBlur(sharp, PhotoMotion(log, swing), o.camera, o.exposure, sim));
+  const double rotation_only = Psnr(sharp, DeblurPhoto(blurred, log, o).latent);
+  o.calibrate = true;
+  o.calibration.targets = CalibrationTargets::Parse("rotation-centre");
+  const PhotoResult r = DeblurPhoto(blurred, log, o);
+  const nlohmann::json& centre = r.report["calibration"]["rotation_centre"];
+  std::printf("rotation centre: %s, PSNR %.2f (rotation only %.2f)\n", centre.dump().c_str(),
+              Psnr(sharp, r.latent), rotation_only);
+  EXPECT_TRUE(centre["applied"].get<bool>());
+  EXPECT_GT(Psnr(sharp, r.latent), rotation_only + 1.0);
 }
 
 // Lai et al.'s recordings: their info.txt gives the exposure (end = t_a - 0.08 s).
