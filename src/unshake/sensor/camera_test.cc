@@ -45,19 +45,19 @@ TEST(CameraJson, Defaults) {
 TEST(CameraJson, AllFields) {
   const Camera c = ReadCameraJson(Write("full.json", R"({"width": 100, "height": 50, "fx": 90,
       "fy": 91, "cx": 40, "cy": 20, "imu_to_camera": [[0,-1,0],[1,0,0],[0,0,1]],
-      "time_offset_s": 0.022, "readout_s": 0.0244944})"));
+      "time_offset_s": 0.031, "readout_s": 0.0187})"));
   EXPECT_EQ(c.fy, 91);
   EXPECT_EQ(c.cx, 40);
   EXPECT_EQ(c.cam_from_imu(0, 1), -1);
   EXPECT_EQ(c.cam_from_imu(1, 0), 1);
-  EXPECT_EQ(c.time_offset_ns, 22000000);
-  EXPECT_EQ(c.readout_ns, 24494400);
+  EXPECT_EQ(c.time_offset_ns, 31000000);
+  EXPECT_EQ(c.readout_ns, 18700000);
 }
 
 TEST(CameraJson, Errors) {
-  // DeepGyro's calibration matrix is a reflection (determinant -1).
+  // A reflection (determinant -1) is not a rotation.
   const std::string reflection = ParseErrorMessage(Write("refl.json", R"({"width": 100,
-      "height": 50, "fx": 90, "imu_to_camera": [[0,1,0],[1,0,0],[0,0,1]]})"));
+      "height": 50, "fx": 90, "imu_to_camera": [[1,0,0],[0,0,1],[0,1,0]]})"));
   EXPECT_NE(reflection.find("imu_to_camera"), std::string::npos) << reflection;
   const std::string no_fx = ParseErrorMessage(Write("nofx.json", R"({"width": 100, "height": 50})"));
   EXPECT_NE(no_fx.find("\"fx\""), std::string::npos) << no_fx;
