@@ -108,6 +108,27 @@ std::optional<CameraMotion> MotionForParameters(const ImuLog& log, Exposure& exp
   }
 }
 
+WorkingPhoto MakeWorkingPhoto(const cv::Mat& blurred, const Camera& camera, int max_long_side_px) {
+  WorkingPhoto w;
+  cv::Mat grey;
+  if (blurred.channels() == 3) {
+    cv::cvtColor(blurred, grey, cv::COLOR_BGR2GRAY);
+  } else {
+    grey = blurred;
+  }
+  w.scale = std::min(1.0, static_cast<double>(max_long_side_px) / std::max(blurred.cols, blurred.rows));
+  if (w.scale < 1) {
+    cv::resize(grey, w.grey, cv::Size(), w.scale, w.scale, cv::INTER_AREA);
+    w.scale = static_cast<double>(w.grey.cols) / blurred.cols;
+  } else {
+    w.grey = grey.clone();
+  }
+  w.camera = camera.Scaled(w.scale);
+  w.camera.width = w.grey.cols;
+  w.camera.height = w.grey.rows;
+  return w;
+}
+
 BlurObjective::BlurObjective(const cv::Mat& blurred, const ImuLog& log, const Camera& camera,
                              const Exposure& exposure, const BlurObjectiveOptions& options)
     : impl_(std::make_unique<Impl>()) {
@@ -122,24 +143,10 @@ BlurObjective::BlurObjective(const cv::Mat& blurred, const ImuLog& log, const Ca
   m.log = &log;
   m.exposure = exposure;
   m.options = options;
-  cv::Mat gray;
-  if (blurred.channels() == 3) {
-    cv::cvtColor(blurred, gray, cv::COLOR_BGR2GRAY);
-  } else {
-    gray = blurred;
-  }
-  const int long_side = std::max(blurred.cols, blurred.rows);
-  m.scale = std::min(1.0, static_cast<double>(options.max_long_side_px) / long_side);
-  cv::Mat work;
-  if (m.scale < 1) {
-    cv::resize(gray, work, cv::Size(), m.scale, m.scale, cv::INTER_AREA);
-    m.scale = static_cast<double>(work.cols) / blurred.cols;
-  } else {
-    work = gray.clone();
-  }
-  m.camera = camera.Scaled(m.scale);
-  m.camera.width = work.cols;
-  m.camera.height = work.rows;
+  WorkingPhoto photo = MakeWorkingPhoto(blurred, camera, options.max_long_side_px);
+  const cv::Mat work = photo.grey;
+  m.scale = photo.scale;
+  m.camera = photo.camera;
   m.sigma = std::max(1e-4, EstimateNoiseSigma(work));
 
   int n = options.patch_px;

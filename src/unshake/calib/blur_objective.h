@@ -51,6 +51,15 @@ struct MotionParameters {
 std::optional<CameraMotion> MotionForParameters(const ImuLog& log, Exposure& exposure,
                                                 const MotionParameters& parameters);
 
+// The photo as the image-based measures see it: grey, shrunk (area averaging) so its long
+// side is at most `max_long_side_px`, with `camera` scaled to it (`scale`: working / full px).
+struct WorkingPhoto {
+  cv::Mat grey;  // CV_32FC1; its own copy
+  Camera camera;
+  double scale = 1;
+};
+WorkingPhoto MakeWorkingPhoto(const cv::Mat& blurred, const Camera& camera, int max_long_side_px);
+
 struct BlurObjectiveOptions {
   BlurMeasure measure = BlurMeasure::kSpectralLikelihood;
   // The photo is downscaled so that its long side is at most this (1 = never upscaled).

@@ -14,6 +14,7 @@
 #include "unshake/restore/deconvolve.h"
 #include "unshake/sensor/imu_readers.h"
 #include "unshake/sim/simulate.h"
+#include "unshake/testing/cameras.h"
 #include "unshake/testing/test_data.h"
 
 namespace unshake {
@@ -39,13 +40,7 @@ struct Outcome { double sensor, refined, truth; KernelRefinementSummary summary;
 Outcome RunCase(const char* photo, double at_s, double gyro_noise, uint64_t seed) {
   const ImuLog log = ReadImuLog(testing::DataPath("phone_gyro/gyro_train.txt"));
   const cv::Mat sharp = ReadImage(testing::DataPath(photo));
-  Camera camera;
-  camera.width = sharp.cols;
-  camera.height = sharp.rows;
-  camera.fx = camera.fy = 0.9 * sharp.cols;
-  camera.cx = (sharp.cols - 1) / 2.0;
-  camera.cy = (sharp.rows - 1) / 2.0;
-  camera.readout_ns = 20'000'000;
+  const Camera camera = testing::CentredCamera(sharp.cols, sharp.rows, 0.9 * sharp.cols, 0.02);
   Exposure exposure;
   exposure.start_ns = log.begin_ns() + SecondsToNs(at_s);
   exposure.duration_ns = 60'000'000;

@@ -20,6 +20,7 @@
 #include "unshake/motion/camera_motion.h"
 #include "unshake/sensor/imu_readers.h"
 #include "unshake/sim/simulate.h"
+#include "unshake/testing/cameras.h"
 #include "unshake/testing/test_data.h"
 
 namespace unshake {
@@ -55,13 +56,8 @@ NightCase MakeNightCase(const cv::Mat& scene, const ImuLog& log, int64_t imu_sta
                         int64_t offset_ns, const Eigen::Vector3d& bias, double exposure_s,
                         double fx, int lights, uint64_t seed) {
   NightCase c;
-  c.truth.width = scene.cols;
-  c.truth.height = scene.rows;
-  c.truth.fx = c.truth.fy = fx;
-  c.truth.cx = (scene.cols - 1) / 2.0;
-  c.truth.cy = (scene.rows - 1) / 2.0;
+  c.truth = testing::CentredCamera(scene.cols, scene.rows, fx, 0.02);
   c.truth.time_offset_ns = offset_ns;
-  c.truth.readout_ns = SecondsToNs(0.02);
   c.bias = bias;
   c.exposure.start_ns = imu_start_ns + offset_ns;
   c.exposure.duration_ns = SecondsToNs(exposure_s);

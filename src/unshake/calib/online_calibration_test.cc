@@ -19,6 +19,7 @@
 #include "unshake/sensor/deepgyro_capture.h"
 #include "unshake/sensor/imu_readers.h"
 #include "unshake/sim/simulate.h"
+#include "unshake/testing/cameras.h"
 #include "unshake/testing/test_data.h"
 
 namespace unshake {
@@ -56,13 +57,8 @@ Case MakeCase(const cv::Mat& sharp, const ImuLog& log, int64_t imu_start_ns, int
               uint64_t seed) {
   Case c;
   c.sharp = sharp;
-  c.truth.width = sharp.cols;
-  c.truth.height = sharp.rows;
-  c.truth.fx = c.truth.fy = fx;
-  c.truth.cx = (sharp.cols - 1) / 2.0;
-  c.truth.cy = (sharp.rows - 1) / 2.0;
+  c.truth = testing::CentredCamera(sharp.cols, sharp.rows, fx, readout_s);
   c.truth.time_offset_ns = offset_ns;
-  c.truth.readout_ns = SecondsToNs(readout_s);
   c.bias = bias;
   c.exposure.start_ns = imu_start_ns + offset_ns;
   c.exposure.duration_ns = SecondsToNs(exposure_s);

@@ -59,19 +59,10 @@ RotationCentreEstimate EstimateRotationCentre(const cv::Mat& blurred, const Came
           "rotation centre needs a linear CV_32FC1 or CV_32FC3 photo");
   Require(blurred.cols == camera.width && blurred.rows == camera.height,
           "photo size differs from the camera's");
-  cv::Mat grey;
-  if (blurred.channels() == 3) cv::cvtColor(blurred, grey, cv::COLOR_BGR2GRAY);
-  else grey = blurred;
-  double scale = std::min(1.0, static_cast<double>(options.max_long_side_px) /
-                                   std::max(blurred.cols, blurred.rows));
-  cv::Mat work = grey;
-  if (scale < 1) {
-    cv::resize(grey, work, cv::Size(), scale, scale, cv::INTER_AREA);
-    scale = static_cast<double>(work.cols) / blurred.cols;
-  }
-  Camera cam = camera.Scaled(scale);
-  cam.width = work.cols;
-  cam.height = work.rows;
+  const WorkingPhoto photo = MakeWorkingPhoto(blurred, camera, options.max_long_side_px);
+  const cv::Mat& work = photo.grey;
+  const double scale = photo.scale;
+  const Camera& cam = photo.camera;
   const double sigma = std::max(1e-4, EstimateNoiseSigma(work));
 
   // Patch side from the largest rotation-only blur at the corners, with room for the swing.

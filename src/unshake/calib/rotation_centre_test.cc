@@ -16,6 +16,7 @@
 #include "unshake/restore/deconvolve.h"
 #include "unshake/sensor/imu_readers.h"
 #include "unshake/sim/simulate.h"
+#include "unshake/testing/cameras.h"
 #include "unshake/testing/test_data.h"
 
 namespace unshake {
@@ -53,13 +54,7 @@ TEST(RotationCentre, RecoversThePivotOverDepthOnSimulatedPhotos) {
   for (const PivotCase& pc : kCases) {
     UNSHAKE_REQUIRE_DATA(path, pc.photo);
     const cv::Mat sharp = ReadImage(path);
-    Camera camera;
-    camera.width = sharp.cols;
-    camera.height = sharp.rows;
-    camera.fx = camera.fy = 1.2 * sharp.cols;
-    camera.cx = (sharp.cols - 1) / 2.0;
-    camera.cy = (sharp.rows - 1) / 2.0;
-    camera.readout_ns = SecondsToNs(0.02);
+    const Camera camera = testing::CentredCamera(sharp.cols, sharp.rows, 1.2 * sharp.cols, 0.02);
     Exposure exposure;
     exposure.start_ns = log.begin_ns() + SecondsToNs(pc.at_s);
     exposure.duration_ns = SecondsToNs(0.08);
@@ -109,12 +104,7 @@ TEST(RotationCentre, NoPivotGivesNearZero) {
   UNSHAKE_REQUIRE_DATA(path, "kodak24/kodim05.png");
   const ImuLog log = ReadImuLog(gyro);
   const cv::Mat sharp = ReadImage(path);
-  Camera camera;
-  camera.width = sharp.cols;
-  camera.height = sharp.rows;
-  camera.fx = camera.fy = 1.2 * sharp.cols;
-  camera.cx = (sharp.cols - 1) / 2.0;
-  camera.cy = (sharp.rows - 1) / 2.0;
+  const Camera camera = testing::CentredCamera(sharp.cols, sharp.rows, 1.2 * sharp.cols);
   Exposure exposure;
   exposure.start_ns = log.begin_ns() + SecondsToNs(83.0);
   exposure.duration_ns = SecondsToNs(0.08);
