@@ -11,6 +11,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "unshake/calib/online_calibration.h"
+#include "unshake/calib/reblur_fit.h"
 #include "unshake/image/convolve.h"
 #include "unshake/image/image_io.h"
 #include "unshake/kernel/psf.h"
@@ -103,8 +104,24 @@ void BM_Calibration12MP(benchmark::State& state) {
   }
 }
 
+// The reblur fit alone (calib/reblur_fit.h), from the true parameters: CalibrateOnline runs it
+// only for an estimate it applies, which this photo's is not (too little detail), so the
+// calibration's time with it is BM_Calibration12MP + this.
+void BM_ReblurFit12MP(benchmark::State& state) {
+  const Photo& p = TwelveMegapixels();
+  Camera truth = p.camera;
+  truth.time_offset_ns = 0;
+  const MotionParameters start{0, Eigen::Vector3d::Zero(), p.exposure.readout_ns, truth.cam_from_imu};
+  ReblurFitResult r;
+  for (auto _ : state) r = FitByReblur(p.blurred, p.log, truth, p.exposure, start);
+  state.counters["offset_ms"] = r.parameters.time_offset_ns * 1e-6;  // truth: 0
+  state.counters["evaluations"] = r.evaluations;
+  state.counters["scale"] = r.scale;
+}
+
 BENCHMARK(BM_PhotoPipeline12MP)->Unit(benchmark::kMillisecond)->Iterations(2);
 BENCHMARK(BM_Calibration12MP)->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_ReblurFit12MP)->Unit(benchmark::kMillisecond)->Iterations(2);
 
 }  // namespace
 }  // namespace unshake

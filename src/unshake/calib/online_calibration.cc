@@ -10,6 +10,8 @@
 #include <tuple>
 
 #include "unshake/calib/light_streak_objective.h"
+#include "unshake/calib/nelder_mead.h"
+#include "unshake/calib/reblur_fit.h"
 #include "unshake/kernel/trajectory.h"
 #include "unshake/motion/camera_motion.h"
 #include "unshake/util/errors.h"
@@ -70,7 +72,7 @@ std::string OnlineCalibrationSummary::BriefReport() const {
   std::ostringstream s;
   s << "online calibration: " << decision << ", " << evaluations << " evaluations on " << patches
     << " patches, cost " << cost_given << " -> " << cost_best << ", margin over runner-up "
-    << margin_runner_up << ", " << seconds << " s";
+    << margin_runner_up << ", reblur fit " << reblur_cost_change << ", " << seconds << " s";
   return s.str();
 }
 
@@ -88,64 +90,6 @@ std::vector<Eigen::Matrix3d> SignedAxisPermutations() {
 }
 
 namespace {
-
-// Minimizes f over x with the Nelder–Mead simplex (standard coefficients).
-std::vector<double> NelderMead(const std::function<double(const std::vector<double>&)>& f,
-                               std::vector<double> x0, const std::vector<double>& step,
-                               int max_evaluations, double* best_value, int* evaluations) {
-  const std::size_t n = x0.size();
-  std::vector<std::vector<double>> simplex(n + 1, x0);
-  std::vector<double> value(n + 1);
-  for (std::size_t i = 0; i < n; ++i) simplex[i + 1][i] += step[i];
-  int used = 0;
-  auto eval = [&](const std::vector<double>& x) { ++used; return f(x); };
-  for (std::size_t i = 0; i <= n; ++i) value[i] = eval(simplex[i]);
-  while (used < max_evaluations) {
-    std::vector<std::size_t> order(n + 1);
-    for (std::size_t i = 0; i <= n; ++i) order[i] = i;
-    std::sort(order.begin(), order.end(), [&](auto a, auto b) { return value[a] < value[b]; });
-    const std::size_t best = order[0], worst = order[n], second = order[n - 1];
-    if (std::isfinite(value[worst]) && value[worst] - value[best] < 1e-7 * (1 + std::fabs(value[best]))) break;
-    std::vector<double> centroid(n, 0.0);
-    for (std::size_t i = 0; i <= n; ++i) {
-      if (i == worst) continue;
-      for (std::size_t j = 0; j < n; ++j) centroid[j] += simplex[i][j] / n;
-    }
-    auto along = [&](double t) {
-      std::vector<double> x(n);
-      for (std::size_t j = 0; j < n; ++j) x[j] = centroid[j] + t * (simplex[worst][j] - centroid[j]);
-      return x;
-    };
-    const std::vector<double> xr = along(-1);
-    const double fr = eval(xr);
-    if (fr < value[best]) {
-      const std::vector<double> xe = along(-2);
-      const double fe = eval(xe);
-      if (fe < fr) { simplex[worst] = xe; value[worst] = fe; }
-      else { simplex[worst] = xr; value[worst] = fr; }
-    } else if (fr < value[second]) {
-      simplex[worst] = xr; value[worst] = fr;
-    } else {
-      const bool outside = fr < value[worst];
-      const std::vector<double> xc = along(outside ? -0.5 : 0.5);
-      const double fc = eval(xc);
-      if (fc < std::min(fr, value[worst])) {
-        simplex[worst] = xc; value[worst] = fc;
-      } else {  // shrink toward the best
-        for (std::size_t i = 0; i <= n; ++i) {
-          if (i == best) continue;
-          for (std::size_t j = 0; j < n; ++j) simplex[i][j] = simplex[best][j] + 0.5 * (simplex[i][j] - simplex[best][j]);
-          value[i] = eval(simplex[i]);
-        }
-      }
-    }
-  }
-  std::size_t best = 0;
-  for (std::size_t i = 1; i <= n; ++i) if (value[i] < value[best]) best = i;
-  *best_value = value[best];
-  *evaluations += used;
-  return simplex[best];
-}
 
 double Mean(const std::vector<double>& v) {
   double sum = 0;
@@ -604,6 +548,20 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
   }
   if (result.confidence < options.min_confidence) {
     return finish("kept the given values: low confidence");
+  }
+  // Only for an estimate that is applied: the fit costs about as much as all the steps above.
+  if (options.reblur_fit && (fit_offset || fit_bias)) {
+    ReblurFitOptions o = options.reblur;
+    o.fit_offset = o.fit_offset && fit_offset;
+    o.fit_bias = o.fit_bias && fit_bias;
+    const ReblurFitResult fit = FitByReblur(blurred, log, camera, exposure, best, o);
+    summary.evaluations += fit.evaluations;
+    summary.reblur_cost_change = fit.cost_end / fit.cost_start - 1;
+    if (fit.cost_end < fit.cost_start) {
+      best = fit.parameters;
+      result.estimated_time_offset_ns = best.time_offset_ns;
+      result.estimated_gyro_bias_rad_s = best.gyro_bias_rad_s;
+    }
   }
   result.applied = true;
   result.camera.time_offset_ns = best.time_offset_ns;

@@ -2,7 +2,8 @@
 // time offset, the gyro bias and optionally the readout time are chosen so that the kernels
 // they imply explain the photo's blur best (BlurObjective). A coarse grid over the offset at a
 // low resolution, a joint Nelder–Mead refinement of all parameters from several basins at a
-// finer one, then a vote of three measures among the basins and a bias polish.
+// finer one, then a vote of three measures among the basins, a bias polish and a fit of the
+// offset to the pixels of deconvolved patches (calib/reblur_fit.h).
 // docs/calibration.md describes the method and its measured accuracy.
 #pragma once
 
@@ -14,6 +15,7 @@
 #include <vector>
 
 #include "unshake/calib/blur_objective.h"
+#include "unshake/calib/reblur_fit.h"
 #include "unshake/sensor/camera.h"
 #include "unshake/sensor/imu_log.h"
 
@@ -71,6 +73,12 @@ struct OnlineCalibrationOptions {
   double polish_offset_ms = 0.0;
   bool polish_gate = true;
   double polish_step_rad_s = 0.003;  // the polish's first simplex step per bias component
+  // Last, the offset (and, if `reblur.fit_bias`, the bias) fitted to the pixels of deconvolved
+  // patches (calib/reblur_fit.h), kept where its data term drops. Measured with the pipeline's
+  // restoration over the seven simulated cases: calibrated - true log -1.25 -> -0.76 dB on
+  // average (docs/calibration.md, "Reblur fit").
+  bool reblur_fit = true;
+  ReblurFitOptions reblur;
   // An optional fourth opinion in the basin vote (e.g. a light-streak cue): lower is better,
   // +infinity = no opinion. It votes for its best candidate like the three built-in measures, and
   // the confidence becomes the share of four.
@@ -125,6 +133,7 @@ struct OnlineCalibrationSummary {
   // Per measure (spectral, sparsity, autocorrelation): the share of patches whose best candidate
   // is the chosen one, and the share on which it beats the given values.
   std::vector<double> patch_agreement, patch_beats_given;
+  double reblur_cost_change = 0;  // the reblur fit's data term, end over start − 1
   double seconds = 0;
   std::string decision;  // "applied", or why the given values were kept
 

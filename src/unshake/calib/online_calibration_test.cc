@@ -109,6 +109,13 @@ OnlineCalibrationOptions OptionsFromEnvironment() {
   if (const char* b = std::getenv("UNSHAKE_CALIB_POLISH_STEP")) options.polish_step_rad_s = std::atof(b);
   if (const char* b = std::getenv("UNSHAKE_CALIB_DECORRELATE")) options.decorrelate_bias = std::atoi(b) != 0;
   if (const char* b = std::getenv("UNSHAKE_CALIB_MIN_DETAIL")) options.min_detail = std::atof(b);
+  if (const char* b = std::getenv("UNSHAKE_CALIB_REBLUR")) options.reblur_fit = std::atoi(b) != 0;
+  if (const char* b = std::getenv("UNSHAKE_CALIB_REBLUR_ALT")) options.reblur.alternations = std::atoi(b);
+  if (const char* b = std::getenv("UNSHAKE_CALIB_REBLUR_BIAS")) options.reblur.fit_bias = std::atoi(b) != 0;
+  if (const char* b = std::getenv("UNSHAKE_CALIB_REBLUR_EVALS")) options.reblur.evaluations = std::atoi(b);
+  if (const char* b = std::getenv("UNSHAKE_CALIB_REBLUR_PATCHES")) options.reblur.patches = std::atoi(b);
+  if (const char* b = std::getenv("UNSHAKE_CALIB_REBLUR_KERNEL")) options.reblur.max_kernel_px = std::atof(b);
+  if (const char* b = std::getenv("UNSHAKE_CALIB_REBLUR_PRIOR")) options.reblur.latent_prior_scale = std::atof(b);
   if (const char* b = std::getenv("UNSHAKE_CALIB_TARGETS")) options.targets = CalibrationTargets::Parse(b);
   return options;
 }
@@ -141,7 +148,19 @@ double DeblurredPsnr(const Case& c, const ImuLog& log, int64_t offset_ns, const 
   const KernelField field = BuildKernelField(motion, c.truth, c.exposure);
   DeconvOptions deconv;
   if (!std::getenv("UNSHAKE_CALIB_PIPELINE")) deconv.method = DeconvMethod::kWiener;
-  return Psnr(c.sharp, DeconvolveField(c.blurred, field, deconv).latent, 8);
+  const cv::Mat latent = DeconvolveField(c.blurred, field, deconv).latent;
+  if (std::getenv("UNSHAKE_CALIB_ALIGNED")) {
+    cv::Mat a, b;
+    cv::cvtColor(c.sharp, a, cv::COLOR_BGR2GRAY);
+    cv::cvtColor(latent, b, cv::COLOR_BGR2GRAY);
+    const cv::Point2d shift = cv::phaseCorrelate(a, b);
+    cv::Mat m = (cv::Mat_<double>(2, 3) << 1, 0, -shift.x, 0, 1, -shift.y), aligned;
+    cv::warpAffine(latent, aligned, m, latent.size(), cv::INTER_CUBIC, cv::BORDER_REFLECT);
+    std::printf("    shift %.3f %.3f px: PSNR %.2f -> %.2f\n", shift.x, shift.y, Psnr(c.sharp, latent, 8),
+                Psnr(c.sharp, aligned, 16));
+    return Psnr(c.sharp, aligned, 16);
+  }
+  return Psnr(c.sharp, latent, 8);
 }
 
 // The refined basins and what deblurring with each gives (verbose runs only).
@@ -346,8 +365,9 @@ TEST(OnlineCalibration, TypicalPhotosGainOverTheUncalibratedLog) {
 }
 
 // The full bar on the same cases: offset within 3 ms and within 1 dB of the true log.
-// DISABLED: not reached yet (all offsets are within 1.6 ms, but the bias is not recovered
-// precisely enough for 1 dB on kodim07: -1.57 dB; what was tried is in docs/calibration.md).
+// DISABLED: not reached yet (all offsets are within 1.7 ms, but the kernels are not exact
+// enough for 1 dB: with the pipeline's restoration, UNSHAKE_CALIB_PIPELINE=1, kodim07 is -2.29
+// and chelsea -1.66 dB after the reblur fit; docs/calibration.md, "Reblur fit").
 // --gtest_also_run_disabled_tests.
 TEST(OnlineCalibration, DISABLED_TypicalPhotosWithin1dBOfTheTrueLog) {
   UNSHAKE_REQUIRE_DATA(gyro, "phone_gyro/gyro_train.txt");
@@ -459,6 +479,49 @@ TEST(OnlineCalibration, DeepGyroCaptureOffsetAndAxes) {
   EXPECT_NEAR(std::fabs(c.cam_from_imu(0, 1)), 1.0, 1e-12);
   EXPECT_NEAR(std::fabs(c.cam_from_imu(1, 0)), 1.0, 1e-12);
   // The per-frame offsets are printed, not asserted: they do not agree yet (docs/calibration.md).
+}
+
+}  // namespace
+}  // namespace unshake
+
+namespace unshake {
+namespace {
+
+// The reblur fit on its own (calib/reblur_fit.h): kodim07 blurred by a fast real gyro window
+// (~1.4 px/ms), the true bias given. Started at the true offset it stays there; started 1 ms
+// off, it moves toward it. It moves slowly (0.1 ms in its 3 alternations here: each patch's
+// latent, deconvolved with the current kernel, partly absorbs that kernel's error), so what it
+// adds to the calibration is a small correction (docs/calibration.md, "Reblur fit").
+TEST(ReblurFit, StaysAtTheTrueOffsetAndMovesTowardIt) {
+  UNSHAKE_REQUIRE_DATA(gyro, "phone_gyro/gyro_train.txt");
+  UNSHAKE_REQUIRE_DATA(path, "kodak24/kodim07.png");
+  const ImuLog log = ReadImuLog(gyro);
+  const cv::Mat sharp = ReadImage(path);
+  const Case c = MakeCase(sharp, log, log.begin_ns() + SecondsToNs(121.0), SecondsToNs(-0.052),
+                          Eigen::Vector3d(-0.02, 0.03, 0.02), 0.06, 0.9 * sharp.cols, 0.02, 12);
+  Camera given = c.truth;
+  given.time_offset_ns = 0;
+  const MotionParameters truth{c.truth.time_offset_ns, c.bias, c.exposure.readout_ns, given.cam_from_imu};
+  ReblurFitOptions o;
+  if (const char* b = std::getenv("UNSHAKE_CALIB_REBLUR_ALT")) o.alternations = std::atoi(b);
+  if (const char* b = std::getenv("UNSHAKE_CALIB_REBLUR_PRIOR")) o.latent_prior_scale = std::atof(b);
+  for (const double start_error_ms : {0.0, 1.0, -1.0}) {
+    MotionParameters start = truth;
+    start.time_offset_ns += std::llround(start_error_ms * 1e6);
+    const ReblurFitResult r = FitByReblur(c.blurred, log, given, c.exposure, start, o);
+    const double error_ms = (r.parameters.time_offset_ns - truth.time_offset_ns) * 1e-6;
+    if (Verbose()) {
+      std::printf("reblur fit from %+.1f ms: %+.3f ms, cost %.4f -> %.4f, %d evaluations, %d patches\n",
+                  start_error_ms, error_ms, r.cost_start, r.cost_end, r.evaluations, r.patches);
+    }
+    EXPECT_LE(r.cost_end, r.cost_start);
+    EXPECT_EQ(r.parameters.gyro_bias_rad_s, c.bias);  // fit_bias is off by default
+    if (start_error_ms == 0) {
+      EXPECT_LT(std::fabs(error_ms), 0.1);
+    } else {
+      EXPECT_LT(std::fabs(error_ms), std::fabs(start_error_ms) - 0.05) << "started " << start_error_ms << " ms off";
+    }
+  }
 }
 
 }  // namespace
