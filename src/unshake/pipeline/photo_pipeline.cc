@@ -190,7 +190,8 @@ PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOp
                                       {"gyro_bias_rad_s", {eb.x(), eb.y(), eb.z()}},
                                       {"readout_s", c.estimated_readout_ns * 1e-9}}},
                                     {"evaluations", c.summary.evaluations},
-                                    {"patches", c.summary.patches}};
+                                    {"patches", c.summary.patches},
+                                    {"reblur_cost_change", c.summary.reblur_cost_change}};
     result.report["seconds"]["calibration"] = c.summary.seconds;
     if (!centre.is_null()) result.report["calibration"]["rotation_centre"] = centre;
     return result;
