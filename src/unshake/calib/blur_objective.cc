@@ -39,6 +39,7 @@ void BlurObjectiveOptions::Validate() const {
   Require(max_long_side_px >= 32, "max_long_side_px must be at least 32");
   Require(patches >= 1, "patches must be at least 1");
   Require(patch_px == 0 || patch_px >= 32, "patch_px must be 0 (auto) or at least 32");
+  Require(min_patch_px >= 32, "min_patch_px must be at least 32");
   Require(spectrum_bands >= 1, "spectrum_bands must be at least 1");
   Require(expected_blur_px >= 0, "expected_blur_px must not be negative");
   Require(max_saturated_fraction >= 0 && max_saturated_fraction <= 1,
@@ -152,7 +153,8 @@ BlurObjective::BlurObjective(const cv::Mat& blurred, const ImuLog& log, const Ca
   int n = options.patch_px;
   if (n == 0) {
     const double blur = options.expected_blur_px * m.scale;
-    n = std::clamp(FastFftSize(static_cast<int>(std::ceil(2.5 * blur))), 64, 256);
+    n = std::clamp(FastFftSize(static_cast<int>(std::ceil(2.5 * blur))), options.min_patch_px,
+                   std::max(options.min_patch_px, 256));
   }
   n = std::min({n, work.cols, work.rows});
   if (n % 2) --n;

@@ -65,8 +65,13 @@ struct BlurObjectiveOptions {
   // The photo is downscaled so that its long side is at most this (1 = never upscaled).
   int max_long_side_px = 1024;
   int patches = 8;
-  // Patch side at the working scale; 0 = chosen from the blur (about 4x its extent, 64..256).
+  // Patch side at the working scale; 0 = chosen from the blur (2.5x its extent, within
+  // min_patch_px..256).
   int patch_px = 0;
+  // Measured on 12 validation cases (docs/calibration.md, "Validation set"): 64 / 96 / 128 / 192
+  // gave calibrated - true log -1.73 / -1.35 / -0.82 / -3.00 dB on average, and offsets beyond
+  // 5 ms on 3 / 1 / 0 / 2 of them. Small patches hold too few frequencies for the likelihood.
+  int min_patch_px = 128;
   // Blur extent (px at full resolution) used to size patches when patch_px = 0.
   double expected_blur_px = 32;
   // kSpectralLikelihood: the sharp gradient spectrum is flat within this many radial bands (its

@@ -197,6 +197,7 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
   objective_options.measure = options.measure;
   objective_options.patches = options.patches;
   objective_options.spectrum_bands = options.spectrum_bands;
+  objective_options.min_patch_px = options.min_patch_px;
   objective_options.expected_blur_px = blur_px;
   objective_options.max_long_side_px = coarse_side;
   const BlurObjective coarse(blurred, log, camera, exposure, objective_options);

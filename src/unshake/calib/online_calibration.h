@@ -44,6 +44,7 @@ struct OnlineCalibrationOptions {
   int coarse_long_side_px = 640;
   int fine_long_side_px = 1600;
   int patches = 8;
+  int min_patch_px = 128;  // BlurObjectiveOptions::min_patch_px (measured there)
   int refine_starts = 3;          // the best coarse minima refined
   int max_refine_evaluations = 100;
   double max_bias_rad_s = 0.2;    // per component, around the given bias

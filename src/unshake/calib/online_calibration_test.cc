@@ -116,6 +116,8 @@ OnlineCalibrationOptions OptionsFromEnvironment() {
   if (const char* b = std::getenv("UNSHAKE_CALIB_REBLUR_PATCHES")) options.reblur.patches = std::atoi(b);
   if (const char* b = std::getenv("UNSHAKE_CALIB_REBLUR_KERNEL")) options.reblur.max_kernel_px = std::atof(b);
   if (const char* b = std::getenv("UNSHAKE_CALIB_REBLUR_PRIOR")) options.reblur.latent_prior_scale = std::atof(b);
+  if (const char* b = std::getenv("UNSHAKE_CALIB_MIN_PATCH")) options.min_patch_px = std::atoi(b);
+  if (const char* b = std::getenv("UNSHAKE_CALIB_MAX_BIAS")) options.max_bias_rad_s = std::atof(b);
   if (const char* b = std::getenv("UNSHAKE_CALIB_TARGETS")) options.targets = CalibrationTargets::Parse(b);
   return options;
 }
@@ -148,6 +150,7 @@ double DeblurredPsnr(const Case& c, const ImuLog& log, int64_t offset_ns, const 
   const KernelField field = BuildKernelField(motion, c.truth, c.exposure);
   DeconvOptions deconv;
   if (!std::getenv("UNSHAKE_CALIB_PIPELINE")) deconv.method = DeconvMethod::kWiener;
+  if (const char* v = std::getenv("UNSHAKE_CALIB_SIGMA")) deconv.noise_sigma = std::atof(v);
   const cv::Mat latent = DeconvolveField(c.blurred, field, deconv).latent;
   if (std::getenv("UNSHAKE_CALIB_ALIGNED")) {
     cv::Mat a, b;
@@ -342,6 +345,67 @@ std::vector<TypicalOutcome> RunTypicalCasesOnce() {
     out.push_back(o);
   }
   return out;
+}
+
+// A wider set than the tests judge, for validation (docs/calibration.md, "Validation set"):
+// other kodak photos, gyro windows, offsets 25-80 ms of either sign and biases up to 0.03 rad/s
+// per axis, drawn from a fixed seed; typical phone settings. UNSHAKE_CALIB_VALIDATION=N cases.
+TEST(OnlineCalibration, DISABLED_ValidationSet) {
+  UNSHAKE_REQUIRE_DATA(gyro, "phone_gyro/gyro_train.txt");
+  const ImuLog log = ReadImuLog(gyro);
+  const char* n_env = std::getenv("UNSHAKE_CALIB_VALIDATION");
+  const int n = n_env ? std::atoi(n_env) : 12;
+  cv::RNG rng(2026);
+  const double log_s = (log.end_ns() - log.begin_ns()) * 1e-9;
+  double gap_sum = 0, gain_sum = 0;
+  int within_1db = 0, within_5ms = 0, cases = 0;
+  for (int i = 0; i < n; ++i) {
+    char name[64];
+    const int photo = 1 + (i * 5) % 12;  // the twelve kodak24 photos in ../shared/data
+    std::snprintf(name, sizeof name, "kodak24/kodim%02d.png", photo);
+    const std::filesystem::path path = testing::DataPath(name);
+    if (path.empty()) continue;
+    const cv::Mat sharp = ReadImage(path);
+    const double at = rng.uniform(1.0, log_s - 2.0);
+    const double offset_ms = (rng.uniform(0, 2) ? 1 : -1) * rng.uniform(25.0, 80.0);
+    const Eigen::Vector3d bias(rng.uniform(-0.03, 0.03), rng.uniform(-0.03, 0.03), rng.uniform(-0.03, 0.03));
+    const Case c = MakeCase(sharp, log, log.begin_ns() + SecondsToNs(at), SecondsToNs(offset_ms * 1e-3), bias,
+                            0.06, 0.9 * sharp.cols, 0.02, 100 + i);
+    Camera given = c.truth;
+    given.time_offset_ns = 0;
+    const OnlineCalibrationResult r =
+        CalibrateOnline(c.blurred, log, given, c.exposure, Eigen::Vector3d::Zero(), OptionsFromEnvironment());
+    const double psnr_true = DeblurredPsnr(c, log, c.truth.time_offset_ns, c.bias);
+    const double psnr_cal = DeblurredPsnr(c, log, r.camera.time_offset_ns, r.gyro_bias_rad_s);
+    const double psnr_none = DeblurredPsnr(c, log, 0, Eigen::Vector3d::Zero());
+    const double error_ms = r.camera.time_offset_ns * 1e-6 - offset_ms;
+    std::printf("VAL | %s at %.1f s | %+.1f ms | %+.2f ms | blurred %.2f | true %.2f | cal %+.2f | none %+.2f | %.2f | %s |\n",
+                name, at, offset_ms, error_ms, Psnr(c.sharp, c.blurred, 8), psnr_true, psnr_cal - psnr_true,
+                psnr_none - psnr_true, r.confidence, r.summary.decision.c_str());
+    std::fflush(stdout);
+    Print(name, r, c);
+    PrintCandidates(r, c, log);
+    if (std::getenv("UNSHAKE_CALIB_VALIDATION_COSTS")) {
+      for (BlurMeasure m : {BlurMeasure::kSpectralLikelihood, BlurMeasure::kDeconvSparsity}) {
+        BlurObjectiveOptions oo;
+        oo.expected_blur_px = r.summary.blur_px;
+        oo.max_long_side_px = 1600;
+        oo.spectrum_bands = 4;
+        oo.measure = m;
+        const BlurObjective f(c.blurred, log, given, c.exposure, oo);
+        const MotionParameters truth{c.truth.time_offset_ns, c.bias, c.exposure.readout_ns, given.cam_from_imu};
+        const MotionParameters est{r.camera.time_offset_ns, r.gyro_bias_rad_s, c.exposure.readout_ns, given.cam_from_imu};
+        std::printf("  %s: truth %.5f, estimate %.5f\n", BlurMeasureName(m).c_str(), f.Cost(truth), f.Cost(est));
+      }
+    }
+    ++cases;
+    gap_sum += psnr_cal - psnr_true;
+    gain_sum += psnr_cal - psnr_none;
+    within_1db += psnr_cal >= psnr_true - 1;
+    within_5ms += std::fabs(error_ms) <= 5;
+  }
+  std::printf("VAL summary: %d cases, mean calibrated - true %.2f dB, mean gain %.2f dB, within 1 dB %d, within 5 ms %d\n",
+              cases, gap_sum / cases, gain_sum / cases, within_1db, within_5ms);
 }
 
 // Both tests below judge the same runs.
