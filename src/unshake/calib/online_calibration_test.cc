@@ -429,9 +429,9 @@ TEST(OnlineCalibration, TypicalPhotosGainOverTheUncalibratedLog) {
 }
 
 // The full bar on the same cases: offset within 3 ms and within 1 dB of the true log.
-// DISABLED: not reached yet (all offsets are within 1.7 ms, but the kernels are not exact
-// enough for 1 dB: with the pipeline's restoration, UNSHAKE_CALIB_PIPELINE=1, kodim07 is -2.29
-// and chelsea -1.66 dB after the reblur fit; docs/calibration.md, "Reblur fit").
+// DISABLED: not reached yet (the offsets are within 4.9 ms, but the kernels are not exact
+// enough for 1 dB: with the pipeline's restoration, UNSHAKE_CALIB_PIPELINE=1, kodim07 is -2.29,
+// kodim09 -4.59 and chelsea -1.48 dB; docs/calibration.md, "Reblur fit", "Validation set").
 // --gtest_also_run_disabled_tests.
 TEST(OnlineCalibration, DISABLED_TypicalPhotosWithin1dBOfTheTrueLog) {
   UNSHAKE_REQUIRE_DATA(gyro, "phone_gyro/gyro_train.txt");
