@@ -198,6 +198,23 @@ void PrintCandidates(const OnlineCalibrationResult& r, const Case& c, const ImuL
               DeblurredPsnr(c, log, r.estimated_time_offset_ns, r.estimated_gyro_bias_rad_s));
 }
 
+// UNSHAKE_CALIB_VALIDATION_COSTS: the fine measures at the truth and at the estimate (is a
+// wrong estimate the measure's fault or the search's?).
+void PrintCosts(const OnlineCalibrationResult& r, const Case& c, const Camera& given, const ImuLog& log) {
+  if (!Verbose() || !std::getenv("UNSHAKE_CALIB_VALIDATION_COSTS")) return;
+  for (BlurMeasure m : {BlurMeasure::kSpectralLikelihood, BlurMeasure::kDeconvSparsity}) {
+    BlurObjectiveOptions oo;
+    oo.expected_blur_px = r.summary.blur_px;
+    oo.max_long_side_px = 1600;
+    oo.spectrum_bands = 4;
+    oo.measure = m;
+    const BlurObjective f(c.blurred, log, given, c.exposure, oo);
+    const MotionParameters truth{c.truth.time_offset_ns, c.bias, c.exposure.readout_ns, given.cam_from_imu};
+    const MotionParameters est{r.camera.time_offset_ns, r.gyro_bias_rad_s, c.exposure.readout_ns, given.cam_from_imu};
+    std::printf("  %s: truth %.5f, estimate %.5f\n", BlurMeasureName(m).c_str(), f.Cost(truth), f.Cost(est));
+  }
+}
+
 // A textureless photo (flat grey and noise) says nothing about the motion: low confidence and
 // the given values are kept.
 TEST(OnlineCalibration, TexturelessPhotoKeepsTheGivenValues) {
@@ -342,6 +359,7 @@ std::vector<TypicalOutcome> RunTypicalCasesOnce() {
     PrintRow(s.photo, s.offset_ms, s.bias, r, o.psnr_true, o.psnr_cal, o.psnr_none);
     PrintBiasSweep(s.photo, c, log);
     PrintCandidates(r, c, log);
+    PrintCosts(r, c, given, log);
     out.push_back(o);
   }
   return out;
@@ -385,19 +403,7 @@ TEST(OnlineCalibration, DISABLED_ValidationSet) {
     std::fflush(stdout);
     Print(name, r, c);
     PrintCandidates(r, c, log);
-    if (std::getenv("UNSHAKE_CALIB_VALIDATION_COSTS")) {
-      for (BlurMeasure m : {BlurMeasure::kSpectralLikelihood, BlurMeasure::kDeconvSparsity}) {
-        BlurObjectiveOptions oo;
-        oo.expected_blur_px = r.summary.blur_px;
-        oo.max_long_side_px = 1600;
-        oo.spectrum_bands = 4;
-        oo.measure = m;
-        const BlurObjective f(c.blurred, log, given, c.exposure, oo);
-        const MotionParameters truth{c.truth.time_offset_ns, c.bias, c.exposure.readout_ns, given.cam_from_imu};
-        const MotionParameters est{r.camera.time_offset_ns, r.gyro_bias_rad_s, c.exposure.readout_ns, given.cam_from_imu};
-        std::printf("  %s: truth %.5f, estimate %.5f\n", BlurMeasureName(m).c_str(), f.Cost(truth), f.Cost(est));
-      }
-    }
+    PrintCosts(r, c, given, log);
     ++cases;
     gap_sum += psnr_cal - psnr_true;
     gain_sum += psnr_cal - psnr_none;
