@@ -47,7 +47,8 @@ double LargestKernelPx(const CameraMotion& motion, const Camera& camera, const E
 struct Patch {
   cv::Mat blurred;   // CV_32FC1, the working scale
   Eigen::Vector2d centre;
-  Eigen::Vector2d shift = Eigen::Vector2d::Zero();  // subtracted from every candidate's displacements (the start's mean)
+  // Subtracted from every candidate's displacements: the start's mean displacement.
+  Eigen::Vector2d shift = Eigen::Vector2d::Zero();
   cv::Mat latent;
   int margin = 0;    // the data term ignores this rim (the kernel reaches past the patch)
 };

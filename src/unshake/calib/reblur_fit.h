@@ -1,11 +1,12 @@
-// The last step of the online calibration: the time offset and gyro bias fitted to the photo's
-// pixels, not to a statistic of them (Joshi et al., "Image deblurring using inertial measurement
-// sensors", 2010, fit the drift of their sensors the same way). On edge-rich patches it
+// The last step of the online calibration: the time offset (optionally the gyro bias) fitted to the
+// photo's pixels, not to a statistic of them (Joshi et al., "Image deblurring using inertial
+// measurement sensors", 2010, fit the drift of their sensors the same way). On edge-rich patches it
 // alternates a latent step (each patch deconvolved with its current kernel, hyper-Laplacian
 // prior: edges come out sharp, ringing is suppressed) and a parameter step (Nelder–Mead over
-// offset and bias on ‖∇(k(θ) ⊛ x − B)‖², the latents fixed). The blur measures of
-// calib/blur_objective.h locate the basin; this is what reaches the sub-pixel kernel accuracy
-// the restoration needs. docs/calibration.md ("Reblur fit") measures it.
+// the offset, and optionally the bias, on ‖∇(k(θ) ⊛ x − B)‖², the latents fixed). The blur
+// measures of calib/blur_objective.h locate the basin; this corrects the offset by small
+// amounts: a latent deconvolved with the current kernel absorbs part of that kernel's error, so
+// each alternation moves only part of the way. docs/calibration.md ("Reblur fit") measures it.
 #pragma once
 
 #include "unshake/calib/blur_objective.h"
