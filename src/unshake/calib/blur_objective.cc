@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
+#include "unshake/calib/edge_patches.h"
 #include "unshake/image/convolve.h"
 #include "unshake/image/fft.h"
 #include "unshake/kernel/psf.h"
@@ -156,43 +157,17 @@ BlurObjective::BlurObjective(const cv::Mat& blurred, const ImuLog& log, const Ca
     n = std::clamp(FastFftSize(static_cast<int>(std::ceil(2.5 * blur))), options.min_patch_px,
                    std::max(options.min_patch_px, 256));
   }
-  n = std::min({n, work.cols, work.rows});
-  if (n % 2) --n;
+  n = PatchSide(n, work.size());
   m.n = n;
 
-  // Gradients and the structure tensor's smallest eigenvalue, averaged over windows.
   cv::Mat gx, gy;
-  cv::Mat kx = (cv::Mat_<float>(1, 2) << -1, 1), ky = (cv::Mat_<float>(2, 1) << -1, 1);
-  cv::filter2D(work, gx, CV_32F, kx, cv::Point(0, 0), 0, cv::BORDER_REPLICATE);
-  cv::filter2D(work, gy, CV_32F, ky, cv::Point(0, 0), 0, cv::BORDER_REPLICATE);
-  cv::Mat saturated = work > 0.98f;
-  struct Candidate { cv::Rect rect; double score; };
-  std::vector<Candidate> candidates;
-  const int stride = std::max(8, n / 4);
-  for (int y = 0; y + n <= work.rows; y += stride) {
-    for (int x = 0; x + n <= work.cols; x += stride) {
-      const cv::Rect r(x, y, n, n);
-      if (cv::countNonZero(saturated(r)) > options.max_saturated_fraction * n * n) continue;
-      const double a = cv::sum(gx(r).mul(gx(r)))[0] / (n * n);
-      const double b = cv::sum(gx(r).mul(gy(r)))[0] / (n * n);
-      const double c = cv::sum(gy(r).mul(gy(r)))[0] / (n * n);
-      const double lmin = 0.5 * (a + c) - std::sqrt(0.25 * (a - c) * (a - c) + b * b);
-      candidates.push_back({r, lmin});
-    }
-  }
-  std::sort(candidates.begin(), candidates.end(),
-            [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
-  std::vector<cv::Rect> chosen;
-  for (const Candidate& c : candidates) {
-    if (static_cast<int>(chosen.size()) >= options.patches) break;
-    bool overlaps = false;
-    for (const cv::Rect& r : chosen) overlaps |= (r & c.rect).area() > 0.5 * n * n;
-    if (overlaps) continue;
-    chosen.push_back(c.rect);
+  ForwardDifferences(work, gx, gy);
+  for (const EdgePatch& e : ChooseEdgePatches(work, gx, gy, n, options.patches,
+                                              options.max_saturated_fraction)) {
     BlurPatch p;
-    p.rect = c.rect;
-    p.centre = Eigen::Vector2d(c.rect.x + (n - 1) / 2.0, c.rect.y + (n - 1) / 2.0);
-    p.texture = c.score;
+    p.rect = e.rect;
+    p.centre = e.centre;
+    p.texture = e.texture;
     m.patches.push_back(std::move(p));
   }
   Require(!m.patches.empty(), "the photo is too small to calibrate from");
@@ -397,10 +372,7 @@ std::vector<double> BlurObjective::PatchCostsAndLevels(const MotionParameters& p
     Trajectory trajectory =
         DenseTrajectory(*motion, m.camera, exposure, m.patches[i].centre, 0.25);
     // None of the measures sees a shift, so the kernel is centred to keep it small.
-    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-    for (const auto& d : trajectory.displacement_px) mean += d;
-    mean /= static_cast<double>(trajectory.displacement_px.size());
-    for (auto& d : trajectory.displacement_px) d -= mean;
+    trajectory.ShiftBy(trajectory.MeanPx());
     const cv::Mat kernel = RasterizePsf(trajectory);
     if (kernel.rows > m.n || kernel.cols > m.n) continue;  // infinite: blur beyond the patch
     costs[i] = m.PatchCost(m.patches[i], kernel, levels ? &(*levels)[i] : nullptr);

@@ -15,10 +15,7 @@ namespace unshake {
 KernelAt MotionKernelAt(const CameraMotion& motion, const Camera& camera, const Exposure& exposure) {
   return [&motion, camera, exposure](const Eigen::Vector2d& pixel) {
     Trajectory trajectory = DenseTrajectory(motion, camera, exposure, pixel, 0.25);
-    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-    for (const auto& d : trajectory.displacement_px) mean += d;
-    mean /= static_cast<double>(trajectory.displacement_px.size());
-    for (auto& d : trajectory.displacement_px) d -= mean;
+    trajectory.ShiftBy(trajectory.MeanPx());
     return RasterizePsf(trajectory);
   };
 }

@@ -127,13 +127,7 @@ double BlurExtentPx(const ImuLog& log, const Camera& camera, const Exposure& exp
     for (double fy : {0.1, 0.5, 0.9}) {
       for (double fx : {0.1, 0.5, 0.9}) {
         const Eigen::Vector2d q(fx * (camera.width - 1), fy * (camera.height - 1));
-        const Trajectory t = PixelTrajectory(motion, camera, exposure, q, 32);
-        double lo_x = 1e30, hi_x = -1e30, lo_y = 1e30, hi_y = -1e30;
-        for (const auto& d : t.displacement_px) {
-          lo_x = std::min(lo_x, d.x()); hi_x = std::max(hi_x, d.x());
-          lo_y = std::min(lo_y, d.y()); hi_y = std::max(hi_y, d.y());
-        }
-        extent = std::max({extent, hi_x - lo_x, hi_y - lo_y});
+        extent = std::max(extent, PixelTrajectory(motion, camera, exposure, q, 32).SpanPx());
       }
     }
     return extent;

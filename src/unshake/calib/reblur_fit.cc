@@ -6,6 +6,7 @@
 #include <optional>
 #include <opencv2/imgproc.hpp>
 
+#include "unshake/calib/edge_patches.h"
 #include "unshake/calib/nelder_mead.h"
 #include "unshake/kernel/psf.h"
 #include "unshake/kernel/trajectory.h"
@@ -33,13 +34,7 @@ double LargestKernelPx(const CameraMotion& motion, const Camera& camera, const E
   const double w = camera.width - 1, h = camera.height - 1;
   for (const Eigen::Vector2d& p : {Eigen::Vector2d(w / 2, h / 2), Eigen::Vector2d(0, 0),
                                   Eigen::Vector2d(w, 0), Eigen::Vector2d(0, h), Eigen::Vector2d(w, h)}) {
-    const Trajectory t = DenseTrajectory(motion, camera, exposure, p, 0.5);
-    Eigen::Vector2d lo = t.displacement_px.front(), hi = lo;
-    for (const auto& d : t.displacement_px) {
-      lo = lo.cwiseMin(d);
-      hi = hi.cwiseMax(d);
-    }
-    largest = std::max(largest, (hi - lo).maxCoeff());
+    largest = std::max(largest, DenseTrajectory(motion, camera, exposure, p, 0.5).SpanPx());
   }
   return largest;
 }
@@ -84,20 +79,21 @@ ReblurFitResult FitByReblur(const cv::Mat& blurred, const ImuLog& log, const Cam
   const double scale = std::min(1.0, options.max_kernel_px / std::max(1.0, blur));
   const int long_side = std::max(camera.width, camera.height);
 
-  BlurObjectiveOptions chooser;  // only for its patch choice (edges in two directions, unclipped)
-  chooser.max_long_side_px = std::max(32, static_cast<int>(std::lround(long_side * scale)));
-  chooser.patches = options.patches;
-  chooser.patch_px = std::clamp(2 * static_cast<int>(std::ceil(1.75 * blur * scale + 16)), 64, 256);
-  const BlurObjective objective(blurred, log, camera, exposure, chooser);
-  const WorkingPhoto photo = MakeWorkingPhoto(blurred, camera, chooser.max_long_side_px);
+  const WorkingPhoto photo = MakeWorkingPhoto(
+      blurred, camera, std::max(32, static_cast<int>(std::lround(long_side * scale))));
   result.scale = photo.scale;
   const double sigma = std::max(1e-4, EstimateNoiseSigma(photo.grey));
 
+  // The blur measures' choice of patches (calib/edge_patches.h), at 1% clipped pixels at most.
+  const int side = PatchSide(
+      std::clamp(2 * static_cast<int>(std::ceil(1.75 * blur * scale + 16)), 64, 256), photo.grey.size());
+  cv::Mat gx, gy;
+  ForwardDifferences(photo.grey, gx, gy);
   std::vector<Patch> patches;
-  for (const cv::Rect& rect : objective.patch_rects()) {
+  for (const EdgePatch& e : ChooseEdgePatches(photo.grey, gx, gy, side, options.patches, 0.01)) {
     Patch p;
-    p.blurred = photo.grey(rect).clone();
-    p.centre = Eigen::Vector2d(rect.x + 0.5 * (rect.width - 1), rect.y + 0.5 * (rect.height - 1));
+    p.blurred = photo.grey(e.rect).clone();
+    p.centre = e.centre;
     patches.push_back(p);
   }
   result.patches = static_cast<int>(patches.size());
@@ -111,7 +107,7 @@ ReblurFitResult FitByReblur(const cv::Mat& blurred, const ImuLog& log, const Cam
     if (!motion) return out;
     for (std::size_t i = 0; i < patches.size(); ++i) {
       Trajectory t = DenseTrajectory(*motion, photo.camera, e, patches[i].centre, 0.25);
-      for (auto& d : t.displacement_px) d -= patches[i].shift;
+      t.ShiftBy(patches[i].shift);
       out[i] = RasterizePsf(t);
     }
     return out;
@@ -119,17 +115,12 @@ ReblurFitResult FitByReblur(const cv::Mat& blurred, const ImuLog& log, const Cam
   {  // The start's mean displacement is every candidate's origin: a latent then stays aligned.
     Exposure e = exposure;
     const std::optional<CameraMotion> motion = MotionForParameters(log, e, start);
-    for (Patch& p : patches) {
-      const Trajectory t = DenseTrajectory(*motion, photo.camera, e, p.centre, 0.25);
-      Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-      for (const auto& d : t.displacement_px) mean += d;
-      p.shift = mean / static_cast<double>(t.displacement_px.size());
-    }
+    for (Patch& p : patches) p.shift = DenseTrajectory(*motion, photo.camera, e, p.centre, 0.25).MeanPx();
   }
   const std::vector<cv::Mat> start_kernels = kernels(start);
-  const double reach_px = 4;  // what the searched ranges may add to a kernel's half-size
+  const int reach_px = 4;  // what the searched ranges may add to a kernel's half-size
   for (std::size_t i = 0; i < patches.size(); ++i) {
-    patches[i].margin = std::min(start_kernels[i].rows / 2 + static_cast<int>(reach_px),
+    patches[i].margin = std::min(start_kernels[i].rows / 2 + reach_px,
                                  patches[i].blurred.rows / 2 - 8);
   }
 

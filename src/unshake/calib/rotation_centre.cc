@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
+#include "unshake/calib/edge_patches.h"
 #include "unshake/image/fft.h"
 #include "unshake/kernel/psf.h"
 #include "unshake/kernel/trajectory.h"
@@ -74,38 +75,15 @@ RotationCentreEstimate EstimateRotationCentre(const cv::Mat& blurred, const Came
   }
   int n = options.patch_px;
   if (n == 0) n = std::clamp(FastFftSize(static_cast<int>(std::ceil(2.5 * blur * (1 - options.min_z)))), 64, 256);
-  n = std::min({n, work.cols, work.rows});
-  if (n % 2) --n;
+  n = PatchSide(n, work.size());
 
-  // Edge-rich patches in two directions (the smallest eigenvalue of the structure tensor), at
-  // most half overlapping, without saturated pixels (clipping breaks B = L ⊛ k).
+  // Edge-rich patches (central differences here: the choice this estimate was measured with).
   cv::Mat gx, gy;
   cv::Sobel(work, gx, CV_32F, 1, 0, 1);
   cv::Sobel(work, gy, CV_32F, 0, 1, 1);
-  const cv::Mat saturated = work > 0.98f;
-  struct Candidate { cv::Rect rect; double score; };
-  std::vector<Candidate> candidates;
-  const int stride = std::max(8, n / 4);
-  for (int y = 0; y + n <= work.rows; y += stride) {
-    for (int x = 0; x + n <= work.cols; x += stride) {
-      const cv::Rect r(x, y, n, n);
-      if (cv::countNonZero(saturated(r)) > 0.01 * n * n) continue;
-      const double a = cv::sum(gx(r).mul(gx(r)))[0], b = cv::sum(gx(r).mul(gy(r)))[0],
-                   c = cv::sum(gy(r).mul(gy(r)))[0];
-      candidates.push_back({r, 0.5 * (a + c) - std::sqrt(0.25 * (a - c) * (a - c) + b * b)});
-    }
-  }
-  std::sort(candidates.begin(), candidates.end(),
-            [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
   std::vector<Patch> patches;
-  std::vector<cv::Rect> chosen;
-  for (const Candidate& c : candidates) {
-    if (static_cast<int>(patches.size()) >= options.patches) break;
-    bool overlaps = false;
-    for (const cv::Rect& r : chosen) overlaps |= (r & c.rect).area() > 0.5 * n * n;
-    if (overlaps) continue;
-    chosen.push_back(c.rect);
-    patches.push_back({work(c.rect).clone(), {c.rect.x + (n - 1) / 2.0, c.rect.y + (n - 1) / 2.0}});
+  for (const EdgePatch& e : ChooseEdgePatches(work, gx, gy, n, options.patches, 0.01)) {
+    patches.push_back({work(e.rect).clone(), e.centre});
   }
   Require(!patches.empty(), "the photo is too small to estimate the rotation centre from");
 
@@ -117,10 +95,7 @@ RotationCentreEstimate EstimateRotationCentre(const cv::Mat& blurred, const Came
     double total = 0;
     for (const Patch& p : patches) {
       Trajectory t = DenseTrajectory(m, cam, exposure, p.centre, 0.25);
-      Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-      for (const auto& d : t.displacement_px) mean += d;
-      mean /= static_cast<double>(t.displacement_px.size());
-      for (auto& d : t.displacement_px) d -= mean;  // no measure sees a shift
+      t.ShiftBy(t.MeanPx());  // no measure sees a shift
       const cv::Mat kernel = RasterizePsf(t);
       if (kernel.rows > n) return std::numeric_limits<double>::infinity();
       total += PatchBlurCost(p.grey, kernel, options.measure, sigma, options.spectrum_bands);

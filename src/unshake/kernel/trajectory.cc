@@ -21,6 +21,26 @@ double Trajectory::MaxExtentPx() const {
   return extent;
 }
 
+double Trajectory::SpanPx() const {
+  if (displacement_px.empty()) return 0;
+  Eigen::Vector2d lo = displacement_px.front(), hi = lo;
+  for (const auto& d : displacement_px) {
+    lo = lo.cwiseMin(d);
+    hi = hi.cwiseMax(d);
+  }
+  return (hi - lo).maxCoeff();
+}
+
+Eigen::Vector2d Trajectory::MeanPx() const {
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const auto& d : displacement_px) mean += d;
+  return displacement_px.empty() ? mean : Eigen::Vector2d(mean / static_cast<double>(displacement_px.size()));
+}
+
+void Trajectory::ShiftBy(const Eigen::Vector2d& offset) {
+  for (auto& d : displacement_px) d -= offset;
+}
+
 std::vector<RowWarp> RowWarps(const CameraMotion& motion, const Camera& camera,
                               const Exposure& exposure, double y, int samples) {
   Require(samples > 0, "trajectory needs at least one sample");

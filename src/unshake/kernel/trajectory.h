@@ -19,6 +19,9 @@ struct Trajectory {
 
   double MaxStepPx() const;
   double MaxExtentPx() const;  // the largest |d| component
+  double SpanPx() const;       // the bounding box's longer side (the kernel's extent)
+  Eigen::Vector2d MeanPx() const;  // unweighted
+  void ShiftBy(const Eigen::Vector2d& offset);  // every displacement minus `offset`
 };
 
 // One sample time's warp p -> q = π(h). With A = K R(t_ref)^T R(t) K^-1, τ the camera centre's
