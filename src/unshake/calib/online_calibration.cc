@@ -66,13 +66,16 @@ void OnlineCalibrationOptions::Validate() const {
   Require(min_texture >= 0, "min_texture must not be negative");
   Require(min_detail >= 0, "min_detail must not be negative");
   Require(min_streak_confidence >= 0, "min_streak_confidence must not be negative");
+  Require(valley_judge_patches >= 1, "valley_judge_patches must be at least 1");
+  valley.Validate();
 }
 
 std::string OnlineCalibrationSummary::BriefReport() const {
   std::ostringstream s;
   s << "online calibration: " << decision << ", " << evaluations << " evaluations on " << patches
     << " patches, cost " << cost_given << " -> " << cost_best << ", margin over runner-up "
-    << margin_runner_up << ", reblur fit " << reblur_cost_change << ", " << seconds << " s";
+    << margin_runner_up << ", valley walk " << valley_shift_ms << " ms, reblur fit " << reblur_cost_change
+    << ", " << seconds << " s";
   return s.str();
 }
 
@@ -362,6 +365,15 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
 
   const double exposure_s = (exposure.duration_ns + exposure.readout_ns) * 1e-9;
   const double corner_px = 0.5 * std::hypot(camera.width, camera.height);
+  // The bias priors are in pixels of kernel drift at the frame corner (what the image can see).
+  auto bias_drift_px = [&](const MotionParameters& p) {
+    const Eigen::Vector3d db = p.gyro_bias_rad_s - given.gyro_bias_rad_s;
+    return exposure_s * (std::hypot(camera.fx * db.y(), camera.fy * db.x()) + std::fabs(db.z()) * corner_px);
+  };
+  auto bias_prior_cost = [&](const MotionParameters& p) {
+    const double drift_px = bias_drift_px(p);
+    return options.bias_prior * drift_px * drift_px;
+  };
   std::vector<MotionParameters> refined_parameters;
   // The basins are decided by a phase-aware measure at the fine scale (the spectral one cannot
   // tell a kernel from its mirror image and prefers wrong basins on some photos; measured in
@@ -389,10 +401,7 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
     auto f = [&](const std::vector<double>& x) {
       const MotionParameters p = unpack(x, base);
       if (!in_bounds(p)) return std::numeric_limits<double>::infinity();
-      const Eigen::Vector3d db = p.gyro_bias_rad_s - given.gyro_bias_rad_s;
-      const double drift_px = exposure_s * (std::hypot(camera.fx * db.y(), camera.fy * db.x()) +
-                                            std::fabs(db.z()) * corner_px);
-      return fine.Cost(p) + options.bias_prior * drift_px * drift_px;
+      return fine.Cost(p) + bias_prior_cost(p);
     };
     double value = 0;
     const int budget = options.max_refine_evaluations / options.refine_starts;
@@ -485,6 +494,39 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
     }
     summary.margin_runner_up = std::isfinite(runner) ? runner - best_score : 0;
   }
+  // The valley walk (calib/valley_walk.h): the spectral refinement can stop at the mirrored-bend
+  // minimum along the valley; the sparsity of many deconvolved patches tells the two apart.
+  if (options.valley_walk && !given_chosen && fit_offset && fit_bias) {
+    BlurObjectiveOptions o = objective_options;
+    o.measure = BlurMeasure::kDeconvSparsity;
+    o.patches = options.valley_judge_patches;
+    o.patch_px = fine.patch_px();
+    const BlurObjective judge(blurred, log, camera, exposure, o);
+    auto fit_cost = [&](const MotionParameters& p) {
+      const Eigen::Vector3d db = p.gyro_bias_rad_s - given.gyro_bias_rad_s;
+      if (db.cwiseAbs().maxCoeff() > options.max_bias_rad_s) return std::numeric_limits<double>::infinity();
+      if (std::llabs(p.time_offset_ns - given.time_offset_ns) > range + step) {
+        return std::numeric_limits<double>::infinity();
+      }
+      return fine.Cost(p) + bias_prior_cost(p);
+    };
+    ValleyWalkOptions vo = options.valley;
+    vo.bias_per_ms = -1e-3 * MeanAngularAcceleration(log, exposure.start_ns - best.time_offset_ns,
+                                                     exposure.end_ns() - best.time_offset_ns);
+    const ValleyWalkResult walk = WalkOffsetValley(
+        fit_cost, [&](const MotionParameters& p) { return judge.Cost(p); }, best, vo);
+    summary.evaluations += walk.evaluations;
+    summary.valley_profile = walk.profile;
+    // Moved only where the autocorrelation cue is not worse there (the sparsity judge alone was
+    // confidently wrong on one photo in 24: docs/calibration.md, "Valley walk").
+    if (walk.parameters.time_offset_ns != best.time_offset_ns &&
+        (!options.valley_gate || autocorrelation.Cost(walk.parameters) <= autocorrelation.Cost(best))) {
+      summary.valley_shift_ms = (walk.parameters.time_offset_ns - best.time_offset_ns) * 1e-6;
+      best = walk.parameters;
+      best_score = check.Cost(best);
+    }
+    summary.evaluations += 2;
+  }
   // Polish within the chosen basin on the check measure itself (phase-aware, it sees the
   // bias better than the spectral measure; docs/calibration.md), from the spectral optimum.
   // (Equal first steps in pixels of kernel drift measured worse than equal steps in rad/s, and
@@ -512,8 +554,7 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
       const Eigen::Vector3d db = p.gyro_bias_rad_s - given.gyro_bias_rad_s;
       if (db.cwiseAbs().maxCoeff() > options.max_bias_rad_s) return std::numeric_limits<double>::infinity();
       if (polish_offset && std::fabs(x[3]) > options.polish_offset_ms) return std::numeric_limits<double>::infinity();
-      const double drift_px = exposure_s * (std::hypot(camera.fx * db.y(), camera.fy * db.x()) +
-                                            std::fabs(db.z()) * corner_px);
+      const double drift_px = bias_drift_px(p);
       return polish.Cost(p) + options.polish_bias_prior * drift_px * drift_px;
     };
     double value = 0;

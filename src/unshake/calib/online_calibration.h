@@ -2,8 +2,9 @@
 // time offset, the gyro bias and optionally the readout time are chosen so that the kernels
 // they imply explain the photo's blur best (BlurObjective). A coarse grid over the offset at a
 // low resolution, a joint Nelder–Mead refinement of all parameters from several basins at a
-// finer one, then a vote of three measures among the basins, a bias polish and a fit of the
-// offset to the pixels of deconvolved patches (calib/reblur_fit.h).
+// finer one, then a vote of three measures among the basins, a walk along the offset-bias valley
+// (calib/valley_walk.h), a bias polish and a fit of the offset to the pixels of deconvolved
+// patches (calib/reblur_fit.h).
 // docs/calibration.md describes the method and its measured accuracy.
 #pragma once
 
@@ -16,6 +17,7 @@
 
 #include "unshake/calib/blur_objective.h"
 #include "unshake/calib/reblur_fit.h"
+#include "unshake/calib/valley_walk.h"
 #include "unshake/sensor/camera.h"
 #include "unshake/sensor/imu_log.h"
 
@@ -74,6 +76,14 @@ struct OnlineCalibrationOptions {
   double polish_offset_ms = 0.0;
   bool polish_gate = true;
   double polish_step_rad_s = 0.003;  // the polish's first simplex step per bias component
+  // After the basin vote: a walk along the offset-bias valley around the chosen point, the bias
+  // re-fitted on the refinement's cost at each offset, the point chosen by the sparsity of
+  // `valley_judge_patches` deconvolved patches (calib/valley_walk.h; docs/calibration.md,
+  // "Valley walk"). Needs both the offset and the bias calibrated.
+  bool valley_walk = true;
+  ValleyWalkOptions valley;
+  bool valley_gate = true;  // the walk's move is kept only where the autocorrelation cue is not worse
+  int valley_judge_patches = 24;
   // Last, the offset (and, if `reblur.fit_bias`, the bias) fitted to the pixels of deconvolved
   // patches (calib/reblur_fit.h), kept where its data term drops. Measured with the pipeline's
   // restoration over the seven simulated cases: calibrated - true log -1.25 -> -0.76 dB on
@@ -134,6 +144,8 @@ struct OnlineCalibrationSummary {
   // Per measure (spectral, sparsity, autocorrelation): the share of patches whose best candidate
   // is the chosen one, and the share on which it beats the given values.
   std::vector<double> patch_agreement, patch_beats_given;
+  double valley_shift_ms = 0;      // where the valley walk moved the offset (0: not run or stayed)
+  std::vector<ValleyWalkResult::Point> valley_profile;
   double reblur_cost_change = 0;  // the reblur fit's data term, end over start − 1
   double seconds = 0;
   std::string decision;  // "applied", or why the given values were kept

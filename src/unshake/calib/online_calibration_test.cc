@@ -2,6 +2,7 @@
 // blurred by real phone gyro windows (phone_gyro) through the simulator, with a time offset and a
 // gyro bias the calibration is not told; and on the real DeepGyro capture.
 #include "unshake/calib/online_calibration.h"
+#include "unshake/calib/nelder_mead.h"
 
 #include <gtest/gtest.h>
 
@@ -117,6 +118,13 @@ OnlineCalibrationOptions OptionsFromEnvironment() {
   if (const char* b = std::getenv("UNSHAKE_CALIB_REBLUR_KERNEL")) options.reblur.max_kernel_px = std::atof(b);
   if (const char* b = std::getenv("UNSHAKE_CALIB_REBLUR_PRIOR")) options.reblur.latent_prior_scale = std::atof(b);
   if (const char* b = std::getenv("UNSHAKE_CALIB_MIN_PATCH")) options.min_patch_px = std::atoi(b);
+  if (const char* b = std::getenv("UNSHAKE_CALIB_PATCHES")) options.patches = std::atoi(b);
+  if (const char* b = std::getenv("UNSHAKE_CALIB_WALK")) options.valley_walk = std::atoi(b) != 0;
+  if (const char* b = std::getenv("UNSHAKE_CALIB_WALK_REACH")) options.valley.reach_ms = std::atof(b);
+  if (const char* b = std::getenv("UNSHAKE_CALIB_WALK_EVALS")) options.valley.bias_evaluations = std::atoi(b);
+  if (const char* b = std::getenv("UNSHAKE_CALIB_WALK_PATCHES")) options.valley_judge_patches = std::atoi(b);
+  if (const char* b = std::getenv("UNSHAKE_CALIB_WALK_GAIN")) options.valley.min_judge_gain = std::atof(b);
+  if (const char* b = std::getenv("UNSHAKE_CALIB_WALK_GATE")) options.valley_gate = std::atoi(b) != 0;
   if (const char* b = std::getenv("UNSHAKE_CALIB_MAX_BIAS")) options.max_bias_rad_s = std::atof(b);
   if (const char* b = std::getenv("UNSHAKE_CALIB_TARGETS")) options.targets = CalibrationTargets::Parse(b);
   return options;
@@ -212,6 +220,64 @@ void PrintCosts(const OnlineCalibrationResult& r, const Case& c, const Camera& g
     const MotionParameters truth{c.truth.time_offset_ns, c.bias, c.exposure.readout_ns, given.cam_from_imu};
     const MotionParameters est{r.camera.time_offset_ns, r.gyro_bias_rad_s, c.exposure.readout_ns, given.cam_from_imu};
     std::printf("  %s: truth %.5f, estimate %.5f\n", BlurMeasureName(m).c_str(), f.Cost(truth), f.Cost(est));
+  }
+}
+
+// UNSHAKE_CALIB_VALLEY=W: along the offset-bias valley around the truth (offset ± W ms in 1 ms
+// steps, the bias re-fitted on the spectral measure at each), both fine measures and the PSNR.
+void PrintValley(const Case& c, const Camera& given, const ImuLog& log, double blur_px) {
+  const char* w_env = std::getenv("UNSHAKE_CALIB_VALLEY");
+  if (!Verbose() || !w_env) return;
+  const int w = std::atoi(w_env);
+  BlurObjectiveOptions oo;
+  oo.expected_blur_px = blur_px;
+  oo.max_long_side_px = 1600;
+  const BlurObjective spectral(c.blurred, log, given, c.exposure, oo);
+  oo.measure = BlurMeasure::kDeconvSparsity;
+  const BlurObjective sparsity(c.blurred, log, given, c.exposure, oo);
+  oo.patches = 24;
+  const BlurObjective sparsity24(c.blurred, log, given, c.exposure, oo);
+  Eigen::Vector3d bias = c.bias;
+  for (int k = -w; k <= w; ++k) {
+    MotionParameters p{c.truth.time_offset_ns + k * 1'000'000, bias, c.exposure.readout_ns, given.cam_from_imu};
+    auto f = [&](const std::vector<double>& x) {
+      MotionParameters q = p;
+      for (int a = 0; a < 3; ++a) q.gyro_bias_rad_s[a] += x[a] * 0.01;
+      return spectral.Cost(q);
+    };
+    double value = 0;
+    int evals = 0;
+    const std::vector<double> x = NelderMead(f, {0, 0, 0}, {0.3, 0.3, 0.3}, 60, &value, &evals);
+    for (int a = 0; a < 3; ++a) p.gyro_bias_rad_s[a] += x[a] * 0.01;
+    std::printf("VALLEY | %+d ms | bias [%.4f %.4f %.4f] | spectral %.5f | sparsity %.5f | sparsity24 %.5f | PSNR %.2f |\n",
+                k, p.gyro_bias_rad_s.x(), p.gyro_bias_rad_s.y(), p.gyro_bias_rad_s.z(), value, sparsity.Cost(p),
+                sparsity24.Cost(p), DeblurredPsnr(c, log, p.time_offset_ns, p.gyro_bias_rad_s));
+    std::fflush(stdout);
+  }
+}
+
+// UNSHAKE_CALIB_WALK_PRINT: the valley walk's basins, how other measures see them, and the PSNR.
+void PrintWalk(const OnlineCalibrationResult& r, const Case& c, const Camera& given, const ImuLog& log) {
+  BlurObjectiveOptions oo;
+  oo.expected_blur_px = r.summary.blur_px;
+  oo.max_long_side_px = 1600;
+  oo.spectrum_bands = 4;
+  oo.patches = 24;
+  const BlurObjective spectral24(c.blurred, log, given, c.exposure, oo);
+  oo.measure = BlurMeasure::kDeconvSparsity;
+  oo.patches = 48;
+  const BlurObjective sparsity48(c.blurred, log, given, c.exposure, oo);
+  oo.measure = BlurMeasure::kAutocorrelationPeak;
+  oo.patches = 16;
+  oo.patch_px = std::min(512, 2 * r.summary.fine_patch_px);
+  const BlurObjective autocorrelation(c.blurred, log, given, c.exposure, oo);
+  for (const auto& q : r.summary.valley_profile) {
+    if (!std::isfinite(q.judge_cost)) continue;
+    const MotionParameters p{q.time_offset_ns, q.bias, c.exposure.readout_ns, given.cam_from_imu};
+    std::printf("WALK | %+.2f ms%s | fit %.5f | judge %.5f | spectral24 %.5f | sparsity48 %.5f | autocorr %.5f | PSNR %.2f |\n",
+                (q.time_offset_ns - c.truth.time_offset_ns) * 1e-6,
+                q.time_offset_ns == r.estimated_time_offset_ns ? " (final)" : "", q.fit_cost, q.judge_cost, spectral24.Cost(p),
+                sparsity48.Cost(p), autocorrelation.Cost(p), DeblurredPsnr(c, log, q.time_offset_ns, q.bias));
   }
 }
 
@@ -373,6 +439,8 @@ TEST(OnlineCalibration, DISABLED_ValidationSet) {
   const ImuLog log = ReadImuLog(gyro);
   const char* n_env = std::getenv("UNSHAKE_CALIB_VALIDATION");
   const int n = n_env ? std::atoi(n_env) : 12;
+  const char* from_env = std::getenv("UNSHAKE_CALIB_VALIDATION_FROM");  // skip the cases before it
+  const int from = from_env ? std::atoi(from_env) : 0;
   cv::RNG rng(2026);
   const double log_s = (log.end_ns() - log.begin_ns()) * 1e-9;
   double gap_sum = 0, gain_sum = 0;
@@ -389,6 +457,7 @@ TEST(OnlineCalibration, DISABLED_ValidationSet) {
     const Eigen::Vector3d bias(rng.uniform(-0.03, 0.03), rng.uniform(-0.03, 0.03), rng.uniform(-0.03, 0.03));
     const Case c = MakeCase(sharp, log, log.begin_ns() + SecondsToNs(at), SecondsToNs(offset_ms * 1e-3), bias,
                             0.06, 0.9 * sharp.cols, 0.02, 100 + i);
+    if (i < from) continue;
     Camera given = c.truth;
     given.time_offset_ns = 0;
     const OnlineCalibrationResult r =
@@ -404,6 +473,8 @@ TEST(OnlineCalibration, DISABLED_ValidationSet) {
     Print(name, r, c);
     PrintCandidates(r, c, log);
     PrintCosts(r, c, given, log);
+    PrintValley(c, given, log, r.summary.blur_px);
+    if (Verbose() && std::getenv("UNSHAKE_CALIB_WALK_PRINT")) PrintWalk(r, c, given, log);
     ++cases;
     gap_sum += psnr_cal - psnr_true;
     gain_sum += psnr_cal - psnr_none;
@@ -436,8 +507,8 @@ TEST(OnlineCalibration, TypicalPhotosGainOverTheUncalibratedLog) {
 
 // The full bar on the same cases: offset within 3 ms and within 1 dB of the true log.
 // DISABLED: not reached yet (the offsets are within 4.9 ms, but the kernels are not exact
-// enough for 1 dB: with the pipeline's restoration, UNSHAKE_CALIB_PIPELINE=1, kodim07 is -2.29,
-// kodim09 -4.59 and chelsea -1.48 dB; docs/calibration.md, "Reblur fit", "Validation set").
+// enough for 1 dB: with the pipeline's restoration, UNSHAKE_CALIB_PIPELINE=1, coffee is -3.65,
+// kodim07 -2.29, kodim09 -4.59 and chelsea -1.48 dB; docs/calibration.md, "Valley walk").
 // --gtest_also_run_disabled_tests.
 TEST(OnlineCalibration, DISABLED_TypicalPhotosWithin1dBOfTheTrueLog) {
   UNSHAKE_REQUIRE_DATA(gyro, "phone_gyro/gyro_train.txt");
