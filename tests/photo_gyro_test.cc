@@ -2,6 +2,7 @@
 // recordings) through DESIGN.md's physics, then deblurred from the same log.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 
@@ -126,6 +127,36 @@ TEST(PhotoGyro, RotationCentreCalibrationAppliesARealSwing) {
               Psnr(sharp, r.latent), rotation_only);
   EXPECT_TRUE(centre["applied"].get<bool>());
   EXPECT_GT(Psnr(sharp, r.latent), rotation_only + 1.0);
+}
+
+// Bare `--calibrate` (time offset and gyro bias) through the pipeline, given a log 45 ms off:
+// the offset is found, the report says what each step did, and the photo gains over deblurring
+// with the log as given.
+TEST(PhotoGyro, DefaultCalibrationFindsTheOffsetAndReportsIt) {
+  UNSHAKE_REQUIRE_DATA(gyro, "phone_gyro/gyro_train.txt");
+  UNSHAKE_REQUIRE_DATA(path, "kodak24/kodim05.png");
+  const ImuLog log = ReadImuLog(gyro);
+  const cv::Mat sharp = ReadImage(path);
+  const GyroCase g = testing::MakeGyroCase("kodim05 @83s", sharp, log, log.begin_ns() + SecondsToNs(83.0),
+                                           0.06, 0.9 * sharp.cols, 0.02, 0.003, 3);
+  PhotoOptions o;
+  o.camera = g.camera;
+  o.camera.time_offset_ns = g.camera.time_offset_ns + SecondsToNs(0.045);  // the log as given
+  o.exposure = g.exposure;
+  const double uncalibrated = Psnr(g.sharp, DeblurPhoto(g.blurred, log, o).latent);
+  o.calibrate = true;
+  const PhotoResult r = DeblurPhoto(g.blurred, log, o);
+  const nlohmann::json& c = r.report["calibration"];
+  std::printf("calibration: %s\nPSNR %.2f (log as given %.2f)\n", c.dump().c_str(), Psnr(g.sharp, r.latent),
+              uncalibrated);
+  EXPECT_TRUE(c["applied"].get<bool>());
+  EXPECT_EQ(c["calibrated"].get<std::string>(), "time-offset,gyro-bias");
+  EXPECT_NEAR(c["time_offset_s"].get<double>(), g.camera.time_offset_ns * 1e-9, 0.005);
+  ASSERT_EQ(c["gyro_bias_rad_s"].size(), 3u);
+  EXPECT_LE(std::fabs(c["valley_shift_s"].get<double>()), 0.0105);  // the walk's reach is 10 ms
+  EXPECT_LE(c["reblur_cost_change"].get<double>(), 0.0);  // kept only where it drops
+  EXPECT_GT(c["confidence"].get<double>(), 0.0);
+  EXPECT_GE(Psnr(g.sharp, r.latent), uncalibrated + 3.0);
 }
 
 // Lai et al.'s recordings: their info.txt gives the exposure (end = t_a - 0.08 s).

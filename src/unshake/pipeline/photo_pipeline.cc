@@ -191,6 +191,7 @@ PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOp
                                       {"readout_s", c.estimated_readout_ns * 1e-9}}},
                                     {"evaluations", c.summary.evaluations},
                                     {"patches", c.summary.patches},
+                                    {"valley_shift_s", c.summary.valley_shift_ms * 1e-3},
                                     {"reblur_cost_change", c.summary.reblur_cost_change}};
     result.report["seconds"]["calibration"] = c.summary.seconds;
     if (!centre.is_null()) result.report["calibration"]["rotation_centre"] = centre;
