@@ -5,6 +5,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <map>
 #include <memory>
 #include <sstream>
 #include <tuple>
@@ -494,14 +495,25 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
     }
     summary.margin_runner_up = std::isfinite(runner) ? runner - best_score : 0;
   }
+  // The sparsity on more patches than the fine ones (the walk's judge, the polish), each count
+  // built once.
+  std::map<int, std::unique_ptr<BlurObjective>> sparsity_by_patches;
+  auto sparsity_on = [&](int patches) -> const BlurObjective& {
+    if (patches <= 0 || patches == options.patches) return check;
+    std::unique_ptr<BlurObjective>& slot = sparsity_by_patches[patches];
+    if (!slot) {
+      BlurObjectiveOptions o = objective_options;
+      o.measure = BlurMeasure::kDeconvSparsity;
+      o.patches = patches;
+      o.patch_px = fine.patch_px();
+      slot = std::make_unique<BlurObjective>(blurred, log, camera, exposure, o);
+    }
+    return *slot;
+  };
   // The valley walk (calib/valley_walk.h): the spectral refinement can stop at the mirrored-bend
   // minimum along the valley; the sparsity of many deconvolved patches tells the two apart.
   if (options.valley_walk && !given_chosen && fit_offset && fit_bias) {
-    BlurObjectiveOptions o = objective_options;
-    o.measure = BlurMeasure::kDeconvSparsity;
-    o.patches = options.valley_judge_patches;
-    o.patch_px = fine.patch_px();
-    const BlurObjective judge(blurred, log, camera, exposure, o);
+    const BlurObjective& judge = sparsity_on(options.valley_judge_patches);
     auto fit_cost = [&](const MotionParameters& p) {
       const Eigen::Vector3d db = p.gyro_bias_rad_s - given.gyro_bias_rad_s;
       if (db.cwiseAbs().maxCoeff() > options.max_bias_rad_s) return std::numeric_limits<double>::infinity();
@@ -530,17 +542,10 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
   // Polish within the chosen basin on the check measure itself (phase-aware, it sees the
   // bias better than the spectral measure; docs/calibration.md), from the spectral optimum.
   // (Equal first steps in pixels of kernel drift measured worse than equal steps in rad/s, and
-  // more patches, a joint offset or no gate did not help: docs/calibration.md.)
+  // a joint offset or no gate did not help; 24 patches did, measured on 48 validation cases:
+  // docs/calibration.md.)
   if (options.polish_evaluations > 0 && !given_chosen && fit_bias) {
-    std::unique_ptr<BlurObjective> polish_storage;
-    if (options.polish_patches > 0 && options.polish_patches != options.patches) {
-      BlurObjectiveOptions o = objective_options;
-      o.measure = BlurMeasure::kDeconvSparsity;
-      o.patches = options.polish_patches;
-      o.patch_px = fine.patch_px();
-      polish_storage = std::make_unique<BlurObjective>(blurred, log, camera, exposure, o);
-    }
-    const BlurObjective& polish = polish_storage ? *polish_storage : check;
+    const BlurObjective& polish = sparsity_on(options.polish_patches);
     const MotionParameters from = best;
     const bool polish_offset = fit_offset && options.polish_offset_ms > 0;
     auto unpack_polish = [&](const std::vector<double>& x) {

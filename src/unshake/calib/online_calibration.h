@@ -72,7 +72,9 @@ struct OnlineCalibrationOptions {
   double polish_bias_prior = 0.0;
   // The polish's own sparsity patches (0 = the fine patches), its offset reach (ms; 0 = the
   // offset stays fixed) and whether it is kept only where the autocorrelation cue agrees.
-  int polish_patches = 0;
+  // 24 patches against the 8 fine ones, pipeline restoration: calibrated - true log -2.60 ->
+  // -2.47 dB over 48 validation cases, -1.65 -> -1.53 over the 7 tuning ones (docs/calibration.md).
+  int polish_patches = 24;
   double polish_offset_ms = 0.0;
   bool polish_gate = true;
   double polish_step_rad_s = 0.003;  // the polish's first simplex step per bias component
