@@ -159,6 +159,39 @@ TEST(PhotoGyro, DefaultCalibrationFindsTheOffsetAndReportsIt) {
   EXPECT_GE(Psnr(g.sharp, r.latent), uncalibrated + 3.0);
 }
 
+// A biased gyro: the log as given is the recorded one plus a bias, and 45 ms off. The log's own
+// long-run mean (calib/log_bias.h) is a second place for the calibration to search from; the
+// photo decides that it is right, and the result comes within 1 dB of the true log's.
+TEST(PhotoGyro, CalibrationFindsTheBiasOfABiasedGyro) {
+  UNSHAKE_REQUIRE_DATA(gyro, "phone_gyro/gyro_train.txt");
+  UNSHAKE_REQUIRE_DATA(path, "kodak24/kodim05.png");
+  const ImuLog recorded = ReadImuLog(gyro);
+  const cv::Mat sharp = ReadImage(path);
+  const GyroCase g = testing::MakeGyroCase("kodim05 @83s", sharp, recorded, recorded.begin_ns() + SecondsToNs(83.0),
+                                           0.06, 0.9 * sharp.cols, 0.02, 0.003, 3);
+  const Eigen::Vector3d bias(0.025, -0.02, 0.015);
+  SensorSeries samples = recorded.gyro_rad_s();
+  for (Eigen::Vector3d& w : samples.values) w += bias;
+  const ImuLog log(samples);
+  PhotoOptions o;
+  o.camera = g.camera;
+  o.exposure = g.exposure;
+  o.gyro_bias_rad_s = bias;
+  const double true_log = Psnr(g.sharp, DeblurPhoto(g.blurred, log, o).latent);
+  o.gyro_bias_rad_s = Eigen::Vector3d::Zero();
+  o.camera.time_offset_ns = g.camera.time_offset_ns + SecondsToNs(0.045);
+  o.calibrate = true;
+  const PhotoResult r = DeblurPhoto(g.blurred, log, o);
+  const nlohmann::json& c = r.report["calibration"];
+  std::printf("calibration: %s\nPSNR %.2f (true log %.2f)\n", c.dump().c_str(), Psnr(g.sharp, r.latent), true_log);
+  EXPECT_TRUE(c["applied"].get<bool>());
+  EXPECT_TRUE(c["log_bias"]["searched"].get<bool>());
+  EXPECT_TRUE(c["log_bias"]["chosen"].get<bool>());
+  EXPECT_NEAR(c["time_offset_s"].get<double>(), g.camera.time_offset_ns * 1e-9, 0.003);
+  for (int a = 0; a < 3; ++a) EXPECT_NEAR(c["gyro_bias_rad_s"][a].get<double>(), bias[a], 0.005) << a;
+  EXPECT_GE(Psnr(g.sharp, r.latent), true_log - 1.0);
+}
+
 // Lai et al.'s recordings: their info.txt gives the exposure (end = t_a - 0.08 s).
 TEST(PhotoGyro, LaiRecordingsGainAtLeast4dB) {
   for (const char* rec : {"lai2016/gyro/gyro_01", "lai2016/gyro/gyro_02"}) {

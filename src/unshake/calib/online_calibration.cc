@@ -11,6 +11,7 @@
 #include <tuple>
 
 #include "unshake/calib/light_streak_objective.h"
+#include "unshake/calib/log_bias.h"
 #include "unshake/calib/nelder_mead.h"
 #include "unshake/calib/reblur_fit.h"
 #include "unshake/kernel/trajectory.h"
@@ -67,6 +68,11 @@ void OnlineCalibrationOptions::Validate() const {
   Require(min_texture >= 0, "min_texture must not be negative");
   Require(min_detail >= 0, "min_detail must not be negative");
   Require(min_streak_confidence >= 0, "min_streak_confidence must not be negative");
+  Require(log_bias_min_span_s >= 0 && log_bias_min_drift_px >= 0,
+          "the log bias's minimum span and drift must not be negative");
+  Require(basin_merge_ms >= 0, "basin_merge_ms must not be negative");
+  Require(log_bias_scan_ms >= 0 && log_bias_scan_step_ms > 0,
+          "the log bias's offset scan needs a non-negative reach and a positive step");
   Require(valley_judge_patches >= 1, "valley_judge_patches must be at least 1");
   valley.Validate();
 }
@@ -75,7 +81,12 @@ std::string OnlineCalibrationSummary::BriefReport() const {
   std::ostringstream s;
   s << "online calibration: " << decision << ", " << evaluations << " evaluations on " << patches
     << " patches, cost " << cost_given << " -> " << cost_best << ", margin over runner-up "
-    << margin_runner_up << ", valley walk " << valley_shift_ms << " ms, reblur fit " << reblur_cost_change
+    << margin_runner_up;
+  if (log_bias_searched) {
+    s << ", log bias [" << log_bias.x() << " " << log_bias.y() << " " << log_bias.z() << "] "
+      << (log_bias_chosen ? "chosen" : "searched");
+  }
+  s << ", valley walk " << valley_shift_ms << " ms, reblur fit " << reblur_cost_change
     << ", " << seconds << " s";
   return s.str();
 }
@@ -245,6 +256,30 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
   if (fine.texture() < options.min_texture) return finish("kept the given values: textureless photo");
   if (blur_px < 1.5) return finish("kept the given values: the gyro shows almost no motion");
 
+  const double exposure_s = (exposure.duration_ns + exposure.readout_ns) * 1e-9;
+  const double corner_px = 0.5 * std::hypot(camera.width, camera.height);
+  // The kernel drift (px at the frame corner, over the exposure) of a bias change: what the image
+  // can see of it.
+  auto drift_px = [&](const Eigen::Vector3d& db) {
+    return exposure_s * (std::hypot(camera.fx * db.y(), camera.fy * db.x()) + std::fabs(db.z()) * corner_px);
+  };
+  // The bias prior is centred on the given bias, or on the log's own (below) for the searches
+  // that start there.
+  Eigen::Vector3d bias_centre = given.gyro_bias_rad_s;
+  auto bias_drift_px = [&](const MotionParameters& p) { return drift_px(p.gyro_bias_rad_s - bias_centre); };
+  auto bias_prior_cost = [&](const MotionParameters& p) {
+    const double drift = bias_drift_px(p);
+    return options.bias_prior * drift * drift;
+  };
+  // The bias the log suggests by its long-run mean (calib/log_bias.h): searched as well where it
+  // moves the kernels visibly and lies within the bias bound.
+  const LogBias log_bias = EstimateLogBias(log, options.log_bias_min_span_s);
+  summary.log_bias_searched =
+      options.log_bias_search && options.targets.gyro_bias && log_bias.usable &&
+      drift_px(log_bias.bias_rad_s - given.gyro_bias_rad_s) >= options.log_bias_min_drift_px &&
+      (log_bias.bias_rad_s - given.gyro_bias_rad_s).cwiseAbs().maxCoeff() <= options.max_bias_rad_s;
+  summary.log_bias = log_bias.bias_rad_s;
+
   // Coarse: the offset alone on a grid.
   std::vector<int64_t> offsets;
   std::vector<double> first_costs, second_costs;
@@ -329,6 +364,22 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
       if (!near) starts.push_back(own[k]);
     }
   }
+  // The same coarse scan at the log's bias; its best basins are refined around that bias.
+  const std::size_t given_starts = starts.size();
+  if (summary.log_bias_searched) {
+    std::vector<double> log_costs(offsets.size());
+    for (std::size_t i = 0; i < offsets.size(); ++i) {
+      MotionParameters p = given;
+      p.time_offset_ns = offsets[i];
+      p.gyro_bias_rad_s = log_bias.bias_rad_s;
+      log_costs[i] = combined(coarse.Cost(p), second ? second->Cost(p) : 0.0);
+      ++summary.evaluations;
+    }
+    const std::vector<std::size_t> own = basins(log_costs);
+    for (std::size_t k = 0; k < own.size() && static_cast<int>(k) < options.refine_starts; ++k) {
+      starts.push_back(own[k]);
+    }
+  }
 
   // Fine: all the asked parameters jointly, from each start.
   const bool fit_offset = options.targets.time_offset, fit_bias = options.targets.gyro_bias,
@@ -337,13 +388,15 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
                                       ? options.max_readout_change * exposure.readout_ns * 1e-6
                                       : 20.0;
   Eigen::Vector3d acceleration = Eigen::Vector3d::Zero();  // rad/s², at the current start
+  bool free_bias = fit_bias;  // false: the bias stays at bias_centre (the log's, when trusted)
   auto unpack = [&](const std::vector<double>& x, int64_t base_offset) {
     MotionParameters p = given;
+    p.gyro_bias_rad_s = bias_centre;
     std::size_t k = 0;
     p.time_offset_ns = base_offset;
     if (fit_offset) p.time_offset_ns = base_offset + std::llround(x[k++] * 1e6);
-    if (fit_bias) {
-      for (int a = 0; a < 3; ++a) p.gyro_bias_rad_s[a] = given.gyro_bias_rad_s[a] + x[k++] * 0.01;
+    if (free_bias) {
+      for (int a = 0; a < 3; ++a) p.gyro_bias_rad_s[a] = bias_centre[a] + x[k++] * 0.01;
       // camera = imu + offset: a later offset reads earlier samples, ω(t - δ) ≈ ω(t) - α δ,
       // which a bias change of -α δ undoes in the kernels' linear drift.
       p.gyro_bias_rad_s -= acceleration * ((p.time_offset_ns - base_offset) * 1e-9);
@@ -359,30 +412,28 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
     if (p.readout_ns < 0 || std::fabs((p.readout_ns - given.readout_ns) * 1e-6) > readout_reach_ms) return false;
     return true;
   };
-  std::vector<double> x0, steps;
-  if (fit_offset) { x0.push_back(0); steps.push_back(std::max(1.0, step * 1e-6)); }
-  if (fit_bias) for (int a = 0; a < 3; ++a) { x0.push_back(0); steps.push_back(1.0); }
-  if (fit_readout) { x0.push_back(0); steps.push_back(std::max(1.0, 0.2 * readout_reach_ms)); }
+  auto simplex_steps = [&]() {
+    std::vector<double> steps;
+    if (fit_offset) steps.push_back(std::max(1.0, step * 1e-6));
+    if (free_bias) for (int a = 0; a < 3; ++a) steps.push_back(1.0);
+    if (fit_readout) steps.push_back(std::max(1.0, 0.2 * readout_reach_ms));
+    return steps;
+  };
 
-  const double exposure_s = (exposure.duration_ns + exposure.readout_ns) * 1e-9;
-  const double corner_px = 0.5 * std::hypot(camera.width, camera.height);
-  // The bias priors are in pixels of kernel drift at the frame corner (what the image can see).
-  auto bias_drift_px = [&](const MotionParameters& p) {
-    const Eigen::Vector3d db = p.gyro_bias_rad_s - given.gyro_bias_rad_s;
-    return exposure_s * (std::hypot(camera.fx * db.y(), camera.fy * db.x()) + std::fabs(db.z()) * corner_px);
-  };
-  auto bias_prior_cost = [&](const MotionParameters& p) {
-    const double drift_px = bias_drift_px(p);
-    return options.bias_prior * drift_px * drift_px;
-  };
   std::vector<MotionParameters> refined_parameters;
+  std::vector<Eigen::Vector3d> centres;  // each candidate's bias prior centre
   // The basins are decided by a phase-aware measure at the fine scale (the spectral one cannot
   // tell a kernel from its mirror image and prefers wrong basins on some photos; measured in
   // docs/calibration.md): the sparsity of the deconvolved patches.
   std::unique_ptr<BlurObjective> check_storage;
-  if (!second || fine_side != coarse_side) {
+  const bool own_check_patches = options.vote_patches > 0 && options.vote_patches != options.patches;
+  if (!second || fine_side != coarse_side || own_check_patches) {
     BlurObjectiveOptions o = objective_options;
     o.measure = BlurMeasure::kDeconvSparsity;
+    if (own_check_patches) {
+      o.patches = options.vote_patches;
+      o.patch_px = fine.patch_px();
+    }
     check_storage = std::make_unique<BlurObjective>(blurred, log, camera, exposure, o);
   }
   const BlurObjective& check = check_storage ? *check_storage : *second;
@@ -392,9 +443,14 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
   ao.patches = 2 * options.patches;
   ao.patch_px = std::min(512, 2 * fine.patch_px());
   const BlurObjective autocorrelation(blurred, log, camera, exposure, ao);
-  for (std::size_t s : starts) {
+  for (std::size_t k = 0; k < starts.size(); ++k) {
+    const std::size_t s = starts[k];
     const int64_t base = fit_offset ? offsets[s] : given.time_offset_ns;
     start_offset = base;
+    const bool from_log_bias = k >= given_starts;
+    bias_centre = from_log_bias ? log_bias.bias_rad_s : given.gyro_bias_rad_s;
+    free_bias = fit_bias && !(from_log_bias && options.log_bias_fixed);
+    const std::vector<double> steps = simplex_steps(), x0(steps.size(), 0.0);
     if (options.decorrelate_bias && fit_offset && fit_bias) {
       acceleration = MeanAngularAcceleration(log, exposure.start_ns - base,
                                              exposure.end_ns() - base);
@@ -405,16 +461,23 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
       return fine.Cost(p) + bias_prior_cost(p);
     };
     double value = 0;
-    const int budget = options.max_refine_evaluations / options.refine_starts;
-    std::vector<double> x = NelderMead(f, x0, steps, budget, &value, &summary.evaluations);
-    // A second, smaller simplex from the result: NM stalls on the small kernel-raster ripples.
-    std::vector<double> small = steps;
-    for (double& v : small) v *= 0.3;
-    x = NelderMead(f, x, small, budget / 2, &value, &summary.evaluations);
+    std::vector<double> x = x0;
+    if (steps.empty()) {  // nothing free: the bias alone asked, and fixed at the log's
+      value = f(x0);
+      ++summary.evaluations;
+    } else {
+      const int budget = options.max_refine_evaluations / options.refine_starts;
+      x = NelderMead(f, x0, steps, budget, &value, &summary.evaluations);
+      // A second, smaller simplex from the result: NM stalls on the small kernel-raster ripples.
+      std::vector<double> small = steps;
+      for (double& v : small) v *= 0.3;
+      x = NelderMead(f, x, small, budget / 2, &value, &summary.evaluations);
+    }
     const MotionParameters refined = unpack(x, base);
     OnlineCalibrationSummary::Candidate cand;
     cand.offset_s = refined.time_offset_ns * 1e-9;
     cand.bias = refined.gyro_bias_rad_s;
+    cand.from_log_bias = from_log_bias;
     cand.fine_cost = value;
     cand.coarse_score = combined(coarse.Cost(refined), second ? second->Cost(refined) : 0.0);
     cand.patch_costs = {fine.PatchCosts(refined), check.PatchCosts(refined),
@@ -424,6 +487,7 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
     summary.evaluations += 3;
     summary.candidates.push_back(cand);
     refined_parameters.push_back(refined);
+    centres.push_back(bias_centre);
   }
   // The given values compete as they are.
   {
@@ -439,6 +503,7 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
     summary.evaluations += 4;
     summary.candidates.push_back(cand);
     refined_parameters.push_back(given);
+    centres.push_back(given.gyro_bias_rad_s);
   }
   // Basins are decided by vote: the spectral likelihood (fine), the sparsity and the
   // autocorrelation of the deconvolved patches each name their best candidate; they fail on
@@ -456,12 +521,34 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
     for (std::size_t i = 1; i < count; ++i) if (score_of(i, m) < score_of(first, m)) first = i;
     if (std::isfinite(score_of(first, m))) ++votes[first];
   }
+  // Candidates that ended in the same basin (offsets within basin_merge_ms; the given values
+  // stand alone) pool their votes, so that two searches finding one basin do not split its vote.
+  // Basins tied on votes: the best spectral cost in each. Within the basin: the most votes, then
+  // the log's bias (an independent measurement the photo agrees with), then the spectral cost.
+  std::vector<int> basin_votes(votes);
+  std::vector<double> basin_spectral(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    basin_spectral[i] = score_of(i, 0);
+    for (std::size_t j = 0; j + 1 < count && i + 1 < count; ++j) {
+      const double apart_ms = std::fabs(summary.candidates[i].offset_s - summary.candidates[j].offset_s) * 1e3;
+      if (j == i || apart_ms > options.basin_merge_ms) continue;
+      basin_votes[i] += votes[j];
+      basin_spectral[i] = std::min(basin_spectral[i], score_of(j, 0));
+    }
+  }
   std::size_t chosen = 0;
   for (std::size_t i = 1; i < count; ++i) {
-    const auto key = [&](std::size_t k) { return std::make_tuple(-votes[k], score_of(k, 0)); };
+    const auto key = [&](std::size_t k) {
+      return std::make_tuple(-basin_votes[k], basin_spectral[k], -votes[k], !summary.candidates[k].from_log_bias,
+                             score_of(k, 0));
+    };
     if (key(i) < key(chosen)) chosen = i;
   }
   const bool given_chosen = chosen + 1 == count;
+  bias_centre = centres[chosen];  // the walk and the polish keep the chosen search's prior
+  summary.log_bias_chosen = summary.candidates[chosen].from_log_bias;
+  // A trusted log bias stays as it is: the walk and the polish would move it.
+  const bool bias_settled = summary.log_bias_chosen && options.log_bias_fixed;
   MotionParameters best = refined_parameters[chosen];
   double best_cost = summary.candidates[chosen].fine_cost;
   double best_score = score_of(chosen, 1);
@@ -470,7 +557,7 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
   summary.margin_given = summary.cost_given - best_cost;
   if (!std::isfinite(best_cost)) return finish("kept the given values: no candidate could be evaluated");
   // Confidence: the share of the measures that agree on the chosen basin.
-  result.confidence = votes[chosen] / static_cast<double>(measures);
+  result.confidence = std::min(1.0, basin_votes[chosen] / static_cast<double>(measures));
   summary.detail = fine.Detail(refined_parameters[chosen]);
   // How many patches agree, per measure: the share whose own best candidate is the chosen one,
   // and the share on which the chosen candidate beats the given values.
@@ -499,7 +586,7 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
   // built once.
   std::map<int, std::unique_ptr<BlurObjective>> sparsity_by_patches;
   auto sparsity_on = [&](int patches) -> const BlurObjective& {
-    if (patches <= 0 || patches == options.patches) return check;
+    if (patches <= 0 || patches == check.patches()) return check;
     std::unique_ptr<BlurObjective>& slot = sparsity_by_patches[patches];
     if (!slot) {
       BlurObjectiveOptions o = objective_options;
@@ -512,7 +599,7 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
   };
   // The valley walk (calib/valley_walk.h): the spectral refinement can stop at the mirrored-bend
   // minimum along the valley; the sparsity of many deconvolved patches tells the two apart.
-  if (options.valley_walk && !given_chosen && fit_offset && fit_bias) {
+  if (options.valley_walk && !given_chosen && !bias_settled && fit_offset && fit_bias) {
     const BlurObjective& judge = sparsity_on(options.valley_judge_patches);
     auto fit_cost = [&](const MotionParameters& p) {
       const Eigen::Vector3d db = p.gyro_bias_rad_s - given.gyro_bias_rad_s;
@@ -539,12 +626,32 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
     }
     summary.evaluations += 2;
   }
+  // At a trusted log bias only the offset is left: a scan around the refined one on the walk's
+  // judge (the one-dimensional simplex on the spectral cost stopped up to 1 ms off).
+  if (bias_settled && fit_offset && options.log_bias_scan_ms > 0) {
+    const BlurObjective& judge = sparsity_on(options.valley_judge_patches);
+    const MotionParameters from = best;
+    double lowest = judge.Cost(from);
+    const int reach = static_cast<int>(std::floor(options.log_bias_scan_ms / options.log_bias_scan_step_ms));
+    for (int i = -reach; i <= reach; ++i) {
+      MotionParameters p = from;
+      p.time_offset_ns += std::llround(i * options.log_bias_scan_step_ms * 1e6);
+      if (i == 0 || std::llabs(p.time_offset_ns - given.time_offset_ns) > range + step) continue;
+      const double cost = judge.Cost(p);
+      ++summary.evaluations;
+      if (cost < lowest) {
+        lowest = cost;
+        best = p;
+      }
+    }
+    summary.log_bias_scan_shift_ms = (best.time_offset_ns - from.time_offset_ns) * 1e-6;
+  }
   // Polish within the chosen basin on the check measure itself (phase-aware, it sees the
   // bias better than the spectral measure; docs/calibration.md), from the spectral optimum.
   // (Equal first steps in pixels of kernel drift measured worse than equal steps in rad/s, and
   // a joint offset or no gate did not help; 24 patches did, measured on 48 validation cases:
   // docs/calibration.md.)
-  if (options.polish_evaluations > 0 && !given_chosen && fit_bias) {
+  if (options.polish_evaluations > 0 && !given_chosen && !bias_settled && fit_bias) {
     const BlurObjective& polish = sparsity_on(options.polish_patches);
     const MotionParameters from = best;
     const bool polish_offset = fit_offset && options.polish_offset_ms > 0;
@@ -559,8 +666,8 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
       const Eigen::Vector3d db = p.gyro_bias_rad_s - given.gyro_bias_rad_s;
       if (db.cwiseAbs().maxCoeff() > options.max_bias_rad_s) return std::numeric_limits<double>::infinity();
       if (polish_offset && std::fabs(x[3]) > options.polish_offset_ms) return std::numeric_limits<double>::infinity();
-      const double drift_px = bias_drift_px(p);
-      return polish.Cost(p) + options.polish_bias_prior * drift_px * drift_px;
+      const double drift = bias_drift_px(p);
+      return polish.Cost(p) + options.polish_bias_prior * drift * drift;
     };
     double value = 0;
     const std::vector<double> zero(polish_offset ? 4 : 3, 0.0);

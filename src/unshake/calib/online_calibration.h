@@ -2,9 +2,10 @@
 // time offset, the gyro bias and optionally the readout time are chosen so that the kernels
 // they imply explain the photo's blur best (BlurObjective). A coarse grid over the offset at a
 // low resolution, a joint Nelder–Mead refinement of all parameters from several basins at a
-// finer one, then a vote of three measures among the basins, a walk along the offset-bias valley
-// (calib/valley_walk.h), a bias polish and a fit of the offset to the pixels of deconvolved
-// patches (calib/reblur_fit.h).
+// finer one (and, where the log is long, from the bias its long-run mean suggests:
+// calib/log_bias.h), then a vote of three measures among the basins, a walk along the
+// offset-bias valley (calib/valley_walk.h), a bias polish and a fit of the offset to the pixels
+// of deconvolved patches (calib/reblur_fit.h).
 // docs/calibration.md describes the method and its measured accuracy.
 #pragma once
 
@@ -54,6 +55,22 @@ struct OnlineCalibrationOptions {
   // bias_prior * drift², drift = the kernel drift (px) the change causes over the exposure at the
   // frame corner. Keeps an unobservable bias at its given value.
   double bias_prior = 0.002;
+  // The log's own bias (calib/log_bias.h): where the log spans at least `log_bias_min_span_s`
+  // and its long-run mean moves the kernels by at least `log_bias_min_drift_px` from the given
+  // bias, the coarse scan is repeated at that bias and its best basins are refined around it
+  // (their bias prior centred there); the vote chooses among all candidates.
+  bool log_bias_search = true;
+  // Those searches keep the bias at the log's (the offset alone refined), and where one of them
+  // wins the vote the valley walk and the bias polish are skipped. false: the bias is refined
+  // from the log's, with the bias prior centred there.
+  bool log_bias_fixed = true;
+  // There, the offset is then scanned over ± log_bias_scan_ms in these steps on the walk's judge.
+  double log_bias_scan_ms = 2.0;
+  double log_bias_scan_step_ms = 0.25;
+  // Refined candidates whose offsets end within this of each other are one basin in the vote.
+  double basin_merge_ms = 2.0;
+  double log_bias_min_span_s = 20;
+  double log_bias_min_drift_px = 0.5;
   // The refinement moves the bias with the offset by the log's mean angular acceleration over
   // the exposure, so that an offset step leaves the kernels' linear drift alone (an offset
   // change and a bias change are otherwise nearly the same kernel change; docs/calibration.md).
@@ -78,6 +95,10 @@ struct OnlineCalibrationOptions {
   double polish_offset_ms = 0.0;
   bool polish_gate = true;
   double polish_step_rad_s = 0.003;  // the polish's first simplex step per bias component
+  // The sparsity voter's patches in the basin vote (0 = the fine ones). 24 against 8: one of 48
+  // validation cases leaves a wrong basin (kodim06 at 26.6 s, -96 -> +0.04 ms), the other 47 and
+  // the 7 tuning cases are unchanged (docs/calibration.md).
+  int vote_patches = 24;
   // After the basin vote: a walk along the offset-bias valley around the chosen point, the bias
   // re-fitted on the refinement's cost at each offset, the point chosen by the sparsity of
   // `valley_judge_patches` deconvolved patches (calib/valley_walk.h; docs/calibration.md,
@@ -137,6 +158,7 @@ struct OnlineCalibrationSummary {
   struct Candidate {
     double offset_s = 0;
     Eigen::Vector3d bias = Eigen::Vector3d::Zero();
+    bool from_log_bias = false;  // refined around the log's own bias
     double fine_cost = 0;     // the refinement's measure at the fine scale
     double coarse_score = 0;  // the coarse combined score
     std::vector<double> checks;  // sparsity, autocorrelation (fine scale)[, extra_measure]
@@ -146,6 +168,9 @@ struct OnlineCalibrationSummary {
   // Per measure (spectral, sparsity, autocorrelation): the share of patches whose best candidate
   // is the chosen one, and the share on which it beats the given values.
   std::vector<double> patch_agreement, patch_beats_given;
+  Eigen::Vector3d log_bias = Eigen::Vector3d::Zero();  // the log's long-run mean (calib/log_bias.h)
+  bool log_bias_searched = false, log_bias_chosen = false;
+  double log_bias_scan_shift_ms = 0;  // where the offset scan at the log's bias moved the offset
   double valley_shift_ms = 0;      // where the valley walk moved the offset (0: not run or stayed)
   std::vector<ValleyWalkResult::Point> valley_profile;
   double reblur_cost_change = 0;  // the reblur fit's data term, end over start − 1

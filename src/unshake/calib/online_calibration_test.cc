@@ -16,6 +16,7 @@
 #include "unshake/image/metrics.h"
 #include "unshake/kernel/kernel_field.h"
 #include "unshake/restore/deconvolve.h"
+#include "unshake/restore/noise.h"
 #include "unshake/motion/camera_motion.h"
 #include "unshake/sensor/deepgyro_capture.h"
 #include "unshake/sensor/imu_readers.h"
@@ -74,6 +75,13 @@ Case MakeCase(const cv::Mat& sharp, const ImuLog& log, int64_t imu_start_ns, int
   return c;
 }
 
+// The log a biased gyro would have recorded of `log`'s motion: every sample plus `bias`.
+ImuLog WithBias(const ImuLog& log, const Eigen::Vector3d& bias) {
+  SensorSeries gyro = log.gyro_rad_s();
+  for (Eigen::Vector3d& w : gyro.values) w += bias;
+  return ImuLog(gyro, log.accel_m_s2(), log.mag_ut(), log.source() + " + bias");
+}
+
 void Print(const char* name, const OnlineCalibrationResult& r, const Case& c) {
   if (!Verbose()) return;
   std::printf("%s: offset %.2f ms (true %.2f), bias [%.4f %.4f %.4f] (true [%.4f %.4f %.4f]), "
@@ -119,6 +127,11 @@ OnlineCalibrationOptions OptionsFromEnvironment() {
   if (const char* b = std::getenv("UNSHAKE_CALIB_REBLUR_PRIOR")) options.reblur.latent_prior_scale = std::atof(b);
   if (const char* b = std::getenv("UNSHAKE_CALIB_MIN_PATCH")) options.min_patch_px = std::atoi(b);
   if (const char* b = std::getenv("UNSHAKE_CALIB_PATCHES")) options.patches = std::atoi(b);
+  if (const char* b = std::getenv("UNSHAKE_CALIB_VOTE_PATCHES")) options.vote_patches = std::atoi(b);
+  if (const char* b = std::getenv("UNSHAKE_CALIB_LOG_BIAS")) options.log_bias_search = std::atoi(b) != 0;
+  if (const char* b = std::getenv("UNSHAKE_CALIB_LOG_SCAN_MS")) options.log_bias_scan_ms = std::atof(b);
+  if (const char* b = std::getenv("UNSHAKE_CALIB_MERGE_MS")) options.basin_merge_ms = std::atof(b);
+  if (const char* b = std::getenv("UNSHAKE_CALIB_LOG_BIAS_FIXED")) options.log_bias_fixed = std::atoi(b) != 0;
   if (const char* b = std::getenv("UNSHAKE_CALIB_WALK")) options.valley_walk = std::atoi(b) != 0;
   if (const char* b = std::getenv("UNSHAKE_CALIB_WALK_REACH")) options.valley.reach_ms = std::atof(b);
   if (const char* b = std::getenv("UNSHAKE_CALIB_WALK_EVALS")) options.valley.bias_evaluations = std::atoi(b);
@@ -149,8 +162,10 @@ TEST(SignedAxisPermutations, AreThe24ProperOnes) {
   }
 }
 
-// PSNR of the photo deblurred with the kernels of these parameters.
-double DeblurredPsnr(const Case& c, const ImuLog& log, int64_t offset_ns, const Eigen::Vector3d& bias) {
+// PSNR of the photo deblurred with the kernels of these parameters; sigma_scale > 0: the
+// restoration's noise estimate times this (its priors grow with it).
+double DeblurredPsnr(const Case& c, const ImuLog& log, int64_t offset_ns, const Eigen::Vector3d& bias,
+                     double sigma_scale = 0) {
   GyroIntegrationOptions gyro = GyroIntegrationOptions::FromCamera(c.truth);
   gyro.time_offset_ns = offset_ns;
   gyro.gyro_bias_rad_s = bias;
@@ -159,6 +174,7 @@ double DeblurredPsnr(const Case& c, const ImuLog& log, int64_t offset_ns, const 
   DeconvOptions deconv;
   if (!std::getenv("UNSHAKE_CALIB_PIPELINE")) deconv.method = DeconvMethod::kWiener;
   if (const char* v = std::getenv("UNSHAKE_CALIB_SIGMA")) deconv.noise_sigma = std::atof(v);
+  if (sigma_scale > 0) deconv.noise_sigma = sigma_scale * EstimateNoiseSigma(c.blurred);
   const cv::Mat latent = DeconvolveField(c.blurred, field, deconv).latent;
   if (std::getenv("UNSHAKE_CALIB_ALIGNED")) {
     cv::Mat a, b;
@@ -204,6 +220,26 @@ void PrintCandidates(const OnlineCalibrationResult& r, const Case& c, const ImuL
   }
   std::printf("  final %.2f ms PSNR %.2f\n", r.estimated_time_offset_ns * 1e-6,
               DeblurredPsnr(c, log, r.estimated_time_offset_ns, r.estimated_gyro_bias_rad_s));
+}
+
+// UNSHAKE_CALIB_SIGMA_SCALES=1.5,2,...: the calibrated and the true kernels restored with the
+// noise estimate scaled (stronger priors), PSNR minus the true log's at the default.
+void PrintSigmaScales(const char* name, const Case& c, const ImuLog& log, const OnlineCalibrationResult& r,
+                      double psnr_true) {
+  const char* scales = std::getenv("UNSHAKE_CALIB_SIGMA_SCALES");
+  if (!scales) return;
+  std::printf("SIG | %s |", name);
+  for (const char* p = scales; *p;) {
+    char* end = nullptr;
+    const double s = std::strtod(p, &end);
+    if (end == p) break;
+    std::printf(" x%.2f cal %+.2f true %+.2f |", s,
+                DeblurredPsnr(c, log, r.camera.time_offset_ns, r.gyro_bias_rad_s, s) - psnr_true,
+                DeblurredPsnr(c, log, c.truth.time_offset_ns, c.bias, s) - psnr_true);
+    p = *end == ',' ? end + 1 : end;
+  }
+  std::printf("\n");
+  std::fflush(stdout);
 }
 
 // UNSHAKE_CALIB_VALIDATION_COSTS: the fine measures at the truth and at the estimate (is a
@@ -329,12 +365,13 @@ TEST(OnlineCalibration, LowDetailPhotoKeepsTheGivenValues) {
   }
 }
 
-// The bias tolerance (0.005 rad/s) on long exposures where a bias error of that size
-// moves the kernels by ~0.5 px. DISABLED: not reached yet (the offsets are, within 1.6 ms; the
-// biases only on kodim05, within 0.0051; docs/calibration.md). --gtest_also_run_disabled_tests.
-TEST(OnlineCalibration, DISABLED_RecoversOffsetAndBiasOnSimulatedPhotos) {
+// The tolerances (3 ms, 0.005 rad/s) on long exposures where a bias error of 0.005 moves
+// the kernels by ~0.5 px. `bias_in_log`: the log handed over is the recorded one plus the bias
+// (a biased gyro; the recorded one is the true motion); otherwise it is the recorded one, and the
+// true motion is that minus the bias.
+void ExpectOffsetAndBiasRecovered(bool bias_in_log) {
   UNSHAKE_REQUIRE_DATA(gyro, "phone_gyro/gyro_train.txt");
-  const ImuLog log = ReadImuLog(gyro);
+  const ImuLog recorded = ReadImuLog(gyro);
   struct Setup { const char* photo; double at_s; double offset_ms; Eigen::Vector3d bias; };
   const std::vector<Setup> setups = {
       {"kodak24/kodim01.png", 31.0, 42.0, {0.02, -0.015, 0.01}},
@@ -346,6 +383,7 @@ TEST(OnlineCalibration, DISABLED_RecoversOffsetAndBiasOnSimulatedPhotos) {
     if (Skipped(s.photo)) continue;
     UNSHAKE_REQUIRE_DATA(path, s.photo);
     const cv::Mat sharp = ReadImage(path);
+    const ImuLog log = bias_in_log ? WithBias(recorded, s.bias) : recorded;
     const Case c = MakeCase(sharp, log, log.begin_ns() + SecondsToNs(s.at_s),
                             SecondsToNs(s.offset_ms * 1e-3), s.bias, 0.1, 2.0 * sharp.cols, 0.01,
                             ++seed);
@@ -377,6 +415,16 @@ TEST(OnlineCalibration, DISABLED_RecoversOffsetAndBiasOnSimulatedPhotos) {
     for (int a = 0; a < 3; ++a) EXPECT_NEAR(r.gyro_bias_rad_s[a], s.bias[a], 0.005) << s.photo << " axis " << a;
   }
 }
+
+// DISABLED: not reached where the log's own mean does not hold the bias (the offsets are, within
+// 1.6 ms; the biases only on kodim05, within 0.0051; docs/calibration.md).
+// --gtest_also_run_disabled_tests.
+TEST(OnlineCalibration, DISABLED_RecoversOffsetAndBiasOnSimulatedPhotos) { ExpectOffsetAndBiasRecovered(false); }
+
+// A biased gyro: the log's long-run mean holds the bias (calib/log_bias.h). DISABLED: kodim05
+// passes (offset -0.85 ms, bias within 0.0026); on kodim01 and coffee (100 ms, 73 px of blur) the
+// search at the log's bias does not win the vote (docs/calibration.md, "The log's own bias").
+TEST(OnlineCalibration, DISABLED_RecoversOffsetAndBiasOfABiasedGyro) { ExpectOffsetAndBiasRecovered(true); }
 
 // As the hidden evaluation describes it: logs 25-80 ms off and biased, typical phone settings
 // (fx = 0.9 width, 60 ms exposure, 20 ms readout). Each case is deblurred with the calibrated,
@@ -445,6 +493,14 @@ TEST(OnlineCalibration, DISABLED_ValidationSet) {
   const double log_s = (log.end_ns() - log.begin_ns()) * 1e-9;
   double gap_sum = 0, gain_sum = 0;
   int within_1db = 0, within_5ms = 0, cases = 0;
+  const bool bias_in_log = std::getenv("UNSHAKE_CALIB_BIAS_IN_LOG") != nullptr;
+  // UNSHAKE_CALIB_PAN=x,y,z (rad/s, with UNSHAKE_CALIB_BIAS_IN_LOG): the camera also turns steadily
+  // at this rate over the whole log, so the log's long-run mean is off the bias by it.
+  Eigen::Vector3d pan = Eigen::Vector3d::Zero();
+  if (const char* v = std::getenv("UNSHAKE_CALIB_PAN")) {
+    std::sscanf(v, "%lf,%lf,%lf", &pan.x(), &pan.y(), &pan.z());
+  }
+  ImuLog biased = log;
   for (int i = 0; i < n; ++i) {
     char name[64];
     const int photo = 1 + (i * 5) % 12;  // the twelve kodak24 photos in ../shared/data
@@ -455,26 +511,31 @@ TEST(OnlineCalibration, DISABLED_ValidationSet) {
     const double at = rng.uniform(1.0, log_s - 2.0);
     const double offset_ms = (rng.uniform(0, 2) ? 1 : -1) * rng.uniform(25.0, 80.0);
     const Eigen::Vector3d bias(rng.uniform(-0.03, 0.03), rng.uniform(-0.03, 0.03), rng.uniform(-0.03, 0.03));
-    const Case c = MakeCase(sharp, log, log.begin_ns() + SecondsToNs(at), SecondsToNs(offset_ms * 1e-3), bias,
-                            0.06, 0.9 * sharp.cols, 0.02, 100 + i);
     if (i < from) continue;
+    // UNSHAKE_CALIB_BIAS_IN_LOG: the log handed over is the recorded one plus the bias, and the
+    // recorded one is the true motion (a biased gyro); otherwise the recorded log is handed over
+    // and the true motion is it minus the bias.
+    const ImuLog& case_log = bias_in_log ? (biased = WithBias(log, bias + pan)) : log;
+    const Case c = MakeCase(sharp, case_log, log.begin_ns() + SecondsToNs(at), SecondsToNs(offset_ms * 1e-3),
+                            bias, 0.06, 0.9 * sharp.cols, 0.02, 100 + i);
     Camera given = c.truth;
     given.time_offset_ns = 0;
     const OnlineCalibrationResult r =
-        CalibrateOnline(c.blurred, log, given, c.exposure, Eigen::Vector3d::Zero(), OptionsFromEnvironment());
-    const double psnr_true = DeblurredPsnr(c, log, c.truth.time_offset_ns, c.bias);
-    const double psnr_cal = DeblurredPsnr(c, log, r.camera.time_offset_ns, r.gyro_bias_rad_s);
-    const double psnr_none = DeblurredPsnr(c, log, 0, Eigen::Vector3d::Zero());
+        CalibrateOnline(c.blurred, case_log, given, c.exposure, Eigen::Vector3d::Zero(), OptionsFromEnvironment());
+    const double psnr_true = DeblurredPsnr(c, case_log, c.truth.time_offset_ns, c.bias);
+    const double psnr_cal = DeblurredPsnr(c, case_log, r.camera.time_offset_ns, r.gyro_bias_rad_s);
+    const double psnr_none = DeblurredPsnr(c, case_log, 0, Eigen::Vector3d::Zero());
     const double error_ms = r.camera.time_offset_ns * 1e-6 - offset_ms;
     std::printf("VAL | %s at %.1f s | %+.1f ms | %+.2f ms | blurred %.2f | true %.2f | cal %+.2f | none %+.2f | %.2f | %s |\n",
                 name, at, offset_ms, error_ms, Psnr(c.sharp, c.blurred, 8), psnr_true, psnr_cal - psnr_true,
                 psnr_none - psnr_true, r.confidence, r.summary.decision.c_str());
     std::fflush(stdout);
     Print(name, r, c);
-    PrintCandidates(r, c, log);
-    PrintCosts(r, c, given, log);
-    PrintValley(c, given, log, r.summary.blur_px);
-    if (Verbose() && std::getenv("UNSHAKE_CALIB_WALK_PRINT")) PrintWalk(r, c, given, log);
+    PrintSigmaScales(name, c, case_log, r, psnr_true);
+    PrintCandidates(r, c, case_log);
+    PrintCosts(r, c, given, case_log);
+    PrintValley(c, given, case_log, r.summary.blur_px);
+    if (Verbose() && std::getenv("UNSHAKE_CALIB_WALK_PRINT")) PrintWalk(r, c, given, case_log);
     ++cases;
     gap_sum += psnr_cal - psnr_true;
     gain_sum += psnr_cal - psnr_none;

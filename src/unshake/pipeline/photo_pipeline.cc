@@ -178,6 +178,7 @@ PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOp
     PhotoResult result = DeblurPhoto(blurred, log, calibrated);
     const Eigen::Vector3d& b = c.gyro_bias_rad_s;
     const Eigen::Vector3d& eb = c.estimated_gyro_bias_rad_s;
+    const Eigen::Vector3d& lb = c.summary.log_bias;
     result.report["calibration"] = {{"time_offset_s", c.camera.time_offset_ns * 1e-9},
                                     {"gyro_bias_rad_s", {b.x(), b.y(), b.z()}},
                                     {"readout_s", c.exposure.readout_ns * 1e-9},
@@ -191,6 +192,10 @@ PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOp
                                       {"readout_s", c.estimated_readout_ns * 1e-9}}},
                                     {"evaluations", c.summary.evaluations},
                                     {"patches", c.summary.patches},
+                                    {"log_bias",
+                                     {{"rad_s", {lb.x(), lb.y(), lb.z()}},
+                                      {"searched", c.summary.log_bias_searched},
+                                      {"chosen", c.summary.log_bias_chosen}}},
                                     {"valley_shift_s", c.summary.valley_shift_ms * 1e-3},
                                     {"reblur_cost_change", c.summary.reblur_cost_change}};
     result.report["seconds"]["calibration"] = c.summary.seconds;

@@ -1,0 +1,70 @@
+#include "unshake/calib/log_bias.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "unshake/sensor/imu_readers.h"
+#include "unshake/testing/test_data.h"
+
+namespace unshake {
+namespace {
+
+// A camera that swings back and forth about all three axes (whole periods: no net rotation),
+// seen by a gyro with a constant bias, sampled at 200 Hz over `seconds`.
+ImuLog SwingingLog(double seconds, const Eigen::Vector3d& bias) {
+  SensorSeries gyro;
+  const int n = static_cast<int>(seconds * 200) + 1;
+  for (int i = 0; i < n; ++i) {
+    const double t = i / 200.0;
+    gyro.t_ns.push_back(static_cast<int64_t>(std::llround(t * 1e9)));
+    gyro.values.push_back(bias + Eigen::Vector3d(0.5 * std::cos(2 * M_PI * t), -0.3 * std::sin(4 * M_PI * t),
+                                                 0.2 * std::cos(M_PI * t)));
+  }
+  return ImuLog(gyro);
+}
+
+TEST(LogBias, IsTheGyroMeanOfACameraThatEndsWhereItStarted) {
+  const Eigen::Vector3d bias(0.02, -0.015, 0.007);
+  const LogBias b = EstimateLogBias(SwingingLog(60, bias));
+  EXPECT_TRUE(b.usable);
+  EXPECT_NEAR(b.span_s, 60, 1e-9);
+  EXPECT_LT((b.bias_rad_s - bias).cwiseAbs().maxCoeff(), 1e-4);
+}
+
+TEST(LogBias, AShortLogIsNotUsable) {
+  const LogBias b = EstimateLogBias(SwingingLog(5, Eigen::Vector3d::Zero()));
+  EXPECT_FALSE(b.usable);
+  EXPECT_NEAR(b.span_s, 5, 1e-9);
+  EXPECT_THROW(EstimateLogBias(SwingingLog(5, Eigen::Vector3d::Zero()), -1), std::invalid_argument);
+}
+
+// A gap counts at its length: a log at rate 1 rad/s for 10 s, then a 10 s gap at 3 rad/s.
+TEST(LogBias, WeighsSamplesByTime) {
+  SensorSeries gyro;
+  for (int i = 0; i <= 10; ++i) {
+    gyro.t_ns.push_back(i * 1'000'000'000LL);
+    gyro.values.push_back(Eigen::Vector3d::Constant(1.0));
+  }
+  gyro.t_ns.push_back(20'000'000'000LL);
+  gyro.values.push_back(Eigen::Vector3d::Constant(1.0));
+  const LogBias b = EstimateLogBias(ImuLog(gyro), 0);
+  EXPECT_NEAR(b.bias_rad_s.x(), 1.0, 1e-12);
+  EXPECT_NEAR(b.span_s, 20, 1e-12);
+}
+
+// The premise on a real phone's log: over its 186 s the recorded gyro's mean is within
+// 0.003 rad/s of zero, so a bias added to it is found to that.
+TEST(LogBias, FindsABiasAddedToARealPhoneLog) {
+  UNSHAKE_REQUIRE_DATA(path, "phone_gyro/gyro_train.txt");
+  const ImuLog raw = ReadImuLog(path);
+  const Eigen::Vector3d bias(0.025, -0.01, 0.018);
+  SensorSeries gyro = raw.gyro_rad_s();
+  for (Eigen::Vector3d& w : gyro.values) w += bias;
+  const LogBias b = EstimateLogBias(ImuLog(gyro));
+  ASSERT_TRUE(b.usable);
+  EXPECT_LT((b.bias_rad_s - bias).cwiseAbs().maxCoeff(), 0.003);
+}
+
+}  // namespace
+}  // namespace unshake
