@@ -177,13 +177,17 @@ TEST(PhotoGyro, CalibrationFindsTheBiasOfABiasedGyro) {
   o.camera = g.camera;
   o.exposure = g.exposure;
   o.gyro_bias_rad_s = bias;
-  const double true_log = Psnr(g.sharp, DeblurPhoto(g.blurred, log, o).latent);
+  const cv::Mat with_true_log = DeblurPhoto(g.blurred, log, o).latent;
+  const double true_log = Psnr(g.sharp, with_true_log);
   o.gyro_bias_rad_s = Eigen::Vector3d::Zero();
   o.camera.time_offset_ns = g.camera.time_offset_ns + SecondsToNs(0.045);
   o.calibrate = true;
   const PhotoResult r = DeblurPhoto(g.blurred, log, o);
   const nlohmann::json& c = r.report["calibration"];
   std::printf("calibration: %s\nPSNR %.2f (true log %.2f)\n", c.dump().c_str(), Psnr(g.sharp, r.latent), true_log);
+  if (const char* dir = std::getenv("EXP_SAVE")) {  // blurred | calibrated | the true log
+    WriteImage(std::string(dir) + "/biased_gyro.png", SideBySide({g.blurred, r.latent, with_true_log}));
+  }
   EXPECT_TRUE(c["applied"].get<bool>());
   EXPECT_TRUE(c["log_bias"]["searched"].get<bool>());
   EXPECT_TRUE(c["log_bias"]["chosen"].get<bool>());
