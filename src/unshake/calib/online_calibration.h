@@ -57,9 +57,11 @@ struct OnlineCalibrationOptions {
   double bias_prior = 0.002;
   // The log's own bias (calib/log_bias.h): where the log spans at least `log_bias_min_span_s`
   // and its long-run mean moves the kernels by at least `log_bias_min_drift_px` from the given
-  // bias, the coarse scan is repeated at that bias and its best basins are refined around it
-  // (their bias prior centred there); the vote chooses among all candidates.
+  // bias, the coarse scan is repeated at that bias and its best basins are refined from it; the
+  // vote chooses among all candidates (docs/calibration.md, "The log's own bias").
   bool log_bias_search = true;
+  double log_bias_min_span_s = 20;
+  double log_bias_min_drift_px = 0.5;
   // Those searches keep the bias at the log's (the offset alone refined), and where one of them
   // wins the vote the valley walk and the bias polish are skipped. false: the bias is refined
   // from the log's, with the bias prior centred there.
@@ -69,8 +71,6 @@ struct OnlineCalibrationOptions {
   double log_bias_scan_step_ms = 0.25;
   // Refined candidates whose offsets end within this of each other are one basin in the vote.
   double basin_merge_ms = 2.0;
-  double log_bias_min_span_s = 20;
-  double log_bias_min_drift_px = 0.5;
   // The refinement moves the bias with the offset by the log's mean angular acceleration over
   // the exposure, so that an offset step leaves the kernels' linear drift alone (an offset
   // change and a bias change are otherwise nearly the same kernel change; docs/calibration.md).
