@@ -10,6 +10,7 @@
 #include "unshake/image/metrics.h"
 #include "unshake/image/montage.h"
 #include "unshake/pipeline/photo_pipeline.h"
+#include "unshake/testing/biased_log.h"
 #include "unshake/testing/cameras.h"
 
 namespace unshake {
@@ -129,6 +130,13 @@ TEST(PhotoGyro, RotationCentreCalibrationAppliesARealSwing) {
   EXPECT_GT(Psnr(sharp, r.latent), rotation_only + 1.0);
 }
 
+// kodim05 blurred by the phone log's motion at 83 s with typical phone settings (60 ms, fx = 0.9
+// width, 20 ms readout), the case both calibration tests below start from.
+GyroCase TypicalPhoneCase(const cv::Mat& sharp, const ImuLog& log) {
+  return testing::MakeGyroCase("kodim05 @83s", sharp, log, log.begin_ns() + SecondsToNs(83.0), 0.06,
+                               0.9 * sharp.cols, 0.02, 0.003, 3);
+}
+
 // Bare `--calibrate` (time offset and gyro bias) through the pipeline, given a log 45 ms off:
 // the offset is found, the report says what each step did, and the photo gains over deblurring
 // with the log as given.
@@ -136,9 +144,7 @@ TEST(PhotoGyro, DefaultCalibrationFindsTheOffsetAndReportsIt) {
   UNSHAKE_REQUIRE_DATA(gyro, "phone_gyro/gyro_train.txt");
   UNSHAKE_REQUIRE_DATA(path, "kodak24/kodim05.png");
   const ImuLog log = ReadImuLog(gyro);
-  const cv::Mat sharp = ReadImage(path);
-  const GyroCase g = testing::MakeGyroCase("kodim05 @83s", sharp, log, log.begin_ns() + SecondsToNs(83.0),
-                                           0.06, 0.9 * sharp.cols, 0.02, 0.003, 3);
+  const GyroCase g = TypicalPhoneCase(ReadImage(path), log);
   PhotoOptions o;
   o.camera = g.camera;
   o.camera.time_offset_ns = g.camera.time_offset_ns + SecondsToNs(0.045);  // the log as given
@@ -166,13 +172,9 @@ TEST(PhotoGyro, CalibrationFindsTheBiasOfABiasedGyro) {
   UNSHAKE_REQUIRE_DATA(gyro, "phone_gyro/gyro_train.txt");
   UNSHAKE_REQUIRE_DATA(path, "kodak24/kodim05.png");
   const ImuLog recorded = ReadImuLog(gyro);
-  const cv::Mat sharp = ReadImage(path);
-  const GyroCase g = testing::MakeGyroCase("kodim05 @83s", sharp, recorded, recorded.begin_ns() + SecondsToNs(83.0),
-                                           0.06, 0.9 * sharp.cols, 0.02, 0.003, 3);
+  const GyroCase g = TypicalPhoneCase(ReadImage(path), recorded);
   const Eigen::Vector3d bias(0.025, -0.02, 0.015);
-  SensorSeries samples = recorded.gyro_rad_s();
-  for (Eigen::Vector3d& w : samples.values) w += bias;
-  const ImuLog log(samples);
+  const ImuLog log = testing::WithGyroBias(recorded, bias);
   PhotoOptions o;
   o.camera = g.camera;
   o.exposure = g.exposure;

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "unshake/sensor/imu_readers.h"
+#include "unshake/testing/biased_log.h"
 #include "unshake/testing/test_data.h"
 
 namespace unshake {
@@ -59,9 +60,7 @@ TEST(LogBias, FindsABiasAddedToARealPhoneLog) {
   UNSHAKE_REQUIRE_DATA(path, "phone_gyro/gyro_train.txt");
   const ImuLog raw = ReadImuLog(path);
   const Eigen::Vector3d bias(0.025, -0.01, 0.018);
-  SensorSeries gyro = raw.gyro_rad_s();
-  for (Eigen::Vector3d& w : gyro.values) w += bias;
-  const LogBias b = EstimateLogBias(ImuLog(gyro));
+  const LogBias b = EstimateLogBias(testing::WithGyroBias(raw, bias));
   ASSERT_TRUE(b.usable);
   EXPECT_LT((b.bias_rad_s - bias).cwiseAbs().maxCoeff(), 0.003);
 }

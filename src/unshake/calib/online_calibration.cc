@@ -274,10 +274,10 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
   // The bias the log suggests by its long-run mean (calib/log_bias.h): searched as well where it
   // moves the kernels visibly and lies within the bias bound.
   const LogBias log_bias = EstimateLogBias(log, options.log_bias_min_span_s);
-  summary.log_bias_searched =
-      options.log_bias_search && options.targets.gyro_bias && log_bias.usable &&
-      drift_px(log_bias.bias_rad_s - given.gyro_bias_rad_s) >= options.log_bias_min_drift_px &&
-      (log_bias.bias_rad_s - given.gyro_bias_rad_s).cwiseAbs().maxCoeff() <= options.max_bias_rad_s;
+  const Eigen::Vector3d log_bias_change = log_bias.bias_rad_s - given.gyro_bias_rad_s;
+  summary.log_bias_searched = options.log_bias_search && options.targets.gyro_bias && log_bias.usable &&
+                              drift_px(log_bias_change) >= options.log_bias_min_drift_px &&
+                              log_bias_change.cwiseAbs().maxCoeff() <= options.max_bias_rad_s;
   summary.log_bias = log_bias.bias_rad_s;
 
   // Coarse: the offset alone on a grid.
@@ -421,7 +421,6 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
   };
 
   std::vector<MotionParameters> refined_parameters;
-  std::vector<Eigen::Vector3d> centres;  // each candidate's bias prior centre
   // The basins are decided by a phase-aware measure at the fine scale (the spectral one cannot
   // tell a kernel from its mirror image and prefers wrong basins on some photos; measured in
   // docs/calibration.md): the sparsity of the deconvolved patches.
@@ -487,7 +486,6 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
     summary.evaluations += 3;
     summary.candidates.push_back(cand);
     refined_parameters.push_back(refined);
-    centres.push_back(bias_centre);
   }
   // The given values compete as they are.
   {
@@ -503,7 +501,6 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
     summary.evaluations += 4;
     summary.candidates.push_back(cand);
     refined_parameters.push_back(given);
-    centres.push_back(given.gyro_bias_rad_s);
   }
   // Basins are decided by vote: the spectral likelihood (fine), the sparsity and the
   // autocorrelation of the deconvolved patches each name their best candidate; they fail on
@@ -527,9 +524,9 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
   // the log's bias (an independent measurement the photo agrees with), then the spectral cost.
   std::vector<int> basin_votes(votes);
   std::vector<double> basin_spectral(count);
-  for (std::size_t i = 0; i < count; ++i) {
-    basin_spectral[i] = score_of(i, 0);
-    for (std::size_t j = 0; j + 1 < count && i + 1 < count; ++j) {
+  for (std::size_t i = 0; i < count; ++i) basin_spectral[i] = score_of(i, 0);
+  for (std::size_t i = 0; i + 1 < count; ++i) {
+    for (std::size_t j = 0; j + 1 < count; ++j) {
       const double apart_ms = std::fabs(summary.candidates[i].offset_s - summary.candidates[j].offset_s) * 1e3;
       if (j == i || apart_ms > options.basin_merge_ms) continue;
       basin_votes[i] += votes[j];
@@ -545,8 +542,9 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
     if (key(i) < key(chosen)) chosen = i;
   }
   const bool given_chosen = chosen + 1 == count;
-  bias_centre = centres[chosen];  // the walk and the polish keep the chosen search's prior
   summary.log_bias_chosen = summary.candidates[chosen].from_log_bias;
+  // The walk and the polish keep the chosen search's prior.
+  bias_centre = summary.log_bias_chosen ? log_bias.bias_rad_s : given.gyro_bias_rad_s;
   // A trusted log bias stays as it is: the walk and the polish would move it.
   const bool bias_settled = summary.log_bias_chosen && options.log_bias_fixed;
   MotionParameters best = refined_parameters[chosen];
@@ -644,7 +642,6 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
         best = p;
       }
     }
-    summary.log_bias_scan_shift_ms = (best.time_offset_ns - from.time_offset_ns) * 1e-6;
   }
   // Polish within the chosen basin on the check measure itself (phase-aware, it sees the
   // bias better than the spectral measure; docs/calibration.md), from the spectral optimum.

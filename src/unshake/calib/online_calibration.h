@@ -170,7 +170,6 @@ struct OnlineCalibrationSummary {
   std::vector<double> patch_agreement, patch_beats_given;
   Eigen::Vector3d log_bias = Eigen::Vector3d::Zero();  // the log's long-run mean (calib/log_bias.h)
   bool log_bias_searched = false, log_bias_chosen = false;
-  double log_bias_scan_shift_ms = 0;  // where the offset scan at the log's bias moved the offset
   double valley_shift_ms = 0;      // where the valley walk moved the offset (0: not run or stayed)
   std::vector<ValleyWalkResult::Point> valley_profile;
   double reblur_cost_change = 0;  // the reblur fit's data term, end over start − 1

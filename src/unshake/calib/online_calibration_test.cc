@@ -21,6 +21,7 @@
 #include "unshake/sensor/deepgyro_capture.h"
 #include "unshake/sensor/imu_readers.h"
 #include "unshake/sim/simulate.h"
+#include "unshake/testing/biased_log.h"
 #include "unshake/testing/cameras.h"
 #include "unshake/testing/test_data.h"
 
@@ -73,13 +74,6 @@ Case MakeCase(const cv::Mat& sharp, const ImuLog& log, int64_t imu_start_ns, int
   o.seed = seed;
   c.blurred = QuantizeLikeFile(SimulateBlur(sharp, motion, c.truth, c.exposure, o));
   return c;
-}
-
-// The log a biased gyro would have recorded of `log`'s motion: every sample plus `bias`.
-ImuLog WithBias(const ImuLog& log, const Eigen::Vector3d& bias) {
-  SensorSeries gyro = log.gyro_rad_s();
-  for (Eigen::Vector3d& w : gyro.values) w += bias;
-  return ImuLog(gyro, log.accel_m_s2(), log.mag_ut(), log.source() + " + bias");
 }
 
 void Print(const char* name, const OnlineCalibrationResult& r, const Case& c) {
@@ -383,7 +377,7 @@ void ExpectOffsetAndBiasRecovered(bool bias_in_log) {
     if (Skipped(s.photo)) continue;
     UNSHAKE_REQUIRE_DATA(path, s.photo);
     const cv::Mat sharp = ReadImage(path);
-    const ImuLog log = bias_in_log ? WithBias(recorded, s.bias) : recorded;
+    const ImuLog log = bias_in_log ? testing::WithGyroBias(recorded, s.bias) : recorded;
     const Case c = MakeCase(sharp, log, log.begin_ns() + SecondsToNs(s.at_s),
                             SecondsToNs(s.offset_ms * 1e-3), s.bias, 0.1, 2.0 * sharp.cols, 0.01,
                             ++seed);
@@ -500,7 +494,6 @@ TEST(OnlineCalibration, DISABLED_ValidationSet) {
   if (const char* v = std::getenv("UNSHAKE_CALIB_PAN")) {
     std::sscanf(v, "%lf,%lf,%lf", &pan.x(), &pan.y(), &pan.z());
   }
-  ImuLog biased = log;
   for (int i = 0; i < n; ++i) {
     char name[64];
     const int photo = 1 + (i * 5) % 12;  // the twelve kodak24 photos in ../shared/data
@@ -515,7 +508,7 @@ TEST(OnlineCalibration, DISABLED_ValidationSet) {
     // UNSHAKE_CALIB_BIAS_IN_LOG: the log handed over is the recorded one plus the bias, and the
     // recorded one is the true motion (a biased gyro); otherwise the recorded log is handed over
     // and the true motion is it minus the bias.
-    const ImuLog& case_log = bias_in_log ? (biased = WithBias(log, bias + pan)) : log;
+    const ImuLog case_log = bias_in_log ? testing::WithGyroBias(log, bias + pan) : log;
     const Case c = MakeCase(sharp, case_log, log.begin_ns() + SecondsToNs(at), SecondsToNs(offset_ms * 1e-3),
                             bias, 0.06, 0.9 * sharp.cols, 0.02, 100 + i);
     Camera given = c.truth;
