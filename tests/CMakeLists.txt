@@ -1,7 +1,7 @@
 # End-to-end tests: real data from ../shared/data, and the command-line tool itself.
 file(GLOB tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc")
 add_executable(unshake_e2e_test ${tests})
-target_link_libraries(unshake_e2e_test PRIVATE unshake_pipeline unshake_testing GTest::gtest_main)
+target_link_libraries(unshake_e2e_test PRIVATE unshake_video unshake_sim unshake_testing GTest::gtest_main)
 target_compile_definitions(unshake_e2e_test PRIVATE UNSHAKE_BINARY="$<TARGET_FILE:unshake>")
 add_dependencies(unshake_e2e_test unshake)
 gtest_discover_tests(unshake_e2e_test DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60

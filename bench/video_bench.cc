@@ -1,0 +1,155 @@
+// The video job on simulated walking clips (sim/video_sim.h: a real phone gyro's rotation, a
+// camera walking past a plane, rolling shutter, noise, 8-bit frames): PSNR gain per frame over
+// the blurred frame and frames per second, for the default video job and, in the same run, the
+// rotation-only baseline (what `photo` frame by frame would do). Flags vary the clip and the
+// restoration; docs/video.md and docs/benchmarks.md have the commands and the numbers.
+//
+//   build/bench/video_bench [--frames N] [--texture kodimNN] [--gyro-start S] [--speed M_S]
+//       [--depth M] [--exposure S] [--noise SIGMA] [--method hl|gauss|wiener] [--iterations N]
+//       [--tile-px N] [--no-guard] [--save DIR]
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+
+#include "unshake/image/image_io.h"
+#include "unshake/image/metrics.h"
+#include "unshake/sensor/imu_readers.h"
+#include "unshake/sim/video_sim.h"
+#include "unshake/video/video_pipeline.h"
+
+namespace unshake {
+namespace {
+
+struct Flags {
+  int frames = 20;
+  std::string texture = "kodim08";
+  double gyro_start_s = 30, speed_m_s = 1.5, depth_m = 2.75, exposure_s = 0.02, noise = 0.003;
+  std::string method = "hl";
+  int iterations = -1, tile_px = 80;
+  bool guard = true, regions = false;
+  std::string save;
+};
+
+Flags Parse(int argc, char** argv) {
+  Flags f;
+  for (int i = 1; i < argc; ++i) {
+    auto next = [&] { return i + 1 < argc ? std::string(argv[++i]) : std::string(); };
+    const std::string a = argv[i];
+    if (a == "--frames") f.frames = std::stoi(next());
+    else if (a == "--texture") f.texture = next();
+    else if (a == "--gyro-start") f.gyro_start_s = std::stod(next());
+    else if (a == "--speed") f.speed_m_s = std::stod(next());
+    else if (a == "--depth") f.depth_m = std::stod(next());
+    else if (a == "--exposure") f.exposure_s = std::stod(next());
+    else if (a == "--noise") f.noise = std::stod(next());
+    else if (a == "--method") f.method = next();
+    else if (a == "--iterations") f.iterations = std::stoi(next());
+    else if (a == "--tile-px") f.tile_px = std::stoi(next());
+    else if (a == "--no-guard") f.guard = false;
+    else if (a == "--save") f.save = next();
+    else if (a == "--regions") f.regions = true;
+    else {
+      std::fprintf(stderr, "unknown flag %s\n", a.c_str());
+      std::exit(2);
+    }
+  }
+  return f;
+}
+
+struct Run {
+  double mean_gain = 0, min_gain = 1e9, fps = 0;
+};
+
+Run Measure(const char* name, const std::vector<SimulatedFrame>& clip, const std::vector<FrameTime>& times,
+            const ImuLog& log, const VideoOptions& options, const std::string& save) {
+  std::vector<cv::Mat> blurred;
+  for (const auto& f : clip) blurred.push_back(f.blurred);
+  auto source = MemoryFrameSource(blurred);
+  MemoryFrameSink sink;
+  const VideoResult result = DeblurVideo(*source, times, log, options, sink);
+  std::vector<cv::Mat> restored_unguarded;
+  if (options.report_regions) {  // the same restoration without the guard, for per-region gains
+    VideoOptions unguarded = options;
+    unguarded.guard.enabled = false;
+    unguarded.report_regions = false;
+    auto again = MemoryFrameSource(blurred);
+    MemoryFrameSink all;
+    DeblurVideo(*again, times, log, unguarded, all);
+    restored_unguarded = all.frames;
+  }
+  Run run;
+  for (std::size_t i = 0; i < clip.size(); ++i) {
+    const double before = Psnr(clip[i].sharp, QuantizeLikeFile(clip[i].blurred));
+    const double after = Psnr(clip[i].sharp, sink.frames[i]);
+    const auto& r = result.report["frames"][i];
+    std::printf("%s frame %2zu blur %5.1f px shift %5.2f px  %6.2f -> %6.2f dB (%+.2f)  %s %.3f\n", name, i,
+                r["blur_px"].get<double>(),
+                r.contains("translation") ? r["translation"]["median_px_s"][0].get<double>() * 0.02 : 0.0,
+                before, after, after - before, r["guard"]["decision"].get<std::string>().c_str(),
+                r["guard"].value("mean_evidence", 0.0));
+    if (r["guard"].contains("regions")) {
+      for (const auto& g : r["guard"]["regions"]) {
+        if (!g["measured"].get<bool>()) continue;
+        const cv::Rect p(g["patch"][0], g["patch"][1], g["patch"][2], g["patch"][3]);
+        const double gain = Psnr(clip[i].sharp(p), restored_unguarded[i](p)) -
+                            Psnr(clip[i].sharp(p), QuantizeLikeFile(clip[i].blurred)(p));
+        std::printf("REG %s %.4f %.4f %+.2f\n", name, g["evidence"].get<double>(), g["cost_margin"].get<double>(), gain);
+      }
+    }
+    run.mean_gain += (after - before) / clip.size();
+    run.min_gain = std::min(run.min_gain, after - before);
+    if (!save.empty() && i == clip.size() / 2) {
+      WriteImage(save + "/" + name + "_sharp.png", clip[i].sharp);
+      WriteImage(save + "/" + name + "_blurred.png", clip[i].blurred);
+      WriteImage(save + "/" + name + "_out.png", sink.frames[i]);
+    }
+  }
+  run.fps = result.frames / result.seconds;
+  return run;
+}
+
+int Main(int argc, char** argv) {
+  const Flags f = Parse(argc, argv);
+  const std::string data = std::getenv("UNSHAKE_DATA") ? std::getenv("UNSHAKE_DATA") : UNSHAKE_DATA_DIR;
+  const ImuLog log = ReadImuLog(data + "/phone_gyro/gyro_train.txt");
+  const cv::Mat texture = ReadImage(data + "/kodak24/" + f.texture + ".png");
+  Camera camera;
+  camera.width = 640, camera.height = 360, camera.fx = camera.fy = 500;
+  camera.cx = 319.5, camera.cy = 179.5;
+  camera.readout_ns = SecondsToNs(0.02);
+  WalkingClipOptions clip;
+  clip.frames = f.frames;
+  clip.exposure_s = f.exposure_s;
+  clip.first_exposure_start_s = log.gyro_rad_s().t_ns.front() * 1e-9 + f.gyro_start_s;
+  clip.velocity_m_s = Eigen::Vector3d(f.speed_m_s, 0, 0);
+  clip.plane_depth_m = f.depth_m;
+  clip.noise_sigma = f.noise;
+  const CameraMotion rotation = CameraMotion::FromGyro(
+      log, SecondsToNs(clip.first_exposure_start_s) - 100000000,
+      SecondsToNs(clip.first_exposure_start_s + (f.frames + 1) / clip.frame_rate_hz), {});
+  const std::vector<SimulatedFrame> frames = SimulateWalkingClip(texture, rotation, camera, clip);
+  std::vector<FrameTime> times;
+  for (const auto& fr : frames) times.push_back({fr.exposure.start_ns, fr.exposure.duration_ns, fr.exposure.readout_ns});
+  VideoOptions options;
+  options.camera = camera;
+  options.deconv.method = ParseDeconvMethod(f.method);
+  if (f.iterations >= 0) options.deconv.iterations = f.iterations;
+  options.tile_px = f.tile_px;
+  options.guard.enabled = f.guard;
+  options.report_regions = f.regions;
+  VideoOptions rotation_only = options;
+  rotation_only.translation_from_flow = false;
+  const Run base = Measure("rotation-only", frames, times, log, rotation_only, f.save);
+  const Run full = Measure("video", frames, times, log, options, f.save);
+  std::printf("rotation-only: mean %+.2f dB, worst %+.2f dB, %.1f frames/s\n", base.mean_gain, base.min_gain, base.fps);
+  std::printf("video:         mean %+.2f dB, worst %+.2f dB, %.1f frames/s (%.2fx the baseline's speed)\n",
+              full.mean_gain, full.min_gain, full.fps, full.fps / base.fps);
+  return 0;
+}
+
+}  // namespace
+}  // namespace unshake
+
+int main(int argc, char** argv) { return unshake::Main(argc, argv); }

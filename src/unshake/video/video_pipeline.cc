@@ -1,0 +1,208 @@
+#include "unshake/video/video_pipeline.h"
+
+#include <algorithm>
+#include <chrono>
+#include <deque>
+#include <opencv2/imgproc.hpp>
+#include <optional>
+
+#include "unshake/image/color.h"
+#include "unshake/motion/camera_motion.h"
+#include "unshake/pipeline/photo_pipeline.h"
+#include "unshake/restore/noise.h"
+#include "unshake/util/errors.h"
+#include "unshake/video/video_kernels.h"
+
+namespace unshake {
+
+DeconvOptions VideoOptions::FastVideoDeconv() {
+  DeconvOptions d;
+  d.method = DeconvMethod::kHl;
+  d.forward_model = ForwardModel::kTiles;
+  d.iterations = 3;
+  d.hl_polish = 0;
+  d.hl_refill = 0;
+  d.unknown_boundary = false;
+  return d;
+}
+
+GuardOptions VideoOptions::LenientVideoGuard() {
+  GuardOptions g;
+  g.trust_evidence = -0.4;
+  g.distrust_evidence = -0.8;
+  return g;
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double SecondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// A frame in the window, with what its neighbours need of it.
+struct WindowFrame {
+  VideoFrame frame;
+  cv::Mat grey;  // CV_8UC1 sRGB luminance, for the flow
+  Exposure exposure;
+};
+
+Exposure FrameExposure(const FrameTime& t, const Camera& camera) {
+  Exposure e;
+  e.start_ns = t.exposure_start_ns;
+  e.duration_ns = t.exposure_ns;
+  e.readout_ns = t.readout_ns >= 0 ? t.readout_ns : camera.readout_ns;
+  e.Validate();
+  return e;
+}
+
+cv::Mat GreyForFlow(const cv::Mat& linear) {
+  cv::Mat grey = linear;
+  if (linear.channels() == 3) cv::cvtColor(linear, grey, cv::COLOR_BGR2GRAY);
+  cv::Mat srgb = LinearToSrgb(grey), out;
+  srgb.convertTo(out, CV_8U, 255.0);
+  return out;
+}
+
+nlohmann::json VectorJson(const Eigen::Vector2d& v) { return {v.x(), v.y()}; }
+
+// The work on one frame, given its neighbours' flows (either may be absent).
+class FrameRestorer {
+ public:
+  FrameRestorer(const ImuLog& log, const VideoOptions& options) : log_(log), options_(options) {}
+
+  // Restores `self` (its frame's `linear` becomes the output, or is emptied for a pass-through)
+  // and returns the frame's report.
+  nlohmann::json Restore(WindowFrame& self, const WindowFrame* previous, const WindowFrame* next,
+                         const PairFlow* from_previous, const PairFlow* to_next, VideoResult& totals) {
+    const Clock::time_point start = Clock::now();
+    const Camera& camera = options_.camera;
+    const int64_t begin = previous ? previous->exposure.start_ns : self.exposure.start_ns;
+    const int64_t end = next ? next->exposure.end_ns() : self.exposure.end_ns();
+    GyroIntegrationOptions gyro = GyroIntegrationOptions::FromCamera(camera);
+    gyro.gyro_bias_rad_s = options_.gyro_bias_rad_s;
+    const CameraMotion motion = CameraMotion::FromGyro(log_, begin, end, gyro);
+    const cv::Size grid = VideoTileGrid(motion, camera, self.exposure, options_.tile_px);
+    TranslationField translation;
+    if (options_.translation_from_flow && (from_previous || to_next)) {
+      std::vector<TranslationField> fields;
+      if (from_previous) {
+        fields.push_back(ResidualVelocity(from_previous->backward, from_previous->trusted_b,
+                                          from_previous->downscale, motion, camera, self.exposure,
+                                          previous->exposure, grid.width, grid.height));
+      }
+      if (to_next) {
+        fields.push_back(ResidualVelocity(to_next->forward, to_next->trusted_a, to_next->downscale, motion,
+                                          camera, self.exposure, next->exposure, grid.width, grid.height));
+      }
+      translation = CombineVelocities(fields, self.exposure.duration_ns, options_.flow);
+    }
+    const KernelField field = BuildVideoKernelField(motion, camera, self.exposure, grid, translation);
+    nlohmann::json report = {{"frame", self.frame.index},
+                             {"exposure_start_s", self.exposure.start_ns * 1e-9},
+                             {"exposure_s", self.exposure.duration_ns * 1e-9},
+                             {"grid", {grid.width, grid.height}},
+                             {"blur_px", PredictedBlurPx(field)}};
+    if (!translation.velocity_px_s.empty()) {
+      const double exposure_s = self.exposure.duration_ns * 1e-9;
+      report["translation"] = {{"median_px_s", VectorJson(translation.median_px_s)},
+                               {"max_exposure_shift_px", translation.MaxSpeedPxS() * exposure_s}};
+    }
+    const bool in_range = self.frame.index >= options_.first_frame &&
+                          (options_.last_frame < 0 || self.frame.index <= options_.last_frame);
+    if (!in_range || GuardSkips(field, options_.guard)) {
+      self.frame.linear.release();  // pass the stored frame through, bit for bit
+      ++totals.skipped;
+      report["guard"] = in_range ? SkippedResult(self.frame.encoded, field, options_.guard).report
+                                 : nlohmann::json{{"decision", "skipped"}, {"reason", "outside --frames"}};
+      report["guard"].erase("regions");
+      report["seconds"] = SecondsSince(start);
+      return report;
+    }
+    DeconvOptions deconv = options_.deconv;
+    deconv.noise_sigma = deconv.noise_sigma >= 0 ? deconv.noise_sigma : EstimateNoiseSigma(self.frame.linear);
+    const DeconvResult restored = DeconvolveField(self.frame.linear, field, deconv);
+    GuardResult guard = GuardRestoration(self.frame.linear, restored.latent, field, deconv.noise_sigma, options_.guard);
+    if (guard.decision == "kept-input") {
+      self.frame.linear.release();
+      ++totals.kept_input;
+    } else {
+      self.frame.linear = guard.output;
+      ++(guard.decision == "partial" ? totals.partial : totals.restored);
+    }
+    if (!options_.report_regions) guard.report.erase("regions");
+    report["method"] = MethodName(restored.summary.method);
+    report["noise_sigma"] = deconv.noise_sigma;
+    report["guard"] = guard.report;
+    report["seconds"] = SecondsSince(start);
+    return report;
+  }
+
+ private:
+  const ImuLog& log_;
+  const VideoOptions& options_;
+};
+
+}  // namespace
+
+VideoResult DeblurVideo(FrameSource& source, const std::vector<FrameTime>& times, const ImuLog& log,
+                        const VideoOptions& options, FrameSink& sink) {
+  options.camera.Validate();
+  options.flow.Validate();
+  options.guard.Validate();
+  options.deconv.Validate();
+  Require(source.frame_size() == cv::Size(options.camera.width, options.camera.height),
+          "video: the frames are not of the camera's size");
+  Require(static_cast<int>(times.size()) >= source.frame_count(),
+          "video: " + std::to_string(source.frame_count()) + " frames but exposure times for only " +
+              std::to_string(times.size()));
+  const Clock::time_point start = Clock::now();
+  VideoResult result;
+  result.report["frames"] = nlohmann::json::array();
+  FrameRestorer restorer(log, options);
+  // The window: the previous frame, this one and the next, with the flows between them.
+  std::deque<WindowFrame> window;
+  std::deque<PairFlow> flows;  // flows[k] is between window[k] and window[k + 1]
+  auto read_one = [&]() -> bool {
+    WindowFrame w;
+    if (!source.Read(w.frame)) return false;
+    w.grey = GreyForFlow(w.frame.linear);
+    w.exposure = FrameExposure(times[w.frame.index], options.camera);
+    if (!window.empty()) flows.push_back(ComputePairFlow(window.back().grey, w.grey, options.flow));
+    window.push_back(std::move(w));
+    return true;
+  };
+  const int count = source.frame_count();
+  read_one();
+  bool more = read_one();
+  std::size_t self = 0;  // index in the window of the frame to restore next
+  while (self < window.size()) {
+    WindowFrame& frame = window[self];
+    const WindowFrame* previous = self > 0 ? &window[self - 1] : nullptr;
+    const WindowFrame* next = self + 1 < window.size() ? &window[self + 1] : nullptr;
+    const PairFlow* from_previous = self > 0 ? &flows[self - 1] : nullptr;
+    const PairFlow* to_next = next ? &flows[self] : nullptr;
+    result.report["frames"].push_back(restorer.Restore(frame, previous, next, from_previous, to_next, result));
+    sink.Write(frame.frame);
+    ++result.frames;
+    ReportProgress(options.progress, "frames", static_cast<double>(result.frames) / std::max(1, count));
+    // Slide: keep the restored frame's input only as long as its successor needs it as a
+    // neighbour; its output has gone to the sink.
+    if (self == 1) {
+      window.pop_front();
+      flows.pop_front();
+    } else {
+      ++self;
+    }
+    if (more) more = read_one();
+  }
+  result.seconds = SecondsSince(start);
+  result.report["summary"] = {{"frames", result.frames},
+                              {"restored", result.restored},
+                              {"partial", result.partial},
+                              {"kept_input", result.kept_input},
+                              {"skipped", result.skipped},
+                              {"seconds", result.seconds},
+                              {"frames_per_s", result.frames / std::max(result.seconds, 1e-9)}};
+  return result;
+}
+
+}  // namespace unshake

@@ -1,0 +1,55 @@
+// The video job: per frame, the gyro's rotation (rolling shutter, the frame's own t_ref) plus the
+// translation optical flow shows between neighbouring frames → kernel field → restoration →
+// guard, streamed through a window of three frames so that memory does not grow with the clip.
+#pragma once
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+#include <vector>
+
+#include "unshake/guard/guard.h"
+#include "unshake/restore/deconvolve.h"
+#include "unshake/sensor/camera.h"
+#include "unshake/sensor/frame_times.h"
+#include "unshake/sensor/imu_log.h"
+#include "unshake/util/progress.h"
+#include "unshake/video/flow_translation.h"
+#include "unshake/video/frame_io.h"
+
+namespace unshake {
+
+struct VideoOptions {
+  Camera camera;  // of the frames' size
+  Eigen::Vector3d gyro_bias_rad_s = Eigen::Vector3d::Zero();
+  // Where the translation comes from: the flow (GyroDVD's model) or nothing (rotation only).
+  bool translation_from_flow = true;
+  FlowTranslationOptions flow;
+  int tile_px = 80;  // kernel and translation tiles (finer where the rotation needs it)
+  DeconvOptions deconv = FastVideoDeconv();
+  GuardOptions guard = LenientVideoGuard();
+  // Frames [first_frame, last_frame] are restored (last < 0: to the end); the others pass
+  // through untouched.
+  int first_frame = 0, last_frame = -1;
+  bool report_regions = false;  // the guard's per-region measures in each frame's report
+  ProgressCallback progress;
+
+  // The restoration the video job uses by default: measured in docs/video.md.
+  static DeconvOptions FastVideoDeconv();
+  // The guard's thresholds for video, where the flow's translation makes the kernels right
+  // more often than the evidence can tell: measured in docs/guard.md.
+  static GuardOptions LenientVideoGuard();
+};
+
+struct VideoResult {
+  int frames = 0, restored = 0, skipped = 0, kept_input = 0, partial = 0;
+  double seconds = 0;
+  nlohmann::json report;  // {"frames": [...per frame...], "summary": {...}}
+};
+
+// Deblurs every frame of `source` into `sink` (not committed: the caller commits once all its
+// outputs are written). `times[i]` is frame i's exposure on the camera clock; `log` must cover
+// every exposure. Throws std::invalid_argument for inconsistent inputs.
+VideoResult DeblurVideo(FrameSource& source, const std::vector<FrameTime>& times, const ImuLog& log,
+                        const VideoOptions& options, FrameSink& sink);
+
+}  // namespace unshake
