@@ -68,7 +68,7 @@ Run Measure(const char* name, const std::vector<SimulatedFrame>& clip, const std
   for (const auto& f : clip) blurred.push_back(f.blurred);
   auto source = MemoryFrameSource(blurred);
   MemoryFrameSink sink;
-  const VideoResult result = DeblurVideo(*source, times, log, options, sink);
+  const VideoResult result = DeblurVideo(*source, TimingFromTable(times), log, options, sink);
   std::vector<cv::Mat> restored_unguarded;
   if (options.report_regions) {  // the same restoration without the guard, for per-region gains
     VideoOptions unguarded = options;
@@ -76,7 +76,7 @@ Run Measure(const char* name, const std::vector<SimulatedFrame>& clip, const std
     unguarded.report_regions = false;
     auto again = MemoryFrameSource(blurred);
     MemoryFrameSink all;
-    DeblurVideo(*again, times, log, unguarded, all);
+    DeblurVideo(*again, TimingFromTable(times), log, unguarded, all);
     restored_unguarded = all.frames;
   }
   Run run;

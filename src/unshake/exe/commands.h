@@ -13,5 +13,6 @@ void AddEvalCommand(CLI::App& app);
 void AddSequenceCommand(CLI::App& app);   // robot side camera (sequence_command.cc)
 void AddCodesCommand(CLI::App& app);      // flutter-shutter codes (codes_command.cc)
 void AddCalibrateCommand(CLI::App& app);  // intrinsics and axes (calibrate_command.cc)
+void AddVideoCommand(CLI::App& app);      // video and image sequences (video_command.cc)
 
 }  // namespace unshake::cli

@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   unshake::cli::AddSequenceCommand(app);
   unshake::cli::AddCodesCommand(app);
   unshake::cli::AddCalibrateCommand(app);
+  unshake::cli::AddVideoCommand(app);
   // CLI11 would report a missing subcommand; name the unknown word instead.
   if (argc > 1 && argv[1][0] != '-' && !IsCommand(app, argv[1])) {
     std::fprintf(stderr, "unshake: error: unknown command \"%s\" (see unshake --help)\n", argv[1]);

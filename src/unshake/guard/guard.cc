@@ -84,10 +84,10 @@ GuardResult GuardRestoration(const cv::Mat& blurred, const cv::Mat& restored, co
           "guard: the restoration differs from the input in size or type");
   GuardResult r;
   r.report["predicted_blur_px"] = PredictedBlurPx(field);
-  if (!options.enabled) {
+  if (!options.enabled || !options.check_evidence) {
     r.output = restored;
     r.decision = "deblurred";
-    r.reason = "the guard is off";
+    r.reason = options.enabled ? "the blur is large enough to restore (evidence check off)" : "the guard is off";
     r.deblurred_fraction = 1;
     r.report.update({{"decision", r.decision}, {"reason", r.reason}});
     return r;

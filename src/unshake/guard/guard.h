@@ -19,6 +19,7 @@ namespace unshake {
 struct GuardOptions {
   bool enabled = true;
   double skip_below_px = 1.5;  // the longest kernel's extent, less one pixel
+  bool check_evidence = true;  // rule 2
   // Evidence (nats per frequency) at and above which a region is trusted fully, and at and below
   // which the input is kept there; linear between.
   double trust_evidence = 0.10;

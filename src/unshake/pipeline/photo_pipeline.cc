@@ -157,6 +157,14 @@ nlohmann::json CalibrateRotationCentre(const cv::Mat& blurred, const ImuLog& log
 }
 }  // namespace
 
+GuardOptions PhotoOptions::PhotoGuard() {
+  // The thresholds measured on video frames and photos (docs/guard.md).
+  GuardOptions g;
+  g.trust_evidence = -0.4;
+  g.distrust_evidence = -0.8;
+  return g;
+}
+
 PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOptions& options) {
   Require(blurred.cols == options.camera.width && blurred.rows == options.camera.height,
           "photo size differs from the camera's (use CameraForImage)");
@@ -231,12 +239,23 @@ PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOp
                   {"regions", r.summary.regions}, {"weight_change", r.summary.weight_change},
                   {"mean_cost_change", r.summary.mean_cost_change}};
   }
-  timer.Start("restore");
-  DeconvOptions deconv = options.deconv;
-  deconv.progress = options.progress;
-  DeconvResult restored = DeconvolveField(blurred, restore_field, deconv);
-  result.latent = std::move(restored.latent);
-  result.deconv = restored.summary;
+  nlohmann::json guard;
+  if (GuardSkips(result.field, options.guard)) {
+    const GuardResult skipped = SkippedResult(blurred, result.field, options.guard);
+    result.latent = skipped.output;
+    guard = skipped.report;
+  } else {
+    timer.Start("restore");
+    DeconvOptions deconv = options.deconv;
+    deconv.progress = options.progress;
+    DeconvResult restored = DeconvolveField(blurred, restore_field, deconv);
+    result.deconv = restored.summary;
+    timer.Start("guard");
+    GuardResult guarded = GuardRestoration(blurred, restored.latent, restore_field,
+                                           result.deconv.noise_sigma, options.guard);
+    result.latent = std::move(guarded.output);
+    guard = std::move(guarded.report);
+  }
   timer.Stop();
   const DeconvSummary& d = result.deconv;
   result.report = {{"kernels", DescribeKernelField(result.field)},
@@ -247,7 +266,7 @@ PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOp
                      {"regularization", d.regularization},
                      {"iterations", d.iterations},
                      {"windows", d.windows}}},
-                   {"guard", {{"decision", "deblurred"}, {"reason", "no guard stage yet"}}},
+                   {"guard", guard},
                    {"seconds", timer.seconds()},
                    {"warnings", result.warnings}};
   result.report["translation"] = DescribeTranslation(translation);

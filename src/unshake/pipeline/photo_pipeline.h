@@ -9,6 +9,7 @@
 
 #include "unshake/calib/kernel_refinement.h"
 #include "unshake/calib/online_calibration.h"
+#include "unshake/guard/guard.h"
 #include "unshake/kernel/kernel_field.h"
 #include "unshake/motion/translation_source.h"
 #include "unshake/restore/deconvolve.h"
@@ -36,6 +37,10 @@ struct PhotoOptions {
   // has "refinement".
   bool refine = false;
   KernelRefinementOptions refinement;
+  // Never worse than the input (guard/guard.h): skip a blur too small to restore, keep the input
+  // where it does not show the blur its kernel predicts; the report then has "guard".
+  GuardOptions guard = PhotoGuard();
+  static GuardOptions PhotoGuard();
 };
 
 struct PhotoResult {

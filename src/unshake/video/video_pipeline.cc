@@ -28,8 +28,7 @@ DeconvOptions VideoOptions::FastVideoDeconv() {
 
 GuardOptions VideoOptions::LenientVideoGuard() {
   GuardOptions g;
-  g.trust_evidence = -0.4;
-  g.distrust_evidence = -0.8;
+  g.check_evidence = false;
   return g;
 }
 
@@ -67,14 +66,31 @@ nlohmann::json VectorJson(const Eigen::Vector2d& v) { return {v.x(), v.y()}; }
 // The work on one frame, given its neighbours' flows (either may be absent).
 class FrameRestorer {
  public:
-  FrameRestorer(const ImuLog& log, const VideoOptions& options) : log_(log), options_(options) {}
+  FrameRestorer(const ImuLog& log, const VideoOptions& options)
+      : log_(log),
+        options_(options),
+        log_begin_ns_(log.gyro_rad_s().t_ns.front() + options.camera.time_offset_ns),
+        log_end_ns_(log.gyro_rad_s().t_ns.back() + options.camera.time_offset_ns) {}
 
   // Restores `self` (its frame's `linear` becomes the output, or is emptied for a pass-through)
   // and returns the frame's report.
   nlohmann::json Restore(WindowFrame& self, const WindowFrame* previous, const WindowFrame* next,
                          const PairFlow* from_previous, const PairFlow* to_next, VideoResult& totals) {
+    Require(!log_.gyro_rad_s().empty(), "video: the IMU log has no gyro samples");
     const Clock::time_point start = Clock::now();
     const Camera& camera = options_.camera;
+    // The log may start or end inside the clip (a GoPro's gyro starts a few ms after its first
+    // frame): such frames use the neighbours it covers, or pass through.
+    if (!Covers(self.exposure.start_ns, self.exposure.end_ns())) {
+      self.frame.linear.release();
+      ++totals.skipped;
+      return {{"frame", self.frame.index},
+              {"exposure_start_s", self.exposure.start_ns * 1e-9},
+              {"guard", {{"decision", "skipped"}, {"reason", "the IMU log does not cover this frame's exposure"}}},
+              {"seconds", SecondsSince(start)}};
+    }
+    if (previous && !Covers(previous->exposure.start_ns, self.exposure.end_ns())) previous = nullptr, from_previous = nullptr;
+    if (next && !Covers(self.exposure.start_ns, next->exposure.end_ns())) next = nullptr, to_next = nullptr;
     const int64_t begin = previous ? previous->exposure.start_ns : self.exposure.start_ns;
     const int64_t end = next ? next->exposure.end_ns() : self.exposure.end_ns();
     GyroIntegrationOptions gyro = GyroIntegrationOptions::FromCamera(camera);
@@ -137,13 +153,26 @@ class FrameRestorer {
   }
 
  private:
+  // Whether the log covers [begin, end] of the camera clock.
+  bool Covers(int64_t begin_ns, int64_t end_ns) const { return log_begin_ns_ <= begin_ns && end_ns <= log_end_ns_; }
+
   const ImuLog& log_;
   const VideoOptions& options_;
+  int64_t log_begin_ns_, log_end_ns_;
 };
 
 }  // namespace
 
-VideoResult DeblurVideo(FrameSource& source, const std::vector<FrameTime>& times, const ImuLog& log,
+FrameTiming TimingFromTable(std::vector<FrameTime> times) {
+  return [times = std::move(times)](const VideoFrame& frame) {
+    Require(frame.index >= 0 && frame.index < static_cast<int>(times.size()),
+            "video: no exposure time for frame " + std::to_string(frame.index) + " (the frame times have " +
+                std::to_string(times.size()) + ")");
+    return times[frame.index];
+  };
+}
+
+VideoResult DeblurVideo(FrameSource& source, const FrameTiming& timing, const ImuLog& log,
                         const VideoOptions& options, FrameSink& sink) {
   options.camera.Validate();
   options.flow.Validate();
@@ -151,9 +180,6 @@ VideoResult DeblurVideo(FrameSource& source, const std::vector<FrameTime>& times
   options.deconv.Validate();
   Require(source.frame_size() == cv::Size(options.camera.width, options.camera.height),
           "video: the frames are not of the camera's size");
-  Require(static_cast<int>(times.size()) >= source.frame_count(),
-          "video: " + std::to_string(source.frame_count()) + " frames but exposure times for only " +
-              std::to_string(times.size()));
   const Clock::time_point start = Clock::now();
   VideoResult result;
   result.report["frames"] = nlohmann::json::array();
@@ -165,7 +191,7 @@ VideoResult DeblurVideo(FrameSource& source, const std::vector<FrameTime>& times
     WindowFrame w;
     if (!source.Read(w.frame)) return false;
     w.grey = GreyForFlow(w.frame.linear);
-    w.exposure = FrameExposure(times[w.frame.index], options.camera);
+    w.exposure = FrameExposure(timing(w.frame), options.camera);
     if (!window.empty()) flows.push_back(ComputePairFlow(window.back().grey, w.grey, options.flow));
     window.push_back(std::move(w));
     return true;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <vector>
 
@@ -35,8 +36,8 @@ struct VideoOptions {
 
   // The restoration the video job uses by default: measured in docs/video.md.
   static DeconvOptions FastVideoDeconv();
-  // The guard's thresholds for video, where the flow's translation makes the kernels right
-  // more often than the evidence can tell: measured in docs/guard.md.
+  // The guard for video: the skip rule only. On walking clips the flow's translation makes the
+  // kernels right, and the blur evidence cost more gain than it saved (docs/guard.md).
   static GuardOptions LenientVideoGuard();
 };
 
@@ -46,10 +47,15 @@ struct VideoResult {
   nlohmann::json report;  // {"frames": [...per frame...], "summary": {...}}
 };
 
+// A frame's exposure on the camera clock (from a frame-times file, or the container's time).
+using FrameTiming = std::function<FrameTime(const VideoFrame&)>;
+// The timing of a frame-times file: frame i is times[i] (std::invalid_argument past its end).
+FrameTiming TimingFromTable(std::vector<FrameTime> times);
+
 // Deblurs every frame of `source` into `sink` (not committed: the caller commits once all its
-// outputs are written). `times[i]` is frame i's exposure on the camera clock; `log` must cover
-// every exposure. Throws std::invalid_argument for inconsistent inputs.
-VideoResult DeblurVideo(FrameSource& source, const std::vector<FrameTime>& times, const ImuLog& log,
+// outputs are written). `log` must cover every exposure. Throws std::invalid_argument for
+// inconsistent inputs.
+VideoResult DeblurVideo(FrameSource& source, const FrameTiming& timing, const ImuLog& log,
                         const VideoOptions& options, FrameSink& sink);
 
 }  // namespace unshake
