@@ -14,6 +14,7 @@
 #include <string>
 
 #include "unshake/image/image_io.h"
+#include "unshake/guard/sharpness.h"
 #include "unshake/image/metrics.h"
 #include "unshake/sensor/imu_readers.h"
 #include "unshake/sim/video_sim.h"
@@ -95,7 +96,10 @@ Run Measure(const char* name, const std::vector<SimulatedFrame>& clip, const std
         const cv::Rect p(g["patch"][0], g["patch"][1], g["patch"][2], g["patch"][3]);
         const double gain = Psnr(clip[i].sharp(p), restored_unguarded[i](p)) -
                             Psnr(clip[i].sharp(p), QuantizeLikeFile(clip[i].blurred)(p));
-        std::printf("REG %s %.4f %.4f %+.2f\n", name, g["evidence"].get<double>(), g["cost_margin"].get<double>(), gain);
+        const double sparsity_ratio = GradientSparsity(restored_unguarded[i](p)) /
+                                      GradientSparsity(QuantizeLikeFile(clip[i].blurred)(p));
+        std::printf("REG %s %.4f %.4f %+.2f %.4f\n", name, g["evidence"].get<double>(), g["cost_margin"].get<double>(),
+                    gain, sparsity_ratio);
       }
     }
     run.mean_gain += (after - before) / clip.size();
@@ -139,6 +143,7 @@ int Main(int argc, char** argv) {
   options.tile_px = f.tile_px;
   options.guard.enabled = f.guard;
   options.report_regions = f.regions;
+  if (f.regions) options.guard.check_evidence = true;  // to measure it
   VideoOptions rotation_only = options;
   rotation_only.translation_from_flow = false;
   const Run base = Measure("rotation-only", frames, times, log, rotation_only, f.save);

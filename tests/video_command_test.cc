@@ -108,7 +108,7 @@ TEST(VideoCommand, GoProMp4UsesItsOwnGyroAndKeepsEveryFrame) {
   const nlohmann::json report = nlohmann::json::parse(Slurp(dir / "report.json"));
   EXPECT_EQ(report["summary"]["frames"], 362);
   EXPECT_TRUE(report["frames"][101]["guard"].contains("decision"));
-  EXPECT_EQ(report["frames"][0]["guard"]["reason"], "outside --frames");
+  EXPECT_EQ(report["frames"][50]["guard"]["reason"], "outside --frames");
   const VideoFileInfo in = ProbeVideoFile(karma), out = ProbeVideoFile(dir / "out.mp4");
   EXPECT_EQ(out.frames, in.frames);
   EXPECT_EQ(out.width, in.width);

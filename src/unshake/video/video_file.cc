@@ -112,8 +112,7 @@ AVStream* VideoStream(AVFormatContext& input, const std::filesystem::path& path)
 void CheckFrameSize(int width, int height, const std::filesystem::path& path) {
   const std::string size = std::to_string(width) + "x" + std::to_string(height);
   if (width <= 0 || height <= 0) throw IoError(path.string(), "video of no size (" + size + ")");
-  if (width > kMaxSide || height > kMaxSide ||
-      static_cast<int64_t>(width) * height > kMaxPixels) {
+  if (width > kMaxSide || height > kMaxSide || static_cast<int64_t>(width) * height > kMaxPixels) {
     throw IoError(path.string(), "video frames of " + size +
                                      " exceed the limit (16384 px a side, 100 megapixels)");
   }
@@ -158,12 +157,23 @@ int64_t PtsNs(int64_t pts, const AVStream& stream) {
 // The yuvj* formats are yuv* at full range; swscale wants the range said separately.
 AVPixelFormat WithoutJpegRange(AVPixelFormat format, bool& full_range) {
   switch (format) {
-    case AV_PIX_FMT_YUVJ420P: full_range = true; return AV_PIX_FMT_YUV420P;
-    case AV_PIX_FMT_YUVJ422P: full_range = true; return AV_PIX_FMT_YUV422P;
-    case AV_PIX_FMT_YUVJ444P: full_range = true; return AV_PIX_FMT_YUV444P;
-    case AV_PIX_FMT_YUVJ440P: full_range = true; return AV_PIX_FMT_YUV440P;
-    case AV_PIX_FMT_YUVJ411P: full_range = true; return AV_PIX_FMT_YUV411P;
-    default: return format;
+    case AV_PIX_FMT_YUVJ420P:
+      full_range = true;
+      return AV_PIX_FMT_YUV420P;
+    case AV_PIX_FMT_YUVJ422P:
+      full_range = true;
+      return AV_PIX_FMT_YUV422P;
+    case AV_PIX_FMT_YUVJ444P:
+      full_range = true;
+      return AV_PIX_FMT_YUV444P;
+    case AV_PIX_FMT_YUVJ440P:
+      full_range = true;
+      return AV_PIX_FMT_YUV440P;
+    case AV_PIX_FMT_YUVJ411P:
+      full_range = true;
+      return AV_PIX_FMT_YUV411P;
+    default:
+      return format;
   }
 }
 
@@ -178,8 +188,8 @@ class Converter {
     return Get(size, plain, AV_PIX_FMT_BGR24, space, full_range);
   }
   // BGR24 or GRAY8 → YUV (format, colour space, range).
-  SwsContext* FromBgr(cv::Size size, AVPixelFormat source, AVPixelFormat format,
-                      AVColorSpace space, bool full_range) {
+  SwsContext* FromBgr(cv::Size size, AVPixelFormat source, AVPixelFormat format, AVColorSpace space,
+                      bool full_range) {
     return Get(size, source, format, space, full_range);
   }
 
@@ -327,9 +337,8 @@ class VideoFileSource : public FrameSource {
                                         std::to_string(size_.width) + "x" +
                                         std::to_string(size_.height));
     }
-    SwsContext* sws =
-        converter_.ToBgr(size_, static_cast<AVPixelFormat>(decoded.format), decoded.colorspace,
-                         decoded.color_range == AVCOL_RANGE_JPEG);
+    SwsContext* sws = converter_.ToBgr(size_, static_cast<AVPixelFormat>(decoded.format),
+                                       decoded.colorspace, decoded.color_range == AVCOL_RANGE_JPEG);
     if (!sws) {
       throw IoError(path_.string(), std::string("no conversion to BGR from pixel format ") +
                                         av_get_pix_fmt_name(AVPixelFormat(decoded.format)));
@@ -390,8 +399,7 @@ void CopyRotation(const AVStream& from, AVStream& to) {
   if (copy) std::memcpy(copy->data, matrix->data, matrix->size);
 #else
   size_t size = 0;
-  const uint8_t* matrix =
-      av_stream_get_side_data(&from, AV_PKT_DATA_DISPLAYMATRIX, &size);
+  const uint8_t* matrix = av_stream_get_side_data(&from, AV_PKT_DATA_DISPLAYMATRIX, &size);
   if (!matrix) return;
   uint8_t* copy = av_stream_new_side_data(&to, AV_PKT_DATA_DISPLAYMATRIX, size);
   if (copy) std::memcpy(copy, matrix, size);
@@ -414,7 +422,9 @@ class PartialFile {
   void MoveTo(const std::filesystem::path& target) {
     std::error_code error;
     std::filesystem::rename(path_, target, error);
-    if (error) throw IoError(target.string(), "cannot move the video into place: " + error.message());
+    if (error) {
+      throw IoError(target.string(), "cannot move the video into place: " + error.message());
+    }
     kept_ = true;
   }
 
@@ -423,16 +433,24 @@ class PartialFile {
   bool kept_ = false;
 };
 
+// The input's tag where the container has no other for the codec (as ffmpeg -c copy does):
+// MOV then takes gpmd by its tag; otherwise 0, and the muxer picks its own.
+uint32_t CopiedTag(const AVOutputFormat& format, const AVCodecParameters& codec) {
+  unsigned int own_tag = 0;
+  if (!format.codec_tag || av_codec_get_id(format.codec_tag, codec.codec_tag) == codec.codec_id ||
+      !av_codec_get_tag2(format.codec_tag, codec.codec_id, &own_tag)) {
+    return codec.codec_tag;
+  }
+  return 0;
+}
+
 class VideoFileSinkImpl : public VideoFileSink {
  public:
   VideoFileSinkImpl(const std::filesystem::path& output, const std::filesystem::path& input,
                     const VideoFileSinkOptions& options)
       : output_(output), partial_(PartialPath(output)) {
     OpenInputSide(input);
-    CreateOutput();
-    AddVideoStream(options);
-    AddCopiedStreams();
-    OpenOutputFile();
+    if (!SetUpOutput(options, /*try_unlisted=*/true)) SetUpOutput(options, false);
     yuv_ = PaddedFrame(encoder_->pix_fmt, size_, output_);
     packet_.reset(CheckAlloc(av_packet_alloc(), output_, "packet"));
     pending_.reset(CheckAlloc(av_packet_alloc(), output_, "packet"));
@@ -442,7 +460,8 @@ class VideoFileSinkImpl : public VideoFileSink {
 
   void Write(const VideoFrame& frame) override {
     Require(!committed_, output_.string() + ": frame written after Commit");
-    const cv::Mat encoded = frame.linear.empty() ? frame.encoded : EncodeForWriting(frame.linear, {});
+    const cv::Mat encoded =
+        frame.linear.empty() ? frame.encoded : EncodeForWriting(frame.linear, {});
     Require(encoded.size() == size_ && encoded.depth() == CV_8U &&
                 (encoded.channels() == 3 || encoded.channels() == 1),
             output_.string() + ": frame " + std::to_string(frame.index) +
@@ -479,14 +498,35 @@ class VideoFileSinkImpl : public VideoFileSink {
     origin_ns_ = av_rescale_q(StartTicks(*input_video_), input_video_->time_base, kNanoseconds);
   }
 
+  // The muxer, the encoder and the streams, up to the file's header (where muxers check the
+  // streams: Matroska refuses data streams only there). With `try_unlisted`, streams whose
+  // codec the container does not list are tried too (MOV takes gpmd by its tag, unlisted);
+  // false if the muxer then refuses, and nothing else failed.
+  bool SetUpOutput(const VideoFileSinkOptions& options, bool try_unlisted) {
+    output_context_.reset();
+    encoder_.reset();
+    notes_.clear();
+    CreateOutput();
+    AddVideoStream(options);
+    const bool tried_unlisted = AddCopiedStreams(try_unlisted);
+    OpenOutputFile();
+    const int result = WriteHeader(tried_unlisted);
+    if (result >= 0) return true;
+    if (!tried_unlisted) Check(result, output_, "cannot start the file");
+    return false;
+  }
+
   void CreateOutput() {
-    AVFormatContext* raw = nullptr;
-    const int result =
-        avformat_alloc_output_context2(&raw, nullptr, nullptr, partial_.c_str());
-    if (result < 0 || !raw) {
+    // From the output's own name: FFmpeg's complaint would name the temporary.
+    const AVOutputFormat* format = av_guess_format(nullptr, output_.c_str(), nullptr);
+    if (!format) {
       throw IoError(output_.string(), "no container for the extension '" +
-                                          output_.extension().string() + "' (use .mp4, .mov, .mkv)");
+                                          output_.extension().string() +
+                                          "' (use .mp4, .mov, .mkv)");
     }
+    AVFormatContext* raw = nullptr;
+    Check(avformat_alloc_output_context2(&raw, format, nullptr, partial_.c_str()), output_,
+          "cannot set up the container");
     output_context_.reset(raw);
     av_dict_copy(&output_context_->metadata, input_->metadata, 0);
   }
@@ -533,7 +573,10 @@ class VideoFileSinkImpl : public VideoFileSink {
     e.framerate = frame_rate_;
     e.time_base = input_video_->time_base;
     e.sample_aspect_ratio = input_video_->codecpar->sample_aspect_ratio;
-    e.color_range = FullRange(*input_video_) ? AVCOL_RANGE_JPEG : AVCOL_RANGE_MPEG;
+    // H.264 says its range in the stream; MPEG-4 part 2 as FFmpeg writes it does not, and MOV's
+    // colour box has no range flag, so full range would play back as limited there.
+    const bool x264 = std::strcmp(codec.name, "libx264") == 0;
+    e.color_range = x264 && FullRange(*input_video_) ? AVCOL_RANGE_JPEG : AVCOL_RANGE_MPEG;
     e.colorspace = input_video_->codecpar->color_space;
     e.color_primaries = input_video_->codecpar->color_primaries;
     e.color_trc = input_video_->codecpar->color_trc;
@@ -541,7 +584,7 @@ class VideoFileSinkImpl : public VideoFileSink {
     if (output_context_->oformat->flags & AVFMT_GLOBALHEADER) {
       e.flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
     }
-    if (std::strcmp(codec.name, "libx264") == 0) {
+    if (x264) {
       av_opt_set(e.priv_data, "preset", "veryfast", 0);
       av_opt_set_double(e.priv_data, "crf", crf, 0);
     } else {
@@ -553,51 +596,80 @@ class VideoFileSinkImpl : public VideoFileSink {
     }
   }
 
-  // The timecode goes along (the MP4/MOV muxer rebuilds the tmcd track from it); "encoder"
+  // The timecode goes along (the MP4/MOV muxer writes a tmcd track from it); "encoder"
   // named the camera's encoder, no longer true.
   void CopyVideoMetadata() {
     av_dict_copy(&video_out_->metadata, input_video_->metadata, 0);
     av_dict_set(&video_out_->metadata, "encoder", nullptr, 0);
   }
 
-  // Audio and data streams, packet by packet, where the container can hold their codec.
-  void AddCopiedStreams() {
+  // Audio and data streams, packet by packet, where the container can hold their codec: those
+  // it lists, and with `try_unlisted` those it may take by their tag. Whether it tried one.
+  bool AddCopiedStreams(bool try_unlisted) {
     copied_.assign(input_->nb_streams, nullptr);
     passed_end_.assign(input_->nb_streams, false);
+    bool tried_unlisted = false;
     for (unsigned i = 0; i < input_->nb_streams; ++i) {
       AVStream& in = *input_->streams[i];
-      const AVMediaType type = in.codecpar->codec_type;
       if (&in == input_video_) continue;
+      const AVMediaType type = in.codecpar->codec_type;
+      const Fit fit = MuxerFit(*in.codecpar);
       if (type != AVMEDIA_TYPE_AUDIO && type != AVMEDIA_TYPE_DATA) {
         notes_.push_back(StreamLabel(in) + ": not copied (only audio and data streams are)");
-      } else if (!MuxerTakes(*in.codecpar)) {
-        notes_.push_back(StreamLabel(in) + ": not copied, " + output_context_->oformat->name +
-                         " cannot hold it" + TimecodeRemark(in));
-      } else {
+      } else if (fit == Fit::kListed || (fit == Fit::kUnlisted && try_unlisted)) {
         copied_[i] = AddCopy(in);
+        tried_unlisted |= fit == Fit::kUnlisted;
+      } else {
+        notes_.push_back(StreamLabel(in) + NotCopiedReason(in));
       }
     }
     for (unsigned i = 0; i < input_->nb_streams; ++i) {
-      if (!copied_[i]) input_->streams[i]->discard = AVDISCARD_ALL;
+      input_->streams[i]->discard = copied_[i] ? AVDISCARD_DEFAULT : AVDISCARD_ALL;
     }
+    return tried_unlisted;
   }
 
-  bool MuxerTakes(const AVCodecParameters& codec) const {
-    if (codec.codec_id == AV_CODEC_ID_NONE) return false;
-    return avformat_query_codec(output_context_->oformat, codec.codec_id, FF_COMPLIANCE_NORMAL) == 1;
+  enum class Fit { kListed, kUnlisted, kNever };
+  // A codec the muxer lists; one it does not (it may still take it by its tag); no codec at
+  // all (tmcd, GoPro's fdsc: FFmpeg knows no codec for them, no muxer copies them).
+  Fit MuxerFit(const AVCodecParameters& codec) const {
+    if (codec.codec_id == AV_CODEC_ID_NONE) return Fit::kNever;
+    const int listed =
+        avformat_query_codec(output_context_->oformat, codec.codec_id, FF_COMPLIANCE_NORMAL);
+    return listed == 1 ? Fit::kListed : Fit::kUnlisted;
   }
 
-  std::string TimecodeRemark(const AVStream& stream) const {
-    if (stream.codecpar->codec_tag != MKTAG('t', 'm', 'c', 'd')) return "";
-    if (!av_dict_get(video_out_->metadata, "timecode", nullptr, 0)) return "";
-    return " (the video's timecode tag is kept: MP4/MOV write their own tmcd track from it)";
+  // Trying an unlisted stream, a refusal is expected, and FFmpeg's complaint about it is
+  // silenced where the level is ours (QuietFfmpegLog).
+  int WriteHeader(bool expect_refusal) {
+    const int level = av_log_get_level();
+    const bool silence = expect_refusal && level == AV_LOG_ERROR;
+    if (silence) av_log_set_level(AV_LOG_FATAL);
+    const int result = avformat_write_header(output_context_.get(), nullptr);
+    if (silence) av_log_set_level(level);
+    return result;
+  }
+
+  // A timecode track has no codec FFmpeg copies, but the MP4/MOV muxer writes a new one from
+  // the video's timecode tag, which CopyVideoMetadata keeps.
+  std::string NotCopiedReason(const AVStream& stream) const {
+    const std::string muxer = output_context_->oformat->name;
+    const AVDictionaryEntry* timecode = av_dict_get(video_out_->metadata, "timecode", nullptr, 0);
+    if (stream.codecpar->codec_tag == MKTAG('t', 'm', 'c', 'd') && timecode) {
+      if (muxer == "mp4" || muxer == "mov") {
+        return ": written anew by the " + muxer + " muxer from the video's timecode tag (" +
+               timecode->value + ")";
+      }
+      return ": not copied, " + muxer + " cannot hold it (the video keeps its timecode tag)";
+    }
+    return ": not copied, " + muxer + " cannot hold it";
   }
 
   AVStream* AddCopy(const AVStream& in) {
-    AVStream* out = CheckAlloc(avformat_new_stream(output_context_.get(), nullptr), output_,
-                               "stream");
+    AVStream* out =
+        CheckAlloc(avformat_new_stream(output_context_.get(), nullptr), output_, "stream");
     Check(avcodec_parameters_copy(out->codecpar, in.codecpar), output_, "cannot copy a stream");
-    out->codecpar->codec_tag = 0;  // the muxer picks its own tag for the codec
+    out->codecpar->codec_tag = CopiedTag(*output_context_->oformat, *in.codecpar);
     out->time_base = in.time_base;
     out->disposition = in.disposition;
     av_dict_copy(&out->metadata, in.metadata, 0);
@@ -609,8 +681,6 @@ class VideoFileSinkImpl : public VideoFileSink {
       Check(avio_open(&output_context_->pb, partial_.c_str(), AVIO_FLAG_WRITE), output_,
             "cannot create the file");
     }
-    Check(avformat_write_header(output_context_.get(), nullptr), output_,
-          "cannot start the file");
   }
 
   // --- Frames ---
@@ -741,7 +811,7 @@ class VideoFileSinkImpl : public VideoFileSink {
   AVStream* video_out_ = nullptr;
   std::vector<AVStream*> copied_;  // by input stream index; nullptr: not copied
   std::vector<bool> passed_end_;   // by input stream index: a packet past the last frame seen
-  FramePtr packed_, yuv_;  // the frame as given (padded for swscale), and as encoded
+  FramePtr packed_, yuv_;          // the frame as given (padded for swscale), and as encoded
   PacketPtr packet_, pending_;
   Converter converter_;
   bool have_pending_ = false, input_done_ = false;

@@ -21,7 +21,8 @@ namespace {
 // An empty folder of its own for each test.
 std::filesystem::path TempDir() {
   const auto* test = ::testing::UnitTest::GetInstance()->current_test_info();
-  const auto dir = std::filesystem::temp_directory_path() / "unshake_video_file_test" / test->name();
+  const auto dir =
+      std::filesystem::temp_directory_path() / "unshake_video_file_test" / test->name();
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
@@ -153,15 +154,20 @@ TEST(VideoFileTest, RoundTripKeepsFramesTimestampsAndAudio) {
   ExpectSameClip(output, max, original, 35);
 }
 
-TEST(VideoFileTest, MkvAndTheMpeg4FallbackRoundTripToo) {
+// Matroska stores no frame count (it is estimated) and no data streams; MOV takes gpmd only
+// by its tag, not its codec.
+TEST(VideoFileTest, MkvAndMovWithTheMpeg4FallbackRoundTripToo) {
   UNSHAKE_REQUIRE_DATA(karma, "gopro_gpmf/karma.mp4");
   const auto source = OpenVideoFile(karma);
   const std::vector<VideoFrame> original = ReadFrames(*source, 8);
   const auto dir = TempDir();
-  WriteClip(dir / "out.mkv", karma, original);
+  const auto mkv = WriteClip(dir / "out.mkv", karma, original);
+  EXPECT_TRUE(NotesMention(*mkv, "gpmd"));
   ExpectSameClip(dir / "out.mkv", karma, original, 35);
-  WriteClip(dir / "out_mpeg4.mp4", karma, original, {.encoder = "mpeg4"});
-  ExpectSameClip(dir / "out_mpeg4.mp4", karma, original, 30);
+  const auto mov = WriteClip(dir / "out.mov", karma, original, {.encoder = "mpeg4"});
+  EXPECT_FALSE(NotesMention(*mov, "gpmd"));
+  EXPECT_EQ(SamplesOfTrack(dir / "out.mov", MKTAG('g', 'p', 'm', 'd')), 1);
+  ExpectSameClip(dir / "out.mov", karma, original, 35);
 }
 
 TEST(VideoFileTest, SinkWithoutCommitLeavesNoFile) {
@@ -174,6 +180,20 @@ TEST(VideoFileTest, SinkWithoutCommitLeavesNoFile) {
     for (const VideoFrame& frame : frames) sink->Write(frame);
   }
   EXPECT_TRUE(std::filesystem::is_empty(dir));
+}
+
+// Frames from an image pattern have no container time: they are placed at index / rate.
+TEST(VideoFileTest, FramesWithoutTimestampsGoAtIndexOverRate) {
+  UNSHAKE_REQUIRE_DATA(karma, "gopro_gpmf/karma.mp4");
+  const auto source = OpenVideoFile(karma);
+  std::vector<VideoFrame> frames = ReadFrames(*source, 3);
+  for (VideoFrame& frame : frames) frame.pts_ns = -1;
+  const auto output = TempDir() / "out.mp4";
+  WriteClip(output, karma, frames);
+  const auto reread = OpenVideoFile(output);
+  const std::vector<VideoFrame> back = ReadFrames(*reread, 10);
+  ASSERT_EQ(back.size(), 3u);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(back[i].pts_ns, i * 1001e9 / 30000, 1e3);
 }
 
 TEST(VideoFileTest, BadInputsThrowClearErrors) {

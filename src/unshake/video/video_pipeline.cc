@@ -79,15 +79,14 @@ class FrameRestorer {
     Require(!log_.gyro_rad_s().empty(), "video: the IMU log has no gyro samples");
     const Clock::time_point start = Clock::now();
     const Camera& camera = options_.camera;
+    if (self.frame.index < options_.first_frame ||
+        (options_.last_frame >= 0 && self.frame.index > options_.last_frame)) {
+      return PassThrough(self, totals, start, "outside --frames");
+    }
     // The log may start or end inside the clip (a GoPro's gyro starts a few ms after its first
     // frame): such frames use the neighbours it covers, or pass through.
     if (!Covers(self.exposure.start_ns, self.exposure.end_ns())) {
-      self.frame.linear.release();
-      ++totals.skipped;
-      return {{"frame", self.frame.index},
-              {"exposure_start_s", self.exposure.start_ns * 1e-9},
-              {"guard", {{"decision", "skipped"}, {"reason", "the IMU log does not cover this frame's exposure"}}},
-              {"seconds", SecondsSince(start)}};
+      return PassThrough(self, totals, start, "the IMU log does not cover this frame's exposure");
     }
     if (previous && !Covers(previous->exposure.start_ns, self.exposure.end_ns())) previous = nullptr, from_previous = nullptr;
     if (next && !Covers(self.exposure.start_ns, next->exposure.end_ns())) next = nullptr, to_next = nullptr;
@@ -122,14 +121,10 @@ class FrameRestorer {
       report["translation"] = {{"median_px_s", VectorJson(translation.median_px_s)},
                                {"max_exposure_shift_px", translation.MaxSpeedPxS() * exposure_s}};
     }
-    const bool in_range = self.frame.index >= options_.first_frame &&
-                          (options_.last_frame < 0 || self.frame.index <= options_.last_frame);
-    if (!in_range || GuardSkips(field, options_.guard)) {
+    if (GuardSkips(field, options_.guard)) {
       self.frame.linear.release();  // pass the stored frame through, bit for bit
       ++totals.skipped;
-      report["guard"] = in_range ? SkippedResult(self.frame.encoded, field, options_.guard).report
-                                 : nlohmann::json{{"decision", "skipped"}, {"reason", "outside --frames"}};
-      report["guard"].erase("regions");
+      report["guard"] = SkippedResult(self.frame.encoded, field, options_.guard).report;
       report["seconds"] = SecondsSince(start);
       return report;
     }
@@ -153,6 +148,17 @@ class FrameRestorer {
   }
 
  private:
+  // The stored frame goes out bit for bit.
+  static nlohmann::json PassThrough(WindowFrame& self, VideoResult& totals, Clock::time_point start,
+                                    const std::string& reason) {
+    self.frame.linear.release();
+    ++totals.skipped;
+    return {{"frame", self.frame.index},
+            {"exposure_start_s", self.exposure.start_ns * 1e-9},
+            {"guard", {{"decision", "skipped"}, {"reason", reason}}},
+            {"seconds", SecondsSince(start)}};
+  }
+
   // Whether the log covers [begin, end] of the camera clock.
   bool Covers(int64_t begin_ns, int64_t end_ns) const { return log_begin_ns_ <= begin_ns && end_ns <= log_end_ns_; }
 
@@ -192,7 +198,14 @@ VideoResult DeblurVideo(FrameSource& source, const FrameTiming& timing, const Im
     if (!source.Read(w.frame)) return false;
     w.grey = GreyForFlow(w.frame.linear);
     w.exposure = FrameExposure(timing(w.frame), options.camera);
-    if (!window.empty()) flows.push_back(ComputePairFlow(window.back().grey, w.grey, options.flow));
+    // Frames outside --frames pass through: only their restored neighbours need their flow.
+    const auto restored = [&](int index) {
+      return index >= options.first_frame && (options.last_frame < 0 || index <= options.last_frame);
+    };
+    if (!window.empty()) {
+      const bool needed = options.translation_from_flow && (restored(w.frame.index) || restored(w.frame.index - 1));
+      flows.push_back(needed ? ComputePairFlow(window.back().grey, w.grey, options.flow) : PairFlow{});
+    }
     window.push_back(std::move(w));
     return true;
   };
@@ -204,8 +217,8 @@ VideoResult DeblurVideo(FrameSource& source, const FrameTiming& timing, const Im
     WindowFrame& frame = window[self];
     const WindowFrame* previous = self > 0 ? &window[self - 1] : nullptr;
     const WindowFrame* next = self + 1 < window.size() ? &window[self + 1] : nullptr;
-    const PairFlow* from_previous = self > 0 ? &flows[self - 1] : nullptr;
-    const PairFlow* to_next = next ? &flows[self] : nullptr;
+    const PairFlow* from_previous = self > 0 && !flows[self - 1].forward.empty() ? &flows[self - 1] : nullptr;
+    const PairFlow* to_next = next && !flows[self].forward.empty() ? &flows[self] : nullptr;
     result.report["frames"].push_back(restorer.Restore(frame, previous, next, from_previous, to_next, result));
     sink.Write(frame.frame);
     ++result.frames;
