@@ -14,7 +14,6 @@
 #include <string>
 
 #include "unshake/image/image_io.h"
-#include "unshake/guard/sharpness.h"
 #include "unshake/image/metrics.h"
 #include "unshake/sensor/imu_readers.h"
 #include "unshake/sim/video_sim.h"
@@ -29,7 +28,7 @@ struct Flags {
   double gyro_start_s = 30, speed_m_s = 1.5, depth_m = 2.75, exposure_s = 0.02, noise = 0.003;
   std::string method = "hl";
   int iterations = -1, tile_px = 80;
-  bool guard = true, regions = false;
+  bool guard = true;
   std::string save;
 };
 
@@ -50,7 +49,7 @@ Flags Parse(int argc, char** argv) {
     else if (a == "--tile-px") f.tile_px = std::stoi(next());
     else if (a == "--no-guard") f.guard = false;
     else if (a == "--save") f.save = next();
-    else if (a == "--regions") f.regions = true;
+
     else {
       std::fprintf(stderr, "unknown flag %s\n", a.c_str());
       std::exit(2);
@@ -70,38 +69,16 @@ Run Measure(const char* name, const std::vector<SimulatedFrame>& clip, const std
   auto source = MemoryFrameSource(blurred);
   MemoryFrameSink sink;
   const VideoResult result = DeblurVideo(*source, TimingFromTable(times), log, options, sink);
-  std::vector<cv::Mat> restored_unguarded;
-  if (options.report_regions) {  // the same restoration without the guard, for per-region gains
-    VideoOptions unguarded = options;
-    unguarded.guard.enabled = false;
-    unguarded.report_regions = false;
-    auto again = MemoryFrameSource(blurred);
-    MemoryFrameSink all;
-    DeblurVideo(*again, TimingFromTable(times), log, unguarded, all);
-    restored_unguarded = all.frames;
-  }
+
   Run run;
   for (std::size_t i = 0; i < clip.size(); ++i) {
     const double before = Psnr(clip[i].sharp, QuantizeLikeFile(clip[i].blurred));
     const double after = Psnr(clip[i].sharp, sink.frames[i]);
     const auto& r = result.report["frames"][i];
-    std::printf("%s frame %2zu blur %5.1f px shift %5.2f px  %6.2f -> %6.2f dB (%+.2f)  %s %.3f\n", name, i,
+    std::printf("%s frame %2zu blur %5.1f px shift %5.2f px  %6.2f -> %6.2f dB (%+.2f)  %s\n", name, i,
                 r["blur_px"].get<double>(),
-                r.contains("translation") ? r["translation"]["median_px_s"][0].get<double>() * 0.02 : 0.0,
-                before, after, after - before, r["guard"]["decision"].get<std::string>().c_str(),
-                r["guard"].value("mean_evidence", 0.0));
-    if (r["guard"].contains("regions")) {
-      for (const auto& g : r["guard"]["regions"]) {
-        if (!g["measured"].get<bool>()) continue;
-        const cv::Rect p(g["patch"][0], g["patch"][1], g["patch"][2], g["patch"][3]);
-        const double gain = Psnr(clip[i].sharp(p), restored_unguarded[i](p)) -
-                            Psnr(clip[i].sharp(p), QuantizeLikeFile(clip[i].blurred)(p));
-        const double sparsity_ratio = GradientSparsity(restored_unguarded[i](p)) /
-                                      GradientSparsity(QuantizeLikeFile(clip[i].blurred)(p));
-        std::printf("REG %s %.4f %.4f %+.2f %.4f\n", name, g["evidence"].get<double>(), g["cost_margin"].get<double>(),
-                    gain, sparsity_ratio);
-      }
-    }
+                r.contains("translation") ? r["translation"]["max_exposure_shift_px"].get<double>() : 0.0,
+                before, after, after - before, r["guard"]["decision"].get<std::string>().c_str());
     run.mean_gain += (after - before) / clip.size();
     run.min_gain = std::min(run.min_gain, after - before);
     if (!save.empty() && i == clip.size() / 2) {
@@ -142,8 +119,6 @@ int Main(int argc, char** argv) {
   if (f.iterations >= 0) options.deconv.iterations = f.iterations;
   options.tile_px = f.tile_px;
   options.guard.enabled = f.guard;
-  options.report_regions = f.regions;
-  if (f.regions) options.guard.check_evidence = true;  // to measure it
   VideoOptions rotation_only = options;
   rotation_only.translation_from_flow = false;
   const Run base = Measure("rotation-only", frames, times, log, rotation_only, f.save);

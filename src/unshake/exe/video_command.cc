@@ -185,8 +185,8 @@ void RunVideo(const VideoArgs& a) {
     throw;
   }
   const auto& s = result.report["summary"];
-  std::fprintf(stderr, "unshake: %d frames (%d deblurred, %d partly, %d kept, %d skipped) at %.1f frames/s\n",
-               result.frames, result.restored, result.partial, result.kept_input, result.skipped,
+  std::fprintf(stderr, "unshake: %d frames (%d deblurred, %d passed through) at %.1f frames/s\n",
+               result.frames, result.restored, result.skipped,
                s["frames_per_s"].get<double>());
   for (const auto& w : warnings) std::fprintf(stderr, "unshake: warning: %s\n", w.c_str());
 }

@@ -1,54 +1,42 @@
 // The guard: never a result worse than the input where the kernels cannot be trusted.
 //
-// Two rules (docs/guard.md has the measurements behind each threshold):
-//  1. skip: where the predicted blur is below `skip_below_px` nothing is restored and the
+// Two rules, both decided before restoring (docs/guard.md has the measurements behind each):
+//  1. skip: where the predicted blur is below `skip_below_px`, nothing is restored and the
 //     output is the input, pixel for pixel;
-//  2. evidence: per region, the input must show the blur its kernel predicts (blur_evidence.h).
-//     Regions with evidence keep the deblurred result, regions without keep the input, and the
-//     weights between them are interpolated between region centres, so there are no seams.
+//  2. the log (photo): the log must explain the photo's blur better at the given time than at
+//     other moments (log_consistency.h); where it does not, the input is kept.
 #pragma once
 
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <string>
 
+#include "unshake/guard/log_consistency.h"
 #include "unshake/kernel/kernel_field.h"
 
 namespace unshake {
 
 struct GuardOptions {
   bool enabled = true;
-  double skip_below_px = 1.5;  // the longest kernel's extent, less one pixel
-  bool check_evidence = true;  // rule 2
-  // Evidence (nats per frequency) at and above which a region is trusted fully, and at and below
-  // which the input is kept there; linear between.
-  double trust_evidence = 0.10;
-  double distrust_evidence = 0.02;
-  int max_regions = 4;  // per axis
+  double skip_below_px = 1.5;  // PredictedBlurPx
+  bool check_log = true;       // rule 2
+  LogConsistencyOptions log;
 
   void Validate() const;
 };
 
-// The blur the field predicts: the largest kernel extent (support above 1% of its peak) less
-// one pixel; a still camera gives 0–1.
+// The length of the line blur with the same spread as `kernel` along its main axis:
+// sqrt(12·(λmax − 1/6)), λmax the covariance's largest eigenvalue less the bilinear splat's.
+double KernelBlurPx(const cv::Mat& kernel);
+// The largest KernelBlurPx over the field.
 double PredictedBlurPx(const KernelField& field);
 
 // Whether rule 1 applies (then nothing needs restoring).
 bool GuardSkips(const KernelField& field, const GuardOptions& options);
 
-struct GuardResult {
-  cv::Mat output;            // linear, the input's size and type
-  std::string decision;      // "deblurred", "partial", "kept-input", "skipped"
-  std::string reason;
-  double deblurred_fraction = 0;  // of the frame's area, by weight
-  nlohmann::json report;     // decision, reason, measures, regions
-};
-
-// The skipped result: the input itself.
-GuardResult SkippedResult(const cv::Mat& blurred, const KernelField& field, const GuardOptions& options);
-
-// Rule 2 on a restoration of `blurred` with `field`; `noise_sigma` in linear light.
-GuardResult GuardRestoration(const cv::Mat& blurred, const cv::Mat& restored, const KernelField& field,
-                             double noise_sigma, const GuardOptions& options);
+// The report's "guard" entry for each outcome.
+nlohmann::json SkippedReport(const KernelField& field, const GuardOptions& options);
+nlohmann::json KeptInputReport(const KernelField& field, const LogConsistency& log);
+nlohmann::json DeblurredReport(const KernelField& field, const LogConsistency& log, const GuardOptions& options);
 
 }  // namespace unshake

@@ -34,4 +34,21 @@ static cv::Mat Apply(const cv::Mat& in) {
 cv::Mat SrgbToLinear(const cv::Mat& srgb) { return Apply<SrgbToLinear>(srgb); }
 cv::Mat LinearToSrgb(const cv::Mat& linear) { return Apply<LinearToSrgb>(linear); }
 
+cv::Mat EncodedToLinear(const cv::Mat& encoded) {
+  Require(encoded.depth() == CV_8U || encoded.depth() == CV_16U, "EncodedToLinear needs a CV_8U or CV_16U image");
+  if (encoded.depth() == CV_16U) {
+    cv::Mat unit;
+    encoded.convertTo(unit, CV_MAKETYPE(CV_32F, encoded.channels()), 1.0 / 65535);
+    return SrgbToLinear(unit);
+  }
+  static const cv::Mat table = [] {
+    cv::Mat unit(1, 256, CV_32F);
+    for (int i = 0; i < 256; ++i) unit.at<float>(i) = SrgbToLinear(i / 255.0f);
+    return unit;
+  }();
+  cv::Mat linear;
+  cv::LUT(encoded, table, linear);
+  return linear;
+}
+
 }  // namespace unshake

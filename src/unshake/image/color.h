@@ -12,4 +12,8 @@ float LinearToSrgb(float v);
 cv::Mat SrgbToLinear(const cv::Mat& srgb);
 cv::Mat LinearToSrgb(const cv::Mat& linear);
 
+// An image as stored (CV_8U or CV_16U sRGB, 1 or 3 channels) to linear CV_32F: 8-bit through a
+// table of the 256 values (a powf per sample costs more than decoding a video frame).
+cv::Mat EncodedToLinear(const cv::Mat& encoded);
+
 }  // namespace unshake

@@ -6,6 +6,7 @@
 
 #include "unshake/calib/kernel_refinement.h"
 #include "unshake/calib/rotation_centre.h"
+#include "unshake/guard/log_consistency.h"
 #include "unshake/kernel/psf.h"
 #include "unshake/motion/camera_motion.h"
 #include "unshake/util/errors.h"
@@ -157,14 +158,6 @@ nlohmann::json CalibrateRotationCentre(const cv::Mat& blurred, const ImuLog& log
 }
 }  // namespace
 
-GuardOptions PhotoOptions::PhotoGuard() {
-  // The thresholds measured on video frames and photos (docs/guard.md).
-  GuardOptions g;
-  g.trust_evidence = -0.4;
-  g.distrust_evidence = -0.8;
-  return g;
-}
-
 PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOptions& options) {
   Require(blurred.cols == options.camera.width && blurred.rows == options.camera.height,
           "photo size differs from the camera's (use CameraForImage)");
@@ -239,22 +232,30 @@ PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOp
                   {"regions", r.summary.regions}, {"weight_change", r.summary.weight_change},
                   {"mean_cost_change", r.summary.mean_cost_change}};
   }
+  // The guard decides before restoring (guard/guard.h): a blur too small to restore, or a log
+  // that does not explain the photo, leaves the input as it is.
   nlohmann::json guard;
-  if (GuardSkips(result.field, options.guard)) {
-    const GuardResult skipped = SkippedResult(blurred, result.field, options.guard);
-    result.latent = skipped.output;
-    guard = skipped.report;
+  LogConsistency consistency;
+  const bool skip = GuardSkips(result.field, options.guard);
+  if (!skip && options.guard.enabled && options.guard.check_log) {
+    timer.Start("guard");
+    consistency = CheckLogConsistency(blurred, log, options.camera, options.exposure, options.gyro_bias_rad_s,
+                                      options.guard.log);
+  }
+  if (skip) {
+    result.latent = blurred.clone();
+    guard = SkippedReport(result.field, options.guard);
+  } else if (consistency.measured && !consistency.consistent) {
+    result.latent = blurred.clone();
+    guard = KeptInputReport(result.field, consistency);
   } else {
     timer.Start("restore");
     DeconvOptions deconv = options.deconv;
     deconv.progress = options.progress;
     DeconvResult restored = DeconvolveField(blurred, restore_field, deconv);
     result.deconv = restored.summary;
-    timer.Start("guard");
-    GuardResult guarded = GuardRestoration(blurred, restored.latent, restore_field,
-                                           result.deconv.noise_sigma, options.guard);
-    result.latent = std::move(guarded.output);
-    guard = std::move(guarded.report);
+    result.latent = std::move(restored.latent);
+    guard = DeblurredReport(result.field, consistency, options.guard);
   }
   timer.Stop();
   const DeconvSummary& d = result.deconv;

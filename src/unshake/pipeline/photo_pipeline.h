@@ -38,9 +38,8 @@ struct PhotoOptions {
   bool refine = false;
   KernelRefinementOptions refinement;
   // Never worse than the input (guard/guard.h): skip a blur too small to restore, keep the input
-  // where it does not show the blur its kernel predicts; the report then has "guard".
-  GuardOptions guard = PhotoGuard();
-  static GuardOptions PhotoGuard();
+  // where the log does not explain the photo's blur.
+  GuardOptions guard;
 };
 
 struct PhotoResult {

@@ -17,13 +17,6 @@ const std::regex kPattern(R"(^([^%]|%%)*%0?[0-9]?d([^%]|%%)*$)");
 
 constexpr int kMaxFrames = 1000000;
 
-cv::Mat ToLinear(const cv::Mat& encoded) {
-  cv::Mat unit;
-  const double scale = encoded.depth() == CV_16U ? 1.0 / 65535 : encoded.depth() == CV_8U ? 1.0 / 255 : 1.0;
-  encoded.convertTo(unit, encoded.channels() == 1 ? CV_32FC1 : CV_32FC3, scale);
-  return SrgbToLinear(unit);
-}
-
 class PatternSource : public FrameSource {
  public:
   PatternSource(std::string pattern, int first, int count, cv::Size size)
@@ -38,7 +31,7 @@ class PatternSource : public FrameSource {
     if (frame.encoded.size() != size_) {
       throw IoError(path.string(), "frame size differs from the first frame's");
     }
-    frame.linear = ToLinear(frame.encoded);
+    frame.linear = EncodedToLinear(frame.encoded);
     frame.index = next_++;
     frame.pts_ns = -1;
     return true;
@@ -134,7 +127,7 @@ class MemorySource : public FrameSource {
   bool Read(VideoFrame& frame) override {
     if (next_ >= frames_.size()) return false;
     frame.encoded = EncodeForWriting(frames_[next_], {});
-    frame.linear = ToLinear(frame.encoded);
+    frame.linear = EncodedToLinear(frame.encoded);
     frame.index = static_cast<int>(next_++);
     return true;
   }
@@ -151,7 +144,7 @@ std::unique_ptr<FrameSource> MemoryFrameSource(std::vector<cv::Mat> linear_frame
 
 void MemoryFrameSink::Write(const VideoFrame& frame) {
   passed_through.push_back(frame.linear.empty());
-  frames.push_back(frame.linear.empty() ? ToLinear(frame.encoded) : QuantizeLikeFile(frame.linear));
+  frames.push_back(frame.linear.empty() ? EncodedToLinear(frame.encoded) : QuantizeLikeFile(frame.linear));
 }
 
 }  // namespace unshake

@@ -221,20 +221,6 @@ class Converter {
   Key key_;
 };
 
-// 8-bit sRGB → linear as frame_io does it (scale to [0, 1], SrgbToLinear), through a table of
-// the 256 values: a powf per sample costs more than decoding the frame.
-cv::Mat EncodedToLinear(const cv::Mat& encoded) {
-  static const cv::Mat table = [] {
-    cv::Mat levels(1, 256, CV_8U), unit;
-    for (int i = 0; i < 256; ++i) levels.at<uint8_t>(i) = static_cast<uint8_t>(i);
-    levels.convertTo(unit, CV_32F, 1.0 / 255);
-    return SrgbToLinear(unit);
-  }();
-  cv::Mat linear;
-  cv::LUT(encoded, table, linear);
-  return linear;
-}
-
 // A frame of FFmpeg's own allocation: rows aligned and padded, since swscale's SIMD reads up
 // to 16 bytes past a row's end (valgrind catches it on an 854-pixel-wide cv::Mat).
 FramePtr PaddedFrame(AVPixelFormat format, cv::Size size, const std::filesystem::path& path) {

@@ -6,7 +6,6 @@
 #include <opencv2/imgproc.hpp>
 #include <optional>
 
-#include "unshake/image/color.h"
 #include "unshake/motion/camera_motion.h"
 #include "unshake/pipeline/photo_pipeline.h"
 #include "unshake/restore/noise.h"
@@ -26,9 +25,9 @@ DeconvOptions VideoOptions::FastVideoDeconv() {
   return d;
 }
 
-GuardOptions VideoOptions::LenientVideoGuard() {
+GuardOptions VideoOptions::VideoGuard() {
   GuardOptions g;
-  g.check_evidence = false;
+  g.check_log = false;  // a clip's frames share one log: the clip's clock is checked once (not yet)
   return g;
 }
 
@@ -53,12 +52,16 @@ Exposure FrameExposure(const FrameTime& t, const Camera& camera) {
   return e;
 }
 
-cv::Mat GreyForFlow(const cv::Mat& linear) {
-  cv::Mat grey = linear;
-  if (linear.channels() == 3) cv::cvtColor(linear, grey, cv::COLOR_BGR2GRAY);
-  cv::Mat srgb = LinearToSrgb(grey), out;
-  srgb.convertTo(out, CV_8U, 255.0);
-  return out;
+// The flow's input: the stored (sRGB) frame's luminance, 8-bit.
+cv::Mat GreyForFlow(const cv::Mat& encoded) {
+  cv::Mat eight = encoded, grey;
+  if (encoded.depth() == CV_16U) encoded.convertTo(eight, CV_MAKETYPE(CV_8U, encoded.channels()), 1.0 / 257);
+  if (eight.channels() == 3) {
+    cv::cvtColor(eight, grey, cv::COLOR_BGR2GRAY);
+  } else {
+    grey = eight;
+  }
+  return grey;
 }
 
 nlohmann::json VectorJson(const Eigen::Vector2d& v) { return {v.x(), v.y()}; }
@@ -124,25 +127,18 @@ class FrameRestorer {
     if (GuardSkips(field, options_.guard)) {
       self.frame.linear.release();  // pass the stored frame through, bit for bit
       ++totals.skipped;
-      report["guard"] = SkippedResult(self.frame.encoded, field, options_.guard).report;
+      report["guard"] = SkippedReport(field, options_.guard);
       report["seconds"] = SecondsSince(start);
       return report;
     }
     DeconvOptions deconv = options_.deconv;
     deconv.noise_sigma = deconv.noise_sigma >= 0 ? deconv.noise_sigma : EstimateNoiseSigma(self.frame.linear);
-    const DeconvResult restored = DeconvolveField(self.frame.linear, field, deconv);
-    GuardResult guard = GuardRestoration(self.frame.linear, restored.latent, field, deconv.noise_sigma, options_.guard);
-    if (guard.decision == "kept-input") {
-      self.frame.linear.release();
-      ++totals.kept_input;
-    } else {
-      self.frame.linear = guard.output;
-      ++(guard.decision == "partial" ? totals.partial : totals.restored);
-    }
-    if (!options_.report_regions) guard.report.erase("regions");
+    DeconvResult restored = DeconvolveField(self.frame.linear, field, deconv);
+    self.frame.linear = std::move(restored.latent);
+    ++totals.restored;
     report["method"] = MethodName(restored.summary.method);
     report["noise_sigma"] = deconv.noise_sigma;
-    report["guard"] = guard.report;
+    report["guard"] = DeblurredReport(field, {}, options_.guard);
     report["seconds"] = SecondsSince(start);
     return report;
   }
@@ -196,7 +192,7 @@ VideoResult DeblurVideo(FrameSource& source, const FrameTiming& timing, const Im
   auto read_one = [&]() -> bool {
     WindowFrame w;
     if (!source.Read(w.frame)) return false;
-    w.grey = GreyForFlow(w.frame.linear);
+    w.grey = GreyForFlow(w.frame.encoded);
     w.exposure = FrameExposure(timing(w.frame), options.camera);
     // Frames outside --frames pass through: only their restored neighbours need their flow.
     const auto restored = [&](int index) {
@@ -236,8 +232,6 @@ VideoResult DeblurVideo(FrameSource& source, const FrameTiming& timing, const Im
   result.seconds = SecondsSince(start);
   result.report["summary"] = {{"frames", result.frames},
                               {"restored", result.restored},
-                              {"partial", result.partial},
-                              {"kept_input", result.kept_input},
                               {"skipped", result.skipped},
                               {"seconds", result.seconds},
                               {"frames_per_s", result.frames / std::max(result.seconds, 1e-9)}};

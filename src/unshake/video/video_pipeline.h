@@ -27,22 +27,20 @@ struct VideoOptions {
   FlowTranslationOptions flow;
   int tile_px = 80;  // kernel and translation tiles (finer where the rotation needs it)
   DeconvOptions deconv = FastVideoDeconv();
-  GuardOptions guard = LenientVideoGuard();
+  GuardOptions guard = VideoGuard();
   // Frames [first_frame, last_frame] are restored (last < 0: to the end); the others pass
   // through untouched.
   int first_frame = 0, last_frame = -1;
-  bool report_regions = false;  // the guard's per-region measures in each frame's report
   ProgressCallback progress;
 
   // The restoration the video job uses by default: measured in docs/video.md.
   static DeconvOptions FastVideoDeconv();
-  // The guard for video: the skip rule only. On walking clips the flow's translation makes the
-  // kernels right, and the blur evidence cost more gain than it saved (docs/guard.md).
-  static GuardOptions LenientVideoGuard();
+  // The guard for video: the skip rule (docs/guard.md).
+  static GuardOptions VideoGuard();
 };
 
 struct VideoResult {
-  int frames = 0, restored = 0, skipped = 0, kept_input = 0, partial = 0;
+  int frames = 0, restored = 0, skipped = 0;
   double seconds = 0;
   nlohmann::json report;  // {"frames": [...per frame...], "summary": {...}}
 };

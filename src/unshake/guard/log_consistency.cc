@@ -1,0 +1,47 @@
+#include "unshake/guard/log_consistency.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "unshake/calib/blur_objective.h"
+
+namespace unshake {
+
+LogConsistency CheckLogConsistency(const cv::Mat& blurred, const ImuLog& log, const Camera& camera,
+                                   const Exposure& exposure, const Eigen::Vector3d& gyro_bias_rad_s,
+                                   const LogConsistencyOptions& options) {
+  LogConsistency r;
+  const BlurObjective objective(blurred, log, camera, exposure);
+  if (objective.patches() == 0) return r;
+  MotionParameters p;
+  p.time_offset_ns = camera.time_offset_ns;
+  p.gyro_bias_rad_s = gyro_bias_rad_s;
+  p.readout_ns = exposure.readout_ns;
+  p.cam_from_imu = camera.cam_from_imu;
+  r.cost_at_given = objective.Cost(p);
+  if (!std::isfinite(r.cost_at_given)) return r;
+  r.best_cost = r.worst_cost = r.cost_at_given;
+  r.best_far_cost = std::numeric_limits<double>::infinity();
+  std::vector<double> costs = {r.cost_at_given};
+  for (double shift_ms : options.shifts_ms) {
+    MotionParameters q = p;
+    q.time_offset_ns = p.time_offset_ns + static_cast<int64_t>(std::llround(shift_ms * 1e6));
+    if (q.time_offset_ns < objective.MinOffsetNs() || q.time_offset_ns > objective.MaxOffsetNs()) continue;
+    const double cost = objective.Cost(q);
+    if (!std::isfinite(cost)) continue;
+    costs.push_back(cost);
+    if (std::fabs(shift_ms) >= options.far_shift_ms) r.best_far_cost = std::min(r.best_far_cost, cost);
+    if (cost < r.best_cost) r.best_cost = cost, r.best_shift_ms = shift_ms;
+    r.worst_cost = std::max(r.worst_cost, cost);
+  }
+  if (costs.size() < 3) return r;
+  std::nth_element(costs.begin(), costs.begin() + costs.size() / 2, costs.end());
+  r.median_cost = costs[costs.size() / 2];
+  r.measured = true;
+  r.consistent = !std::isfinite(r.best_far_cost) ||
+                 r.cost_at_given <= r.best_far_cost + options.tolerance * std::max(0.0, r.median_cost - r.best_far_cost);
+  return r;
+}
+
+}  // namespace unshake
