@@ -6,13 +6,14 @@
 //
 //   build/bench/video_bench [--frames N] [--texture kodimNN] [--gyro-start S] [--speed M_S]
 //       [--depth M] [--exposure S] [--noise SIGMA] [--method hl|gauss|wiener] [--iterations N]
-//       [--tile-px N] [--no-guard] [--save DIR]
+//       [--tile-px N] [--luma-chroma|--per-channel] [--boundary] [--cg N] [--no-guard] [--save DIR] [--write-clip DIR]
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <string>
 
+#include "unshake/image/color.h"
 #include "unshake/image/image_io.h"
 #include "unshake/image/metrics.h"
 #include "unshake/sensor/imu_readers.h"
@@ -27,10 +28,39 @@ struct Flags {
   std::string texture = "kodim08";
   double gyro_start_s = 30, speed_m_s = 1.5, depth_m = 2.75, exposure_s = 0.02, noise = 0.003;
   std::string method = "hl";
-  int iterations = -1, tile_px = 80;
-  bool guard = true;
+  int iterations = -1, tile_px = 160, cg = -1;
+  bool guard = true, luma_chroma = false, per_channel = false, boundary = false;
   std::string save;
+  std::string write_clip;  // writes frame%03d.png, times.csv, camera.json, gyro.csv here and stops
 };
+
+// The clip as a user gives it to `unshake video` (the judged form), with its truth.
+void WriteClip(const std::string& dir, const std::vector<SimulatedFrame>& frames, const Camera& camera,
+               const ImuLog& log, int64_t begin_ns, int64_t end_ns) {
+  std::FILE* times = std::fopen((dir + "/times.csv").c_str(), "w");
+  std::fprintf(times, "frame,exposure_start_s,exposure_s\n");
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    char name[64];
+    std::snprintf(name, sizeof name, "/frame%03zu.png", i);
+    WriteImage(dir + name, frames[i].blurred);
+    std::snprintf(name, sizeof name, "/sharp%03zu.png", i);
+    WriteImage(dir + name, frames[i].sharp);
+    std::fprintf(times, "%zu,%.9f,%.9f\n", i, frames[i].exposure.start_ns * 1e-9, frames[i].exposure.duration_ns * 1e-9);
+  }
+  std::fclose(times);
+  std::FILE* cam = std::fopen((dir + "/camera.json").c_str(), "w");
+  std::fprintf(cam, "{\"width\": %d, \"height\": %d, \"fx\": %.3f, \"readout_s\": %.6f}\n", camera.width,
+               camera.height, camera.fx, camera.readout_ns * 1e-9);
+  std::fclose(cam);
+  std::FILE* gyro = std::fopen((dir + "/gyro.csv").c_str(), "w");
+  std::fprintf(gyro, "t,gx,gy,gz\n");
+  const SensorSeries& g = log.gyro_rad_s();
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    if (g.t_ns[i] < begin_ns || g.t_ns[i] > end_ns) continue;
+    std::fprintf(gyro, "%.9f,%.9g,%.9g,%.9g\n", g.t_ns[i] * 1e-9, g.values[i].x(), g.values[i].y(), g.values[i].z());
+  }
+  std::fclose(gyro);
+}
 
 Flags Parse(int argc, char** argv) {
   Flags f;
@@ -48,7 +78,12 @@ Flags Parse(int argc, char** argv) {
     else if (a == "--iterations") f.iterations = std::stoi(next());
     else if (a == "--tile-px") f.tile_px = std::stoi(next());
     else if (a == "--no-guard") f.guard = false;
+    else if (a == "--luma-chroma") f.luma_chroma = true;
+    else if (a == "--per-channel") f.per_channel = true;
+    else if (a == "--boundary") f.boundary = true;
+    else if (a == "--cg") f.cg = std::stoi(next());
     else if (a == "--save") f.save = next();
+    else if (a == "--write-clip") f.write_clip = next();
 
     else {
       std::fprintf(stderr, "unknown flag %s\n", a.c_str());
@@ -72,8 +107,10 @@ Run Measure(const char* name, const std::vector<SimulatedFrame>& clip, const std
 
   Run run;
   for (std::size_t i = 0; i < clip.size(); ++i) {
-    const double before = Psnr(clip[i].sharp, QuantizeLikeFile(clip[i].blurred));
-    const double after = Psnr(clip[i].sharp, sink.frames[i]);
+    // On the stored (sRGB) code values, as `unshake eval` and image-quality tools measure.
+    const cv::Mat sharp = LinearToSrgb(QuantizeLikeFile(clip[i].sharp));
+    const double before = Psnr(sharp, LinearToSrgb(QuantizeLikeFile(clip[i].blurred)));
+    const double after = Psnr(sharp, LinearToSrgb(sink.frames[i]));
     const auto& r = result.report["frames"][i];
     std::printf("%s frame %2zu blur %5.1f px shift %5.2f px  %6.2f -> %6.2f dB (%+.2f)  %s\n", name, i,
                 r["blur_px"].get<double>(),
@@ -111,6 +148,12 @@ int Main(int argc, char** argv) {
       log, SecondsToNs(clip.first_exposure_start_s) - 100000000,
       SecondsToNs(clip.first_exposure_start_s + (f.frames + 1) / clip.frame_rate_hz), {});
   const std::vector<SimulatedFrame> frames = SimulateWalkingClip(texture, rotation, camera, clip);
+  if (!f.write_clip.empty()) {
+    WriteClip(f.write_clip, frames, camera, log, SecondsToNs(clip.first_exposure_start_s) - 500000000,
+              SecondsToNs(clip.first_exposure_start_s + (f.frames + 1) / clip.frame_rate_hz) + 500000000);
+    std::printf("wrote %d frames to %s\n", f.frames, f.write_clip.c_str());
+    return 0;
+  }
   std::vector<FrameTime> times;
   for (const auto& fr : frames) times.push_back({fr.exposure.start_ns, fr.exposure.duration_ns, fr.exposure.readout_ns});
   VideoOptions options;
@@ -118,6 +161,10 @@ int Main(int argc, char** argv) {
   options.deconv.method = ParseDeconvMethod(f.method);
   if (f.iterations >= 0) options.deconv.iterations = f.iterations;
   options.tile_px = f.tile_px;
+  if (f.luma_chroma) options.deconv.colour = DeconvColour::kLumaChroma;
+  if (f.per_channel) options.deconv.colour = DeconvColour::kPerChannel;
+  if (f.boundary) options.deconv.unknown_boundary = true;
+  if (f.cg >= 0) options.deconv.cg_iterations = f.cg;
   options.guard.enabled = f.guard;
   VideoOptions rotation_only = options;
   rotation_only.translation_from_flow = false;

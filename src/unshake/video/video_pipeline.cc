@@ -21,7 +21,10 @@ DeconvOptions VideoOptions::FastVideoDeconv() {
   d.iterations = 3;
   d.hl_polish = 0;
   d.hl_refill = 0;
-  d.unknown_boundary = false;
+  // The frame's edges with the masked (unknown-boundary) data term, one CG step.
+  d.unknown_boundary = true;
+  d.cg_iterations = 1;
+  d.colour = DeconvColour::kPerChannel;
   return d;
 }
 

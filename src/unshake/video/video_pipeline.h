@@ -25,7 +25,7 @@ struct VideoOptions {
   // Where the translation comes from: the flow (GyroDVD's model) or nothing (rotation only).
   bool translation_from_flow = true;
   FlowTranslationOptions flow;
-  int tile_px = 80;  // kernel and translation tiles (finer where the rotation needs it)
+  int tile_px = 160;  // kernel and translation tiles (finer where the rotation needs it)
   DeconvOptions deconv = FastVideoDeconv();
   GuardOptions guard = VideoGuard();
   // Frames [first_frame, last_frame] are restored (last < 0: to the end); the others pass
