@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "unshake/kernel/psf.h"
 #include "unshake/util/errors.h"
@@ -20,9 +21,9 @@ cv::Size VideoTileGrid(const CameraMotion& rotation, const Camera& camera, const
   return {std::max(rotation_grid.width, by_size_x), std::max(rotation_grid.height, by_size_y)};
 }
 
-KernelField BuildVideoKernelField(const CameraMotion& rotation, const Camera& camera,
-                                  const Exposure& exposure, cv::Size grid,
-                                  const TranslationField& translation) {
+std::vector<Trajectory> VideoTrajectories(const CameraMotion& rotation, const Camera& camera,
+                                          const Exposure& exposure, cv::Size grid,
+                                          const TranslationField& translation) {
   const bool translating = !translation.velocity_px_s.empty();
   Require(!translating || (translation.tiles_x == grid.width && translation.tiles_y == grid.height),
           "video: the translation field is not on the kernel grid");
@@ -31,13 +32,13 @@ KernelField BuildVideoKernelField(const CameraMotion& rotation, const Camera& ca
                            std::vector<cv::Mat>(grid.area(), cv::Mat::ones(1, 1, CV_32F)));
   const int64_t t_ref = exposure.reference_ns();
   constexpr double kMaxStepPx = 0.25;
-  std::vector<cv::Mat> kernels(grid.area());
+  constexpr int kProbe = 32;
+  std::vector<Trajectory> trajectories(grid.area());
 #pragma omp parallel for schedule(dynamic)
   for (int i = 0; i < grid.area(); ++i) {
     const int tx = i % grid.width, ty = i / grid.width;
     const Eigen::Vector2d p = layout.TileCentre(tx, ty);
     const Eigen::Vector2d v = translating ? translation.at(tx, ty) : Eigen::Vector2d::Zero();
-    constexpr int kProbe = 32;
     const double translation_px = v.norm() * exposure.duration_ns * 1e-9;
     const double probe_step = PixelTrajectory(rotation, camera, exposure, p, kProbe).MaxStepPx() +
                               translation_px / kProbe;
@@ -50,9 +51,38 @@ KernelField BuildVideoKernelField(const CameraMotion& rotation, const Camera& ca
           (row_start - t_ref + (j + 0.5) / samples * static_cast<double>(exposure.duration_ns)) * 1e-9;
       t.displacement_px[j] += v * t_s;
     }
-    kernels[i] = RasterizePsf(t);
+    trajectories[i] = std::move(t);
   }
+  return trajectories;
+}
+
+double MaxExtentPx(const std::vector<Trajectory>& trajectories) {
+  double extent = 0;
+  for (const Trajectory& t : trajectories) {
+    const double e = t.MaxExtentPx();
+    if (!std::isfinite(e)) return std::numeric_limits<double>::infinity();
+    extent = std::max(extent, e);
+  }
+  return extent;
+}
+
+KernelField RasterizeVideoField(const Camera& camera, cv::Size grid, const std::vector<Trajectory>& trajectories,
+                                double max_extent_px) {
+  Require(static_cast<int>(trajectories.size()) == grid.area(), "video: one trajectory per tile");
+  const double extent = MaxExtentPx(trajectories);
+  Require(extent <= max_extent_px, "video: a kernel reaches " + std::to_string(extent) + " px, beyond the " +
+                                       std::to_string(max_extent_px) + " px this frame can hold");
+  std::vector<cv::Mat> kernels(grid.area());
+#pragma omp parallel for schedule(dynamic)
+  for (int i = 0; i < grid.area(); ++i) kernels[i] = RasterizePsf(trajectories[i]);
   return KernelField(camera.width, camera.height, grid.width, grid.height, std::move(kernels));
+}
+
+KernelField BuildVideoKernelField(const CameraMotion& rotation, const Camera& camera,
+                                  const Exposure& exposure, cv::Size grid,
+                                  const TranslationField& translation) {
+  return RasterizeVideoField(camera, grid, VideoTrajectories(rotation, camera, exposure, grid, translation),
+                             std::min(camera.width, camera.height));
 }
 
 }  // namespace unshake

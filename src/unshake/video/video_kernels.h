@@ -13,7 +13,21 @@ namespace unshake {
 cv::Size VideoTileGrid(const CameraMotion& rotation, const Camera& camera, const Exposure& exposure,
                        int tile_px);
 
-// `translation` must be on the field's grid; a default (empty) field means rotation only.
+// Each tile centre's trajectory, row-major. `translation` must be on the grid; a default
+// (empty) field means rotation only.
+std::vector<Trajectory> VideoTrajectories(const CameraMotion& rotation, const Camera& camera,
+                                          const Exposure& exposure, cv::Size grid,
+                                          const TranslationField& translation = {});
+
+// The largest displacement of any trajectory (+infinity where one is not finite).
+double MaxExtentPx(const std::vector<Trajectory>& trajectories);
+
+// The field of those trajectories. Throws std::invalid_argument where a displacement exceeds
+// `max_extent_px` (a kernel would not fit in memory or in the frame).
+KernelField RasterizeVideoField(const Camera& camera, cv::Size grid, const std::vector<Trajectory>& trajectories,
+                                double max_extent_px);
+
+// Both steps, with kernels up to the frame's smaller side.
 KernelField BuildVideoKernelField(const CameraMotion& rotation, const Camera& camera,
                                   const Exposure& exposure, cv::Size grid,
                                   const TranslationField& translation = {});

@@ -80,6 +80,10 @@ class FrameRestorer {
 
   // Restores `self` (its frame's `linear` becomes the output, or is emptied for a pass-through)
   // and returns the frame's report.
+  int uncovered() const { return uncovered_; }
+  int64_t log_begin_ns() const { return log_begin_ns_; }
+  int64_t log_end_ns() const { return log_end_ns_; }
+
   nlohmann::json Restore(WindowFrame& self, const WindowFrame* previous, const WindowFrame* next,
                          const PairFlow* from_previous, const PairFlow* to_next, VideoResult& totals) {
     Require(!log_.gyro_rad_s().empty(), "video: the IMU log has no gyro samples");
@@ -92,6 +96,7 @@ class FrameRestorer {
     // The log may start or end inside the clip (a GoPro's gyro starts a few ms after its first
     // frame): such frames use the neighbours it covers, or pass through.
     if (!Covers(self.exposure.start_ns, self.exposure.end_ns())) {
+      ++uncovered_;
       return PassThrough(self, totals, start, "the IMU log does not cover this frame's exposure");
     }
     if (previous && !Covers(previous->exposure.start_ns, self.exposure.end_ns())) previous = nullptr, from_previous = nullptr;
@@ -116,7 +121,15 @@ class FrameRestorer {
       }
       translation = CombineVelocities(fields, self.exposure.duration_ns, options_.flow);
     }
-    const KernelField field = BuildVideoKernelField(motion, camera, self.exposure, grid, translation);
+    const std::vector<Trajectory> trajectories = VideoTrajectories(motion, camera, self.exposure, grid, translation);
+    // A blur beyond a quarter of the frame cannot be restored from one frame (nor held in memory
+    // for an absurd log): the frame passes through.
+    const double max_extent_px = std::min(camera.width, camera.height) / 4.0;
+    if (!(MaxExtentPx(trajectories) <= max_extent_px)) {
+      return PassThrough(self, totals, start, "the blur reaches beyond a quarter of the frame (" +
+                                                  std::to_string(static_cast<int>(max_extent_px)) + " px)");
+    }
+    const KernelField field = RasterizeVideoField(camera, grid, trajectories, max_extent_px);
     nlohmann::json report = {{"frame", self.frame.index},
                              {"exposure_start_s", self.exposure.start_ns * 1e-9},
                              {"exposure_s", self.exposure.duration_ns * 1e-9},
@@ -164,6 +177,7 @@ class FrameRestorer {
   const ImuLog& log_;
   const VideoOptions& options_;
   int64_t log_begin_ns_, log_end_ns_;
+  int uncovered_ = 0;
 };
 
 }  // namespace
@@ -232,10 +246,17 @@ VideoResult DeblurVideo(FrameSource& source, const FrameTiming& timing, const Im
     }
     if (more) more = read_one();
   }
+  // A log of another clock (or an offset typed wrong) covers no frame: that is an error, not a
+  // clip passed through.
+  Require(restorer.uncovered() < result.frames,
+          "video: the IMU log (camera clock " + std::to_string(restorer.log_begin_ns() * 1e-9) + " to " +
+              std::to_string(restorer.log_end_ns() * 1e-9) +
+              " s) covers none of the frames' exposures (a clock or time-offset mismatch?)");
   result.seconds = SecondsSince(start);
   result.report["summary"] = {{"frames", result.frames},
                               {"restored", result.restored},
                               {"skipped", result.skipped},
+                              {"not_covered_by_the_log", restorer.uncovered()},
                               {"seconds", result.seconds},
                               {"frames_per_s", result.frames / std::max(result.seconds, 1e-9)}};
   return result;

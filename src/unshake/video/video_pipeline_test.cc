@@ -171,3 +171,31 @@ TEST(VideoPipeline, MissingFrameTimeIsAnError) {
 
 }  // namespace
 }  // namespace unshake
+
+namespace unshake {
+namespace {
+
+TEST(VideoPipeline, ALogOfAnotherClockIsAnError) {
+  const Clip c = MakeClip(Eigen::Vector3d(0.1, 0.1, 0), 1.0, 2);
+  std::vector<FrameTime> late = c.times;
+  for (FrameTime& t : late) t.exposure_start_ns += SecondsToNs(1000);  // beyond the 1 s log
+  auto source = MemoryFrameSource({c.frames[0].blurred, c.frames[1].blurred});
+  MemoryFrameSink sink;
+  EXPECT_THROW(DeblurVideo(*source, TimingFromTable(late), c.log, Options(c.camera), sink), std::invalid_argument);
+}
+
+TEST(VideoPipeline, AnAbsurdGyroPassesTheFramesThrough) {
+  // 2000 rad/s: kernels far wider than the frame. No allocation of them, no crash: the input.
+  const Clip c = MakeClip(Eigen::Vector3d(0.1, 0.1, 0), 1.0, 2);
+  SensorSeries gyro = c.log.gyro_rad_s();
+  for (auto& w : gyro.values) w *= 20000;
+  auto source = MemoryFrameSource({c.frames[0].blurred, c.frames[1].blurred});
+  MemoryFrameSink sink;
+  const VideoResult r = DeblurVideo(*source, TimingFromTable(c.times), ImuLog(gyro, {}, {}, "spun"),
+                                    Options(c.camera), sink);
+  EXPECT_EQ(r.skipped, 2);
+  EXPECT_TRUE(sink.passed_through[0] && sink.passed_through[1]);
+}
+
+}  // namespace
+}  // namespace unshake
