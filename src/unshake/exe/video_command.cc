@@ -7,6 +7,7 @@
 #include <csignal>
 #include <cstdio>
 #include <memory>
+#include <set>
 
 #include "unshake/exe/commands.h"
 #include "unshake/exe/common.h"
@@ -33,20 +34,22 @@ struct VideoArgs {
 std::atomic<bool> interrupted{false};
 void OnInterrupt(int) { interrupted = true; }
 
-double ParseSeconds(const std::string& text, const std::string& flag) {
-  double value = NAN;
+// A number that is the whole of `text`, or NaN.
+double WholeNumber(const std::string& text) {
   try {
     std::size_t used = 0;
-    const auto slash = text.find('/');
-    if (slash == std::string::npos) {
-      value = std::stod(text, &used);
-      if (used != text.size()) value = NAN;
-    } else {
-      value = std::stod(text.substr(0, slash)) / std::stod(text.substr(slash + 1));
-    }
+    const double v = std::stod(text, &used);
+    return used == text.size() ? v : NAN;
   } catch (const std::exception&) {
-    value = NAN;
+    return NAN;
   }
+}
+
+double ParseSeconds(const std::string& text, const std::string& flag) {
+  const auto slash = text.find('/');
+  const double value = slash == std::string::npos
+                           ? WholeNumber(text)
+                           : WholeNumber(text.substr(0, slash)) / WholeNumber(text.substr(slash + 1));
   Require(std::isfinite(value) && value > 0 && value <= 10, flag + " must be a time in (0, 10] s, e.g. 0.02 or 1/50");
   return value;
 }
@@ -56,14 +59,12 @@ std::pair<int, int> ParseFrameRange(const std::string& text) {
   if (text.empty()) return {0, -1};
   const auto colon = text.find(':');
   Require(colon != std::string::npos, "--frames must be A:B (frames counted from 0)");
-  try {
-    const std::string a = text.substr(0, colon), b = text.substr(colon + 1);
-    const int first = a.empty() ? 0 : std::stoi(a), last = b.empty() ? -1 : std::stoi(b);
-    Require(first >= 0 && (last < 0 || last >= first), "--frames must be A:B with 0 <= A <= B");
-    return {first, last};
-  } catch (const std::logic_error&) {
-    throw std::invalid_argument("--frames must be A:B (frames counted from 0)");
-  }
+  const std::string a = text.substr(0, colon), b = text.substr(colon + 1);
+  const double first = a.empty() ? 0 : WholeNumber(a), last = b.empty() ? -1 : WholeNumber(b);
+  Require(first >= 0 && first < 1e9 && first == std::floor(first) && last < 1e9 && last == std::floor(last) &&
+              (last < 0 || last >= first),
+          "--frames must be A:B with whole numbers 0 <= A <= B (frames counted from 0)");
+  return {static_cast<int>(first), static_cast<int>(last)};
 }
 
 // Draws "frames 120/362, 6.1 frames/s, 40 s left" on a terminal; stops the job on Ctrl-C.
@@ -92,8 +93,17 @@ void RunVideo(const VideoArgs& a) {
   if (output_is_pattern) {
     const int first = input_is_pattern ? FirstPatternNumber(a.input) : 0;
     CheckOutput(PatternPath(a.output, first), {a.imu, a.camera, a.frame_times});
+    // Every output against every input frame (out%d.png over frame%d.png can meet at other numbers).
+    std::set<std::filesystem::path> inputs;
     for (int i = 0; input_is_pattern && i < source->frame_count(); ++i) {
-      RequireDistinct(PatternPath(a.input, first + i), PatternPath(a.output, first + i));
+      inputs.insert(std::filesystem::weakly_canonical(PatternPath(a.input, first + i)));
+    }
+    if (!input_is_pattern) inputs.insert(std::filesystem::weakly_canonical(a.input));
+    for (int i = 0; i < source->frame_count(); ++i) {
+      const std::filesystem::path out = PatternPath(a.output, first + i);
+      if (inputs.count(std::filesystem::weakly_canonical(out))) {
+        throw IoError(out.string(), "this output would overwrite an input frame");
+      }
     }
   }
   // The gyro: --imu, or the video's own GPMF track.
@@ -129,8 +139,13 @@ void RunVideo(const VideoArgs& a) {
     Require(static_cast<int>(times.size()) >= source->frame_count(),
             a.frame_times + ": " + std::to_string(times.size()) + " frame times for " +
                 std::to_string(source->frame_count()) + " frames");
+    // The flags override the file (DESIGN.md's order of timing sources).
     if (!a.exposure.empty()) {
-      for (FrameTime& t : times) t.exposure_ns = SecondsToNs(ParseSeconds(a.exposure, "--exposure"));
+      const int64_t exposure_ns = SecondsToNs(ParseSeconds(a.exposure, "--exposure"));
+      for (FrameTime& t : times) t.exposure_ns = exposure_ns;
+    }
+    if (!std::isnan(a.readout_s)) {
+      for (FrameTime& t : times) t.readout_ns = camera.readout_ns;
     }
     timing = TimingFromTable(std::move(times));
     timing_source = "frame-times file";
@@ -158,6 +173,10 @@ void RunVideo(const VideoArgs& a) {
   options.progress = VideoProgress(source->frame_count());
   Require(output_is_pattern || !input_is_pattern,
           "a frame pattern's output must be a frame pattern too (such as out%03d.png)");
+  // From here on a signal stops the job through the progress callback, and the sinks remove
+  // what they wrote.
+  std::signal(SIGINT, OnInterrupt);
+  std::signal(SIGTERM, OnInterrupt);
   VideoFileSinkOptions encoding;
   encoding.crf = a.crf;
   std::unique_ptr<VideoFileSink> video_sink =
@@ -165,8 +184,6 @@ void RunVideo(const VideoArgs& a) {
   std::unique_ptr<FrameSink> pattern_sink =
       output_is_pattern ? CreatePatternSink(a.output, input_is_pattern ? FirstPatternNumber(a.input) : 0) : nullptr;
   FrameSink* sink = video_sink ? static_cast<FrameSink*>(video_sink.get()) : pattern_sink.get();
-  std::signal(SIGINT, OnInterrupt);
-  std::signal(SIGTERM, OnInterrupt);
   VideoResult result = DeblurVideo(*source, timing, log, options, *sink);
   EndProgress();
   if (video_sink) warnings.insert(warnings.end(), video_sink->notes().begin(), video_sink->notes().end());

@@ -4,12 +4,14 @@
 #include <cmath>
 #include <cstdio>
 
+#include "unshake/kernel/psf.h"
 #include "unshake/util/errors.h"
 
 namespace unshake {
 
 void GuardOptions::Validate() const {
   Require(skip_below_px >= 0 && skip_below_px < 1000, "guard: skip threshold must be in [0, 1000) px");
+  Require(skip_max_shift_px >= 0, "guard: skip shift must not be negative");
   Require(log.tolerance >= 0 && log.tolerance < 10, "guard: log tolerance must be in [0, 10)");
   Require(log.far_shift_ms > 0 && log.far_shift_ms < 1e5, "guard: far shift must be in (0, 1e5) ms");
   for (double s : log.shifts_ms) Require(std::isfinite(s) && std::fabs(s) < 1e5, "guard: shifts must be within 100 s");
@@ -47,7 +49,11 @@ double PredictedBlurPx(const KernelField& field) {
 
 bool GuardSkips(const KernelField& field, const GuardOptions& options) {
   options.Validate();
-  return options.enabled && PredictedBlurPx(field) < options.skip_below_px;
+  if (!options.enabled || PredictedBlurPx(field) >= options.skip_below_px) return false;
+  for (const cv::Mat& k : field.kernels()) {
+    if (KernelCentroid(k).norm() > options.skip_max_shift_px) return false;
+  }
+  return true;
 }
 
 namespace {

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
+#include <limits>
 #include <string>
 
 #include "unshake/guard/log_consistency.h"
@@ -19,6 +20,9 @@ namespace unshake {
 struct GuardOptions {
   bool enabled = true;
   double skip_below_px = 1.5;  // PredictedBlurPx
+  // And the kernels' centroids within this of their centre (video: a skipped frame keeps its
+  // rolling-shutter geometry, a restored one moves to the latent's, and a clip would wobble).
+  double skip_max_shift_px = std::numeric_limits<double>::infinity();
   bool check_log = true;       // rule 2
   LogConsistencyOptions log;
 

@@ -35,12 +35,11 @@ LogConsistency CheckLogConsistency(const cv::Mat& blurred, const ImuLog& log, co
     if (cost < r.best_cost) r.best_cost = cost, r.best_shift_ms = shift_ms;
     r.worst_cost = std::max(r.worst_cost, cost);
   }
-  if (costs.size() < 3) return r;
+  if (costs.size() < 3 || !std::isfinite(r.best_far_cost)) return r;  // no other moment to compare
   std::nth_element(costs.begin(), costs.begin() + costs.size() / 2, costs.end());
   r.median_cost = costs[costs.size() / 2];
   r.measured = true;
-  r.consistent = !std::isfinite(r.best_far_cost) ||
-                 r.cost_at_given <= r.best_far_cost + options.tolerance * std::max(0.0, r.median_cost - r.best_far_cost);
+  r.consistent = r.cost_at_given <= r.best_far_cost + options.tolerance * std::max(0.0, r.median_cost - r.best_far_cost);
   return r;
 }
 

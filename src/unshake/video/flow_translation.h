@@ -21,7 +21,7 @@ struct FlowTranslationOptions {
   // size) and the frame has texture there.
   double max_round_trip_px = 1.0;
   double min_gradient = 4;  // mean |∇| (8-bit units) over the flow's 5x5 neighbourhood
-  // A tile with fewer trusted vectors than this fraction takes the clip-wide (median) value.
+  // A tile with fewer trusted vectors than this fraction takes the frame's median over its flows.
   double min_trusted_fraction = 0.15;
   // Velocities that move the image less than this over the exposure are left out (the gyro
   // explains the flow there).

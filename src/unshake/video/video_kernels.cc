@@ -23,7 +23,7 @@ cv::Size VideoTileGrid(const CameraMotion& rotation, const Camera& camera, const
 
 std::vector<Trajectory> VideoTrajectories(const CameraMotion& rotation, const Camera& camera,
                                           const Exposure& exposure, cv::Size grid,
-                                          const TranslationField& translation) {
+                                          const TranslationField& translation, double max_extent_px) {
   const bool translating = !translation.velocity_px_s.empty();
   Require(!translating || (translation.tiles_x == grid.width && translation.tiles_y == grid.height),
           "video: the translation field is not on the kernel grid");
@@ -40,8 +40,15 @@ std::vector<Trajectory> VideoTrajectories(const CameraMotion& rotation, const Ca
     const Eigen::Vector2d p = layout.TileCentre(tx, ty);
     const Eigen::Vector2d v = translating ? translation.at(tx, ty) : Eigen::Vector2d::Zero();
     const double translation_px = v.norm() * exposure.duration_ns * 1e-9;
-    const double probe_step = PixelTrajectory(rotation, camera, exposure, p, kProbe).MaxStepPx() +
-                              translation_px / kProbe;
+    const Trajectory probe = PixelTrajectory(rotation, camera, exposure, p, kProbe);
+    // Beyond the limit, the probe itself is the answer: dense sampling would only cost memory.
+    const double probe_extent = MaxExtentPx({probe}) + translation_px;
+    if (!(probe_extent <= max_extent_px)) {
+      trajectories[i] = probe;
+      trajectories[i].displacement_px[0].x() = std::numeric_limits<double>::infinity();
+      continue;
+    }
+    const double probe_step = probe.MaxStepPx() + translation_px / kProbe;
     const int samples = DenseSampleCount(kProbe, probe_step, kMaxStepPx);
     Trajectory t = PixelTrajectory(rotation, camera, exposure, p, samples);
     // The sample times RowWarps uses: midpoints of the row's window.
@@ -59,9 +66,10 @@ std::vector<Trajectory> VideoTrajectories(const CameraMotion& rotation, const Ca
 double MaxExtentPx(const std::vector<Trajectory>& trajectories) {
   double extent = 0;
   for (const Trajectory& t : trajectories) {
-    const double e = t.MaxExtentPx();
-    if (!std::isfinite(e)) return std::numeric_limits<double>::infinity();
-    extent = std::max(extent, e);
+    for (const Eigen::Vector2d& d : t.displacement_px) {
+      if (!d.allFinite()) return std::numeric_limits<double>::infinity();
+    }
+    extent = std::max(extent, t.MaxExtentPx());
   }
   return extent;
 }
@@ -81,8 +89,9 @@ KernelField RasterizeVideoField(const Camera& camera, cv::Size grid, const std::
 KernelField BuildVideoKernelField(const CameraMotion& rotation, const Camera& camera,
                                   const Exposure& exposure, cv::Size grid,
                                   const TranslationField& translation) {
-  return RasterizeVideoField(camera, grid, VideoTrajectories(rotation, camera, exposure, grid, translation),
-                             std::min(camera.width, camera.height));
+  const double max_extent_px = std::min(camera.width, camera.height);
+  return RasterizeVideoField(camera, grid, VideoTrajectories(rotation, camera, exposure, grid, translation, max_extent_px),
+                             max_extent_px);
 }
 
 }  // namespace unshake

@@ -14,10 +14,12 @@ cv::Size VideoTileGrid(const CameraMotion& rotation, const Camera& camera, const
                        int tile_px);
 
 // Each tile centre's trajectory, row-major. `translation` must be on the grid; a default
-// (empty) field means rotation only.
+// (empty) field means rotation only. A tile whose motion reaches beyond `max_extent_px` gets
+// only a coarse trajectory marked infinite (MaxExtentPx says so), so that an absurd log costs
+// no memory.
 std::vector<Trajectory> VideoTrajectories(const CameraMotion& rotation, const Camera& camera,
                                           const Exposure& exposure, cv::Size grid,
-                                          const TranslationField& translation = {});
+                                          const TranslationField& translation, double max_extent_px);
 
 // The largest displacement of any trajectory (+infinity where one is not finite).
 double MaxExtentPx(const std::vector<Trajectory>& trajectories);

@@ -4,10 +4,8 @@
 #include <chrono>
 #include <deque>
 #include <opencv2/imgproc.hpp>
-#include <optional>
 
 #include "unshake/motion/camera_motion.h"
-#include "unshake/pipeline/photo_pipeline.h"
 #include "unshake/restore/noise.h"
 #include "unshake/util/errors.h"
 #include "unshake/video/video_kernels.h"
@@ -31,6 +29,7 @@ DeconvOptions VideoOptions::FastVideoDeconv() {
 GuardOptions VideoOptions::VideoGuard() {
   GuardOptions g;
   g.check_log = false;  // a clip's frames share one log: the clip's clock is checked once (not yet)
+  g.skip_max_shift_px = 0.5;
   return g;
 }
 
@@ -78,21 +77,20 @@ class FrameRestorer {
         log_begin_ns_(log.gyro_rad_s().t_ns.front() + options.camera.time_offset_ns),
         log_end_ns_(log.gyro_rad_s().t_ns.back() + options.camera.time_offset_ns) {}
 
-  // Restores `self` (its frame's `linear` becomes the output, or is emptied for a pass-through)
-  // and returns the frame's report.
+  // Frames in --frames, and of those the ones the log does not cover.
+  int in_range() const { return in_range_; }
   int uncovered() const { return uncovered_; }
   int64_t log_begin_ns() const { return log_begin_ns_; }
   int64_t log_end_ns() const { return log_end_ns_; }
 
+  // Restores `self` (its frame's `linear` becomes the output, or is emptied for a pass-through)
+  // and returns the frame's report.
   nlohmann::json Restore(WindowFrame& self, const WindowFrame* previous, const WindowFrame* next,
                          const PairFlow* from_previous, const PairFlow* to_next, VideoResult& totals) {
-    Require(!log_.gyro_rad_s().empty(), "video: the IMU log has no gyro samples");
     const Clock::time_point start = Clock::now();
     const Camera& camera = options_.camera;
-    if (self.frame.index < options_.first_frame ||
-        (options_.last_frame >= 0 && self.frame.index > options_.last_frame)) {
-      return PassThrough(self, totals, start, "outside --frames");
-    }
+    if (!options_.Restores(self.frame.index)) return PassThrough(self, totals, start, "outside --frames");
+    ++in_range_;
     // The log may start or end inside the clip (a GoPro's gyro starts a few ms after its first
     // frame): such frames use the neighbours it covers, or pass through.
     if (!Covers(self.exposure.start_ns, self.exposure.end_ns())) {
@@ -121,10 +119,11 @@ class FrameRestorer {
       }
       translation = CombineVelocities(fields, self.exposure.duration_ns, options_.flow);
     }
-    const std::vector<Trajectory> trajectories = VideoTrajectories(motion, camera, self.exposure, grid, translation);
     // A blur beyond a quarter of the frame cannot be restored from one frame (nor held in memory
     // for an absurd log): the frame passes through.
     const double max_extent_px = std::min(camera.width, camera.height) / 4.0;
+    const std::vector<Trajectory> trajectories =
+        VideoTrajectories(motion, camera, self.exposure, grid, translation, max_extent_px);
     if (!(MaxExtentPx(trajectories) <= max_extent_px)) {
       return PassThrough(self, totals, start, "the blur reaches beyond a quarter of the frame (" +
                                                   std::to_string(static_cast<int>(max_extent_px)) + " px)");
@@ -177,7 +176,7 @@ class FrameRestorer {
   const ImuLog& log_;
   const VideoOptions& options_;
   int64_t log_begin_ns_, log_end_ns_;
-  int uncovered_ = 0;
+  int uncovered_ = 0, in_range_ = 0;
 };
 
 }  // namespace
@@ -199,6 +198,7 @@ VideoResult DeblurVideo(FrameSource& source, const FrameTiming& timing, const Im
   options.deconv.Validate();
   Require(source.frame_size() == cv::Size(options.camera.width, options.camera.height),
           "video: the frames are not of the camera's size");
+  Require(!log.gyro_rad_s().empty(), "video: the IMU log has no gyro samples");
   const Clock::time_point start = Clock::now();
   VideoResult result;
   result.report["frames"] = nlohmann::json::array();
@@ -212,11 +212,9 @@ VideoResult DeblurVideo(FrameSource& source, const FrameTiming& timing, const Im
     w.grey = GreyForFlow(w.frame.encoded);
     w.exposure = FrameExposure(timing(w.frame), options.camera);
     // Frames outside --frames pass through: only their restored neighbours need their flow.
-    const auto restored = [&](int index) {
-      return index >= options.first_frame && (options.last_frame < 0 || index <= options.last_frame);
-    };
     if (!window.empty()) {
-      const bool needed = options.translation_from_flow && (restored(w.frame.index) || restored(w.frame.index - 1));
+      const bool needed =
+          options.translation_from_flow && (options.Restores(w.frame.index) || options.Restores(w.frame.index - 1));
       flows.push_back(needed ? ComputePairFlow(window.back().grey, w.grey, options.flow) : PairFlow{});
     }
     window.push_back(std::move(w));
@@ -248,7 +246,7 @@ VideoResult DeblurVideo(FrameSource& source, const FrameTiming& timing, const Im
   }
   // A log of another clock (or an offset typed wrong) covers no frame: that is an error, not a
   // clip passed through.
-  Require(restorer.uncovered() < result.frames,
+  Require(restorer.in_range() == 0 || restorer.uncovered() < restorer.in_range(),
           "video: the IMU log (camera clock " + std::to_string(restorer.log_begin_ns() * 1e-9) + " to " +
               std::to_string(restorer.log_end_ns() * 1e-9) +
               " s) covers none of the frames' exposures (a clock or time-offset mismatch?)");

@@ -33,6 +33,9 @@ struct VideoOptions {
   int first_frame = 0, last_frame = -1;
   ProgressCallback progress;
 
+  // Whether frame `index` is in [first_frame, last_frame].
+  bool Restores(int index) const { return index >= first_frame && (last_frame < 0 || index <= last_frame); }
+
   // The restoration the video job uses by default: measured in docs/video.md.
   static DeconvOptions FastVideoDeconv();
   // The guard for video: the skip rule (docs/guard.md).

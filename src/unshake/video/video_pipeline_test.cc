@@ -169,12 +169,6 @@ TEST(VideoPipeline, MissingFrameTimeIsAnError) {
                std::invalid_argument);
 }
 
-}  // namespace
-}  // namespace unshake
-
-namespace unshake {
-namespace {
-
 TEST(VideoPipeline, ALogOfAnotherClockIsAnError) {
   const Clip c = MakeClip(Eigen::Vector3d(0.1, 0.1, 0), 1.0, 2);
   std::vector<FrameTime> late = c.times;
