@@ -260,7 +260,7 @@ PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOp
   timer.Stop();
   const DeconvSummary& d = result.deconv;
   result.report = {{"kernels", DescribeKernelField(result.field)},
-                   {"method", MethodName(d.method)},
+                   {"method", guard["decision"] == "deblurred" ? MethodName(d.method) : "none"},
                    {"restore_grid", {restore_field.tiles_x(), restore_field.tiles_y()}},
                    {"parameters",
                     {{"noise_sigma", d.noise_sigma},

@@ -79,6 +79,18 @@ VideoOptions Options(const Camera& camera) {
   return o;
 }
 
+std::vector<cv::Mat> Blurred(const Clip& c) {
+  std::vector<cv::Mat> blurred;
+  for (const auto& f : c.frames) blurred.push_back(f.blurred);
+  return blurred;
+}
+
+// The video job on the clip's blurred frames, with its own log and times.
+VideoResult RunJob(const Clip& c, MemoryFrameSink& sink) {
+  auto source = MemoryFrameSource(Blurred(c));
+  return DeblurVideo(*source, TimingFromTable(c.times), c.log, Options(c.camera), sink);
+}
+
 TEST(VideoSim, StillCameraRendersTheSharpView) {
   const Clip c = MakeClip(Eigen::Vector3d::Zero(), 0, 1);
   // Noise aside, a still camera's blurred frame is its sharp view.
@@ -128,11 +140,9 @@ TEST(VideoKernels, RotationPlusTranslationMatchTheSimulator) {
 TEST(VideoPipeline, WalkingClipGainsOnEveryFrame) {
   // About 7 px of blur: the camera turns one way while it walks the other.
   const Clip c = MakeClip(Eigen::Vector3d(0.3, 0.5, 0.03), 2.0, 5);
-  std::vector<cv::Mat> blurred;
-  for (const auto& f : c.frames) blurred.push_back(f.blurred);
-  auto source = MemoryFrameSource(blurred);
+  const std::vector<cv::Mat> blurred = Blurred(c);
   MemoryFrameSink sink;
-  const VideoResult result = DeblurVideo(*source, TimingFromTable(c.times), c.log, Options(c.camera), sink);
+  const VideoResult result = RunJob(c, sink);
   ASSERT_EQ(result.frames, 5);
   double mean_gain = 0;
   for (int i = 0; i < 5; ++i) {
@@ -147,11 +157,9 @@ TEST(VideoPipeline, WalkingClipGainsOnEveryFrame) {
 
 TEST(VideoPipeline, StillFramesPassThroughBitForBit) {
   const Clip c = MakeClip(Eigen::Vector3d::Zero(), 0, 3);
-  std::vector<cv::Mat> blurred;
-  for (const auto& f : c.frames) blurred.push_back(f.blurred);
-  auto source = MemoryFrameSource(blurred);
+  const std::vector<cv::Mat> blurred = Blurred(c);
   MemoryFrameSink sink;
-  const VideoResult result = DeblurVideo(*source, TimingFromTable(c.times), c.log, Options(c.camera), sink);
+  const VideoResult result = RunJob(c, sink);
   EXPECT_EQ(result.skipped, 3);
   for (int i = 0; i < 3; ++i) {
     EXPECT_TRUE(sink.passed_through[i]);
