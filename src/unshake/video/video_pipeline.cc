@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <deque>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 #include <opencv2/imgproc.hpp>
 
 #include "unshake/motion/camera_motion.h"
@@ -243,6 +246,12 @@ VideoResult DeblurVideo(FrameSource& source, const FrameTiming& timing, const Im
       ++self;
     }
     if (more) more = read_one();
+#ifdef __GLIBC__
+    // Each frame's windows have other sizes: without handing the freed pages back, the heap's
+    // fragments grow the process by ~2 MB a frame (karma.mp4: 914 MB after 331 frames, 210 MB
+    // with this). Every 4 frames, so that the pages are not faulted in again every frame.
+    if (result.frames % 4 == 0) malloc_trim(0);
+#endif
   }
   // A log of another clock (or an offset typed wrong) covers no frame: that is an error, not a
   // clip passed through.
