@@ -6,11 +6,11 @@
 //
 //   build/bench/video_bench [--frames N] [--texture kodimNN] [--gyro-start S] [--speed M_S]
 //       [--depth M] [--exposure S] [--noise SIGMA] [--method hl|gauss|wiener] [--iterations N]
-//       [--tile-px N] [--luma-chroma|--per-channel] [--boundary] [--cg N] [--no-guard] [--save DIR] [--write-clip DIR]
-#include <chrono>
+//       [--tile-px N] [--luma-chroma] [--reflect-border] [--cg N] [--no-guard] [--save DIR] [--write-clip DIR]
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <stdexcept>
 #include <string>
 
 #include "unshake/image/color.h"
@@ -29,7 +29,7 @@ struct Flags {
   double gyro_start_s = 30, speed_m_s = 1.5, depth_m = 2.75, exposure_s = 0.02, noise = 0.003;
   std::string method = "hl";
   int iterations = -1, tile_px = 160, cg = -1;
-  bool guard = true, luma_chroma = false, per_channel = false, boundary = false;
+  bool guard = true, luma_chroma = false, reflect_border = false;
   std::string save;
   std::string write_clip;  // writes frame%03d.png, times.csv, camera.json, gyro.csv here and stops
 };
@@ -38,6 +38,7 @@ struct Flags {
 void WriteClip(const std::string& dir, const std::vector<SimulatedFrame>& frames, const Camera& camera,
                const ImuLog& log, int64_t begin_ns, int64_t end_ns) {
   std::FILE* times = std::fopen((dir + "/times.csv").c_str(), "w");
+  if (!times) throw std::runtime_error("cannot write " + dir + "/times.csv");
   std::fprintf(times, "frame,exposure_start_s,exposure_s\n");
   for (std::size_t i = 0; i < frames.size(); ++i) {
     char name[64];
@@ -49,10 +50,12 @@ void WriteClip(const std::string& dir, const std::vector<SimulatedFrame>& frames
   }
   std::fclose(times);
   std::FILE* cam = std::fopen((dir + "/camera.json").c_str(), "w");
+  if (!cam) throw std::runtime_error("cannot write " + dir + "/camera.json");
   std::fprintf(cam, "{\"width\": %d, \"height\": %d, \"fx\": %.3f, \"readout_s\": %.6f}\n", camera.width,
                camera.height, camera.fx, camera.readout_ns * 1e-9);
   std::fclose(cam);
   std::FILE* gyro = std::fopen((dir + "/gyro.csv").c_str(), "w");
+  if (!gyro) throw std::runtime_error("cannot write " + dir + "/gyro.csv");
   std::fprintf(gyro, "t,gx,gy,gz\n");
   const SensorSeries& g = log.gyro_rad_s();
   for (std::size_t i = 0; i < g.size(); ++i) {
@@ -79,8 +82,7 @@ Flags Parse(int argc, char** argv) {
     else if (a == "--tile-px") f.tile_px = std::stoi(next());
     else if (a == "--no-guard") f.guard = false;
     else if (a == "--luma-chroma") f.luma_chroma = true;
-    else if (a == "--per-channel") f.per_channel = true;
-    else if (a == "--boundary") f.boundary = true;
+    else if (a == "--reflect-border") f.reflect_border = true;
     else if (a == "--cg") f.cg = std::stoi(next());
     else if (a == "--save") f.save = next();
     else if (a == "--write-clip") f.write_clip = next();
@@ -162,8 +164,7 @@ int Main(int argc, char** argv) {
   if (f.iterations >= 0) options.deconv.iterations = f.iterations;
   options.tile_px = f.tile_px;
   if (f.luma_chroma) options.deconv.colour = DeconvColour::kLumaChroma;
-  if (f.per_channel) options.deconv.colour = DeconvColour::kPerChannel;
-  if (f.boundary) options.deconv.unknown_boundary = true;
+  if (f.reflect_border) options.deconv.unknown_boundary = false;
   if (f.cg >= 0) options.deconv.cg_iterations = f.cg;
   options.guard.enabled = f.guard;
   VideoOptions rotation_only = options;

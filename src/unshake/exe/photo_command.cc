@@ -26,6 +26,7 @@ struct PhotoArgs {
   bool calibrate = false;         // --calibrate given
   std::string calibrate_targets;  // its optional list
   bool refine = false;            // --refine
+  bool no_guard = false;          // --no-guard
 };
 
 void RunPhoto(const PhotoArgs& a) {
@@ -53,6 +54,7 @@ void RunPhoto(const PhotoArgs& a) {
   options.calibrate = a.calibrate;
   if (a.calibrate) options.calibration.targets = CalibrationTargets::Parse(a.calibrate_targets);
   options.refine = a.refine;
+  options.guard.enabled = !a.no_guard;
   options.progress = TerminalProgress();
   PhotoResult result = DeblurPhoto(blurred, log, options);
   EndProgress();
@@ -89,6 +91,8 @@ void AddPhotoCommand(CLI::App& app) {
   cmd->add_flag("--linear", args->linear, "the photo holds linear values, not sRGB");
   cmd->add_flag("--refine", args->refine,
                 "refine the gyro's kernels from the photo (Hu et al. 2016; report: refinement)");
+  cmd->add_flag("--no-guard", args->no_guard,
+                "restore even where the blur is under 1.5 px or the log does not explain the photo");
   cmd->add_option("--report", args->report, "write a JSON report of what was done");
   cmd->add_option("--kernels", args->kernels, "draw the kernel field over the photo (PNG)");
   cmd->add_option("--compare", args->compare,
