@@ -56,7 +56,7 @@ void ExposureArgs::Add(CLI::App& app) {
       ->check(CLI::ExistingFile);
   app.add_option("--exposure-start", start_s, "exposure start, seconds on the camera clock")
       ->required();
-  app.add_option("--exposure", exposure_s, "exposure time, seconds")->required();
+  app.add_option("--exposure", exposure_s, "exposure time, seconds (photo: default the photo's EXIF)");
   app.add_option("--readout", readout_s, "rolling-shutter readout, seconds (overrides the camera)");
   app.add_option("--time-offset", time_offset_s,
                  "camera_time - imu_time, seconds (overrides the camera)");
@@ -78,7 +78,8 @@ Camera ExposureArgs::LoadCamera() const {
 
 Exposure ExposureArgs::MakeExposure(const Camera& camera) const {
   Require(std::isfinite(start_s), "--exposure-start must be finite");
-  Require(std::isfinite(exposure_s) && exposure_s > 0, "--exposure must be positive");
+  Require(!std::isnan(exposure_s), "--exposure is needed (seconds)");
+  Require(std::isfinite(exposure_s) && exposure_s > 0 && exposure_s <= 60, "--exposure must be in (0, 60] s");
   Exposure e;
   e.start_ns = SecondsToNs(start_s);
   e.duration_ns = SecondsToNs(exposure_s);

@@ -7,9 +7,11 @@
 #include "unshake/exe/common.h"
 #include "unshake/image/image_io.h"
 #include "unshake/image/montage.h"
+#include "unshake/image/photo_metadata.h"
 #include "unshake/kernel/kernel_draw.h"
 #include "unshake/pipeline/photo_pipeline.h"
 #include "unshake/sensor/imu_readers.h"
+#include "unshake/util/atomic_file.h"
 #include "unshake/util/errors.h"
 
 namespace unshake::cli {
@@ -29,7 +31,7 @@ struct PhotoArgs {
   bool no_guard = false;          // --no-guard
 };
 
-void RunPhoto(const PhotoArgs& a) {
+void RunPhoto(PhotoArgs a) {
   CheckOutput(a.output, {a.input, a.exposure.imu, a.exposure.camera, a.translation.depth_grid});
   if (!a.report.empty()) CheckOutput(a.report, {a.input, a.exposure.imu, a.exposure.camera});
   if (!a.kernels.empty()) CheckOutput(a.kernels, {a.input, a.exposure.imu, a.exposure.camera});
@@ -39,6 +41,17 @@ void RunPhoto(const PhotoArgs& a) {
   options.deconv.noise_sigma = a.noise;
   options.deconv.forward_model = ParseForwardModel(a.forward_model);
   const Camera camera = a.exposure.LoadCamera();
+  // The exposure time from the flag, else from the photo's EXIF.
+  const PhotoMetadata metadata = ReadPhotoMetadata(a.input);
+  std::string exposure_source = "--exposure";
+  if (std::isnan(a.exposure.exposure_s) && metadata.exposure_s) {
+    a.exposure.exposure_s = *metadata.exposure_s;
+    exposure_source = "EXIF ExposureTime";
+  } else if (!std::isnan(a.exposure.exposure_s) && metadata.exposure_s &&
+             std::fabs(*metadata.exposure_s - a.exposure.exposure_s) > 1e-6) {
+    exposure_source = "--exposure (EXIF says " + std::to_string(*metadata.exposure_s) + " s)";
+  }
+  Require(!std::isnan(a.exposure.exposure_s), "--exposure is needed: the photo has no EXIF ExposureTime");
   options.exposure = a.exposure.MakeExposure(camera);
   options.translation = a.translation.Make();
   const ImuLog log = ReadImuLog(a.exposure.imu, ParseImuFormat(a.exposure.imu_format));
@@ -59,7 +72,11 @@ void RunPhoto(const PhotoArgs& a) {
   PhotoResult result = DeblurPhoto(blurred, log, options);
   EndProgress();
   if (!scaled.empty()) result.report["warnings"].push_back(scaled);
-  WriteImage(a.output, result.latent, {.bit_depth = 8, .linear = a.linear});
+  // The deblurred photo keeps the input's EXIF, IPTC, XMP and ICC profile.
+  WriteAtomically(a.output, [&](const std::filesystem::path& temp) {
+    WriteImage(temp, result.latent, {.bit_depth = 8, .linear = a.linear});
+    CopyPhotoMetadata(a.input, temp);
+  });
   if (!a.kernels.empty() || !a.compare.empty()) {
     const cv::Mat drawn = DrawKernelField(result.field, blurred);
     if (!a.kernels.empty()) WriteImage(a.kernels, drawn);
@@ -67,6 +84,8 @@ void RunPhoto(const PhotoArgs& a) {
   }
   if (!a.report.empty()) {
     result.report["input"] = a.input;
+    result.report["timing"] = {{"exposure_s", options.exposure.duration_ns * 1e-9},
+                               {"exposure_source", exposure_source}};
     result.report["output"] = a.output;
     WriteJson(a.report, result.report);
   }
