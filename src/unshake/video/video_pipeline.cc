@@ -108,20 +108,8 @@ class FrameRestorer {
     gyro.gyro_bias_rad_s = options_.gyro_bias_rad_s;
     const CameraMotion motion = CameraMotion::FromGyro(log_, begin, end, gyro);
     const cv::Size grid = VideoTileGrid(motion, camera, self.exposure, options_.tile_px);
-    TranslationField translation;
-    if (options_.translation_from_flow && (from_previous || to_next)) {
-      std::vector<TranslationField> fields;
-      if (from_previous) {
-        fields.push_back(ResidualVelocity(from_previous->backward, from_previous->trusted_b,
-                                          from_previous->downscale, motion, camera, self.exposure,
-                                          previous->exposure, grid.width, grid.height));
-      }
-      if (to_next) {
-        fields.push_back(ResidualVelocity(to_next->forward, to_next->trusted_a, to_next->downscale, motion,
-                                          camera, self.exposure, next->exposure, grid.width, grid.height));
-      }
-      translation = CombineVelocities(fields, self.exposure.duration_ns, options_.flow);
-    }
+    const TranslationField translation =
+        Translation(self, previous, next, from_previous, to_next, motion, grid);
     // A blur beyond a quarter of the frame cannot be restored from one frame (nor held in memory
     // for an absurd log): the frame passes through.
     const double max_extent_px = std::min(camera.width, camera.height) / 4.0;
@@ -171,6 +159,24 @@ class FrameRestorer {
             {"exposure_start_s", self.exposure.start_ns * 1e-9},
             {"guard", {{"decision", "skipped"}, {"reason", reason}}},
             {"seconds", SecondsSince(start)}};
+  }
+
+  // The translation the flows towards the neighbours show (none without flows).
+  TranslationField Translation(const WindowFrame& self, const WindowFrame* previous, const WindowFrame* next,
+                               const PairFlow* from_previous, const PairFlow* to_next, const CameraMotion& motion,
+                               cv::Size grid) const {
+    if (!options_.translation_from_flow || !(from_previous || to_next)) return {};
+    const Camera& camera = options_.camera;
+    std::vector<TranslationField> fields;
+    if (from_previous) {
+      fields.push_back(ResidualVelocity(from_previous->backward, from_previous->trusted_b, from_previous->downscale,
+                                        motion, camera, self.exposure, previous->exposure, grid.width, grid.height));
+    }
+    if (to_next) {
+      fields.push_back(ResidualVelocity(to_next->forward, to_next->trusted_a, to_next->downscale, motion, camera,
+                                        self.exposure, next->exposure, grid.width, grid.height));
+    }
+    return CombineVelocities(fields, self.exposure.duration_ns, options_.flow);
   }
 
   // Whether the log covers [begin, end] of the camera clock.
