@@ -86,6 +86,14 @@ TEST(VideoCommand, DeblursAFramePatternAndReportsEachFrame) {
                                "/gyro.csv --camera " + d + "/camera.json --frame-times " + d + "/times.csv");
   EXPECT_EQ(onto.status, 2);
   EXPECT_NE(onto.err.find("error"), std::string::npos);
+  // A report onto an input frame is refused, and the frame is untouched.
+  const std::string frame2 = Slurp(dir / "frame002.png");
+  const ToolRun report_onto = RunTool("video " + d + "/frame%03d.png -o " + d + "/out/r%03d.png --imu " + d +
+                                      "/gyro.csv --camera " + d + "/camera.json --frame-times " + d +
+                                      "/times.csv --report " + d + "/frame002.png");
+  EXPECT_EQ(report_onto.status, 2);
+  EXPECT_EQ(Slurp(dir / "frame002.png"), frame2);
+  EXPECT_FALSE(fs::exists(dir / "out" / "r000.png"));
   // Too few frame times: one line, exit 2, no partial output.
   std::ofstream(dir / "short.csv") << "frame,exposure_start_s,exposure_s\n0,0.1,0.025\n";
   const ToolRun short_times = RunTool("video " + d + "/frame%03d.png -o " + d + "/out/x%03d.png --imu " + d +

@@ -90,19 +90,27 @@ void RunVideo(const VideoArgs& a) {
   if (!output_is_pattern) CheckOutput(a.output, {a.input, a.imu, a.camera, a.frame_times});
   if (!a.report.empty()) CheckOutput(a.report, {a.input, a.imu, a.camera, a.frame_times, a.output});
   std::unique_ptr<FrameSource> source = input_is_pattern ? OpenFramePattern(a.input) : OpenVideoFile(a.input);
+  // Every output (each frame of an output pattern, the report) against every input: the input
+  // frames, the log, the camera, the frame times.
+  std::set<std::filesystem::path> inputs;
+  const int first = input_is_pattern ? FirstPatternNumber(a.input) : 0;
+  for (int i = 0; input_is_pattern && i < source->frame_count(); ++i) {
+    inputs.insert(std::filesystem::weakly_canonical(PatternPath(a.input, first + i)));
+  }
+  for (const std::string& path : {input_is_pattern ? std::string() : a.input, a.imu, a.camera, a.frame_times}) {
+    if (!path.empty()) inputs.insert(std::filesystem::weakly_canonical(path));
+  }
+  auto require_not_input = [&](const std::filesystem::path& out) {
+    if (inputs.count(std::filesystem::weakly_canonical(out))) throw IoError(out.string(), "this output would overwrite an input");
+  };
+  if (!a.report.empty()) require_not_input(a.report);
   if (output_is_pattern) {
-    const int first = input_is_pattern ? FirstPatternNumber(a.input) : 0;
-    CheckOutput(PatternPath(a.output, first), {a.imu, a.camera, a.frame_times});
-    // Every output against every input frame (out%d.png over frame%d.png can meet at other numbers).
-    std::set<std::filesystem::path> inputs;
-    for (int i = 0; input_is_pattern && i < source->frame_count(); ++i) {
-      inputs.insert(std::filesystem::weakly_canonical(PatternPath(a.input, first + i)));
-    }
-    if (!input_is_pattern) inputs.insert(std::filesystem::weakly_canonical(a.input));
+    CheckOutput(PatternPath(a.output, first), {});
     for (int i = 0; i < source->frame_count(); ++i) {
       const std::filesystem::path out = PatternPath(a.output, first + i);
-      if (inputs.count(std::filesystem::weakly_canonical(out))) {
-        throw IoError(out.string(), "this output would overwrite an input frame");
+      require_not_input(out);
+      if (!a.report.empty() && std::filesystem::weakly_canonical(out) == std::filesystem::weakly_canonical(a.report)) {
+        throw IoError(a.report, "the report would overwrite an output frame");
       }
     }
   }
@@ -181,8 +189,7 @@ void RunVideo(const VideoArgs& a) {
   encoding.crf = a.crf;
   std::unique_ptr<VideoFileSink> video_sink =
       output_is_pattern ? nullptr : CreateVideoFileSink(a.output, a.input, encoding);
-  std::unique_ptr<FrameSink> pattern_sink =
-      output_is_pattern ? CreatePatternSink(a.output, input_is_pattern ? FirstPatternNumber(a.input) : 0) : nullptr;
+  std::unique_ptr<FrameSink> pattern_sink = output_is_pattern ? CreatePatternSink(a.output, first) : nullptr;
   FrameSink* sink = video_sink ? static_cast<FrameSink*>(video_sink.get()) : pattern_sink.get();
   VideoResult result = DeblurVideo(*source, timing, log, options, *sink);
   EndProgress();
