@@ -73,9 +73,17 @@ void RunPhoto(PhotoArgs a) {
   EndProgress();
   if (!scaled.empty()) result.report["warnings"].push_back(scaled);
   // The deblurred photo keeps the input's EXIF, IPTC, XMP and ICC profile.
+  // Metadata Exiv2 cannot write is not a reason to lose the photo: it is written without, and
+  // the warning says so.
   WriteAtomically(a.output, [&](const std::filesystem::path& temp) {
     WriteImage(temp, result.latent, {.bit_depth = 8, .linear = a.linear});
-    CopyPhotoMetadata(a.input, temp);
+    try {
+      CopyPhotoMetadata(a.input, temp);
+    } catch (const IoError& e) {
+      result.warnings.push_back(std::string("metadata not kept: ") + e.what());
+      result.report["warnings"].push_back(result.warnings.back());
+      WriteImage(temp, result.latent, {.bit_depth = 8, .linear = a.linear});
+    }
   });
   if (!a.kernels.empty() || !a.compare.empty()) {
     const cv::Mat drawn = DrawKernelField(result.field, blurred);
