@@ -56,15 +56,18 @@ ImuLog Scaled(const ImuLog& log, double scale) {
 
 struct Case {
   std::string name;
-  double start_s, exposure_s, noise, gyro_scale = 1, shift_s = 0;  // shift: the log given is another moment's
+  double start_s, exposure_s, noise, gyro_scale = 1,
+                                     shift_s = 0;  // shift: the log given is another moment's
 };
 
 int Main(int argc, char** argv) {
   const Flags f = Parse(argc, argv);
-  const std::string data = std::getenv("UNSHAKE_DATA") ? std::getenv("UNSHAKE_DATA") : UNSHAKE_DATA_DIR;
+  const std::string data =
+      std::getenv("UNSHAKE_DATA") ? std::getenv("UNSHAKE_DATA") : UNSHAKE_DATA_DIR;
   const ImuLog log = ReadImuLog(data + "/phone_gyro/gyro_train.txt");
   const double t0 = log.gyro_rad_s().t_ns.front() * 1e-9;
-  std::printf("%-8s %-10s %7s %8s %8s %8s  %s\n", "photo", "case", "blur", "input", "plain", "guarded", "decision");
+  std::printf("%-8s %-10s %7s %8s %8s %8s  %s\n", "photo", "case", "blur", "input", "plain",
+              "guarded", "decision");
   double worst_guarded = 1e9, right_plain = 0, right_guarded = 0;
   int rights = 0;
   for (std::size_t k = 0; k < f.photos.size(); ++k) {
@@ -99,22 +102,28 @@ int Main(int argc, char** argv) {
       const double input = Psnr(sharp, blurred);
       const double p = Psnr(sharp, QuantizeLikeFile(unguarded.latent)) - input;
       const double g = Psnr(sharp, QuantizeLikeFile(guarded.latent)) - input;
-      std::printf("kodim%-3s %-10s %5.1fpx %8.2f %+8.2f %+8.2f  %s\n", f.photos[k].c_str(), c.name.c_str(),
-                  guarded.report["guard"]["predicted_blur_px"].get<double>(), input, p, g,
-                  guarded.report["guard"]["decision"].get<std::string>().c_str());
+      std::printf("kodim%-3s %-10s %5.1fpx %8.2f %+8.2f %+8.2f  %s\n", f.photos[k].c_str(),
+                  c.name.c_str(), guarded.report["guard"]["predicted_blur_px"].get<double>(), input,
+                  p, g, guarded.report["guard"]["decision"].get<std::string>().c_str());
       if (guarded.report["guard"].contains("log_consistency") &&
           guarded.report["guard"]["log_consistency"]["measured"].get<bool>()) {
         const auto& l = guarded.report["guard"]["log_consistency"];
-        std::printf("    log: given %.4f, best %.4f (at %+.0f ms), best other moment %.4f, median %.4f\n",
-                    l["cost_at_given"].get<double>(), l["best_cost"].get<double>(), l["best_shift_ms"].get<double>(),
-                    l["best_other_moment_cost"].get<double>(), l["median_cost"].get<double>());
+        std::printf(
+            "    log: given %.4f, best %.4f (at %+.0f ms), best other moment %.4f, median %.4f\n",
+            l["cost_at_given"].get<double>(), l["best_cost"].get<double>(),
+            l["best_shift_ms"].get<double>(), l["best_other_moment_cost"].get<double>(),
+            l["median_cost"].get<double>());
       }
-      if (c.name == "right") right_plain += p, right_guarded += g, ++rights;
-      else worst_guarded = std::min(worst_guarded, g);
+      if (c.name == "right")
+        right_plain += p, right_guarded += g, ++rights;
+      else
+        worst_guarded = std::min(worst_guarded, g);
     }
   }
-  std::printf("right log: plain %+.2f dB, guarded %+.2f dB (mean over %d); worst guarded elsewhere %+.2f dB\n",
-              right_plain / rights, right_guarded / rights, rights, worst_guarded);
+  std::printf(
+      "right log: plain %+.2f dB, guarded %+.2f dB (mean over %d); worst guarded elsewhere %+.2f "
+      "dB\n",
+      right_plain / rights, right_guarded / rights, rights, worst_guarded);
   return 0;
 }
 

@@ -196,13 +196,6 @@ TEST(CameraCalibration, SimulatedPhotoSeriesRecoversFocalAndAxes) {
     EXPECT_TRUE(r.camera.cam_from_imu.isApprox(truth.cam_from_imu)) << r.camera.cam_from_imu << "\n"
                                                                     << r.summary.BriefReport();
     EXPECT_GT(r.summary.margin, 2) << r.summary.BriefReport();
-    if (const char* dump = std::getenv("UNSHAKE_DUMP_VIEWS")) {
-      for (std::size_t k = 0; k < views.photos.size(); ++k) {
-        WriteImage(std::string(dump) + "/view" + std::to_string(static_cast<int>(start_s)) + "_" +
-                       std::to_string(k) + ".png",
-                   views.photos[k]);
-      }
-    }
   }
 }
 

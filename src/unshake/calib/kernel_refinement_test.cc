@@ -54,18 +54,7 @@ Outcome RunCase(const char* photo, double at_s, double gyro_noise, uint64_t seed
   const ImuLog noisy = Noisier(log, gyro_noise, seed);
   const CameraMotion sensed = CameraMotion::FromGyro(noisy, exposure.start_ns, exposure.end_ns(), gyro);
   const KernelField field = BuildKernelField(sensed, camera, exposure);
-  KernelRefinementOptions ro;  // the defaults, overridable for experiments
-  if (const char* v = std::getenv("UNSHAKE_REFINE_PRIOR")) ro.prior = std::atof(v);
-  if (const char* v = std::getenv("UNSHAKE_REFINE_REACH")) ro.reach_px = std::atof(v);
-  if (const char* v = std::getenv("UNSHAKE_REFINE_STEPS")) ro.reach_steps = std::atoi(v);
-  if (const char* v = std::getenv("UNSHAKE_REFINE_BINS")) ro.time_bins = std::atoi(v);
-  if (const char* v = std::getenv("UNSHAKE_REFINE_KEEP")) ro.keep_fraction = std::atof(v);
-  if (const char* v = std::getenv("UNSHAKE_REFINE_LAMBDA")) ro.latent_lambda = std::atof(v);
-  if (const char* v = std::getenv("UNSHAKE_REFINE_ALT")) ro.alternations = std::atoi(v);
-  if (const char* v = std::getenv("UNSHAKE_REFINE_CG")) ro.cg_iterations = std::atoi(v);
-  if (const char* v = std::getenv("UNSHAKE_REFINE_MEASURE")) ro.measure = ParseBlurMeasure(v);
-  if (const char* v = std::getenv("UNSHAKE_REFINE_MIN_GAIN")) ro.min_gain = std::atof(v);
-  if (const char* v = std::getenv("UNSHAKE_REFINE_REGIONS")) ro.regions = std::atoi(v);
+  const KernelRefinementOptions ro;  // the defaults
   const KernelRefinementResult r = RefineKernelField(blurred, sensed, camera, exposure, field, ro);
   Outcome o{DeblurredPsnr(sharp, blurred, field), DeblurredPsnr(sharp, blurred, r.field),
             DeblurredPsnr(sharp, blurred, BuildKernelField(truth, camera, exposure)), r.summary};
@@ -81,9 +70,6 @@ TEST(KernelRefinement, RaisesPsnrWhenTheGyroIsNoisy) {
   UNSHAKE_REQUIRE_DATA(gyro, "phone_gyro/gyro_train.txt");
   UNSHAKE_REQUIRE_DATA(photo, "kodak24/kodim05.png");
   const Outcome o = RunCase("kodak24/kodim05.png", 83.0, 0.3, 5);
-  if (const char* other = std::getenv("UNSHAKE_REFINE_PHOTO")) {  // experiments on other cases
-    RunCase(other, std::atof(std::getenv("UNSHAKE_REFINE_AT")), std::atof(std::getenv("UNSHAKE_REFINE_NOISE")), 9);
-  }
   EXPECT_GT(o.summary.refined, 0);
   EXPECT_GE(o.refined, o.sensor + 0.5);
 }

@@ -26,14 +26,8 @@
 namespace unshake {
 namespace {
 
-bool Verbose() { return std::getenv("UNSHAKE_STREAKS_VERBOSE") != nullptr; }
-
-// The lights' brightness over saturation; UNSHAKE_STREAKS_LEVELS="lo,hi" overrides 5,20 (experiments).
-std::pair<double, double> LevelRange() {
-  std::pair<double, double> r{5, 20};
-  if (const char* e = std::getenv("UNSHAKE_STREAKS_LEVELS")) std::sscanf(e, "%lf,%lf", &r.first, &r.second);
-  return r;
-}
+// The lights' brightness over saturation.
+std::pair<double, double> LevelRange() { return {5, 20}; }
 
 struct NightCase {
   cv::Mat blurred;
@@ -139,10 +133,6 @@ NightCase MakeNightCase(const Window& w, const ImuLog& log, int lights) {
   const cv::Mat scene = ReadImage(testing::DataPath(w.photo));
   NightCase c = MakeNightCase(scene, log, log.begin_ns() + SecondsToNs(w.at_s), w.offset_ns, w.bias,
                               w.exposure_s, w.fx_per_width * scene.cols, lights, 3);
-  if (const char* dir = std::getenv("UNSHAKE_STREAKS_SAVE")) {
-    WriteImage(std::string(dir) + "/night_" + std::filesystem::path(w.photo).stem().string() + ".png",
-               c.blurred);
-  }
   return c;
 }
 
@@ -154,14 +144,6 @@ TEST(LightStreaks, FoundWhereTheKernelPutsEachLight) {
     UNSHAKE_REQUIRE_DATA(path, w.photo);
     const NightCase c = MakeNightCase(w, log, 7);
     const std::vector<LightStreak> streaks = DetectLightStreaks(c.blurred);
-    if (Verbose()) {
-      std::printf("%s: blur %.1f px, %zu streaks, confidence %.2f\n", w.photo, c.blur_px,
-                  streaks.size(), LightStreakConfidence(streaks));
-      for (const auto& s : streaks) {
-        std::printf("  (%.1f, %.1f) box %dx%d, %d px, isolation %.2f, agreement %.2f\n", s.centre.x(),
-                    s.centre.y(), s.box.width, s.box.height, s.saturated_px, s.isolation, s.agreement);
-      }
-    }
     EXPECT_EQ(streaks.size(), c.lights.size()) << w.photo;
     for (std::size_t i = 0; i < c.lights.size(); ++i) {
       const LightStreak* nearest = nullptr;
@@ -197,27 +179,18 @@ TEST(LightStreaks, ScoreIsBestAtTheTrueOffsetAndBias) {
     ASSERT_FALSE(objective.streaks().empty()) << w.photo;
     int64_t best = 0;
     double best_cost = std::numeric_limits<double>::infinity();
-    const std::clock_t cpu0 = std::clock();
     for (int64_t d = -100; d <= 100; ++d) {
       const int64_t offset = w.offset_ns + d * 1'000'000;
       const double cost = objective.Cost(Parameters(c, offset, c.bias));
-      if (std::getenv("UNSHAKE_STREAKS_CURVE")) std::printf("    %.1f %.6f\n", offset * 1e-6, cost);
       if (cost < best_cost) best_cost = cost, best = offset;
     }
-    const double cpu_ms = 1e3 * static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC / 201;
     const double at_truth = objective.Cost(Parameters(c, w.offset_ns, c.bias));
     const LightStreakScore truth = objective.Score(Parameters(c, w.offset_ns, c.bias));
-    if (Verbose()) {
-      std::printf("%s: best %.1f ms (true %.1f), cost %.4f, at truth %.4f, mean similarity %.3f, "
-                  "agreement %.2f, %.1f ms CPU per evaluation\n", w.photo, best * 1e-6, w.offset_ns * 1e-6,
-                  best_cost, at_truth, truth.mean_similarity, truth.agreement, cpu_ms);
-    }
     EXPECT_NEAR(best * 1e-6, w.offset_ns * 1e-6, 3.0) << w.photo;
     for (int axis = 0; axis < 3; ++axis) {
       Eigen::Vector3d wrong = c.bias;
       wrong[axis] += 0.05;
       const double cost = objective.Cost(Parameters(c, w.offset_ns, wrong));
-      if (Verbose()) std::printf("  bias +0.05 on axis %d: %.6f (truth %.6f)\n", axis, cost, at_truth);
       EXPECT_GT(cost, at_truth) << w.photo << " axis " << axis;
     }
   }
@@ -267,10 +240,6 @@ TEST(LightStreaks, DaylightPhotosGiveLittleConfidence) {
     for (const auto& entry : std::filesystem::directory_iterator(folder)) {
       const cv::Mat image = ReadImage(entry.path());
       const std::vector<LightStreak> streaks = DetectLightStreaks(image);
-      if (Verbose()) {
-        std::printf("%s: %zu streaks, confidence %.2f\n", entry.path().filename().c_str(), streaks.size(),
-                    LightStreakConfidence(streaks));
-      }
       EXPECT_LT(LightStreakConfidence(streaks), 0.3) << entry.path();
       ++photos;
     }

@@ -19,7 +19,8 @@ ImuLog SwingingLog(double seconds, const Eigen::Vector3d& bias) {
   for (int i = 0; i < n; ++i) {
     const double t = i / 200.0;
     gyro.t_ns.push_back(static_cast<int64_t>(std::llround(t * 1e9)));
-    gyro.values.push_back(bias + Eigen::Vector3d(0.5 * std::cos(2 * M_PI * t), -0.3 * std::sin(4 * M_PI * t),
+    gyro.values.push_back(bias + Eigen::Vector3d(0.5 * std::cos(2 * M_PI * t),
+                                                 -0.3 * std::sin(4 * M_PI * t),
                                                  0.2 * std::cos(M_PI * t)));
   }
   return ImuLog(gyro);

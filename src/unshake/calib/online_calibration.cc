@@ -27,10 +27,14 @@ CalibrationTargets CalibrationTargets::Parse(const std::string& list) {
   std::stringstream in(list);
   std::string item;
   while (std::getline(in, item, ',')) {
-    if (item == "time-offset") t.time_offset = true;
-    else if (item == "gyro-bias") t.gyro_bias = true;
-    else if (item == "readout") t.readout = true;
-    else if (item == "rotation-centre" || item == "rotation-center") t.rotation_centre = true;
+    if (item == "time-offset")
+      t.time_offset = true;
+    else if (item == "gyro-bias")
+      t.gyro_bias = true;
+    else if (item == "readout")
+      t.readout = true;
+    else if (item == "rotation-centre" || item == "rotation-center")
+      t.rotation_centre = true;
     else if (!item.empty()) {
       throw std::invalid_argument("--calibrate: unknown parameter '" + item +
                                   "' (expected time-offset, gyro-bias, readout, rotation-centre)");
@@ -86,8 +90,8 @@ std::string OnlineCalibrationSummary::BriefReport() const {
     s << ", log bias [" << log_bias.x() << " " << log_bias.y() << " " << log_bias.z() << "] "
       << (log_bias_chosen ? "chosen" : "searched");
   }
-  s << ", valley walk " << valley_shift_ms << " ms, reblur fit " << reblur_cost_change
-    << ", " << seconds << " s";
+  s << ", valley walk " << valley_shift_ms << " ms, reblur fit " << reblur_cost_change << ", "
+    << seconds << " s";
   return s.str();
 }
 
@@ -121,7 +125,10 @@ Eigen::Vector3d MeanAngularAcceleration(const ImuLog& log, int64_t begin_ns, int
   for (std::size_t i = 0; i < g.size(); ++i) {
     if (g.t_ns[i] < begin_ns || g.t_ns[i] > end_ns) continue;
     const double t = (g.t_ns[i] - begin_ns) * 1e-9;
-    st += t; stt += t * t; sw += g.values[i]; stw += t * g.values[i];
+    st += t;
+    stt += t * t;
+    sw += g.values[i];
+    stw += t * g.values[i];
     ++count;
   }
   const double denominator = count * stt - st * st;
@@ -137,7 +144,8 @@ double BlurExtentPx(const ImuLog& log, const Camera& camera, const Exposure& exp
   gyro.time_offset_ns = p.time_offset_ns;
   gyro.gyro_bias_rad_s = p.gyro_bias_rad_s;
   try {
-    const CameraMotion motion = CameraMotion::FromGyro(log, exposure.start_ns, exposure.end_ns(), gyro);
+    const CameraMotion motion =
+        CameraMotion::FromGyro(log, exposure.start_ns, exposure.end_ns(), gyro);
     double extent = 0;
     for (double fy : {0.1, 0.5, 0.9}) {
       for (double fx : {0.1, 0.5, 0.9}) {
@@ -198,8 +206,9 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
   const int long_side = std::max(camera.width, camera.height);
   // Enough resolution that the blur stays visible at the coarse scale.
   const int coarse_side = std::min(
-      long_side, std::max(options.coarse_long_side_px,
-                          static_cast<int>(long_side * std::min(1.0, 10.0 / std::max(1.0, blur_px)))));
+      long_side,
+      std::max(options.coarse_long_side_px,
+               static_cast<int>(long_side * std::min(1.0, 10.0 / std::max(1.0, blur_px)))));
   const int fine_side = std::min(long_side, std::max(options.fine_long_side_px, coarse_side));
 
   BlurObjectiveOptions objective_options;
@@ -220,7 +229,8 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
   objective_options.max_long_side_px = fine_side;
   std::unique_ptr<BlurObjective> fine_storage;
   if (fine_side != coarse_side) {
-    fine_storage = std::make_unique<BlurObjective>(blurred, log, camera, exposure, objective_options);
+    fine_storage =
+        std::make_unique<BlurObjective>(blurred, log, camera, exposure, objective_options);
   }
   const BlurObjective& fine = fine_storage ? *fine_storage : coarse;
   summary.patches = fine.patches();
@@ -253,7 +263,8 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
     return finish("applied: light streaks");
   }
   const std::function<double(const MotionParameters&)>& extra_measure = options.extra_measure;
-  if (fine.texture() < options.min_texture) return finish("kept the given values: textureless photo");
+  if (fine.texture() < options.min_texture)
+    return finish("kept the given values: textureless photo");
   if (blur_px < 1.5) return finish("kept the given values: the gyro shows almost no motion");
 
   const double exposure_s = (exposure.duration_ns + exposure.readout_ns) * 1e-9;
@@ -261,12 +272,15 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
   // The kernel drift (px at the frame corner, over the exposure) of a bias change: what the image
   // can see of it.
   auto drift_px = [&](const Eigen::Vector3d& db) {
-    return exposure_s * (std::hypot(camera.fx * db.y(), camera.fy * db.x()) + std::fabs(db.z()) * corner_px);
+    return exposure_s *
+           (std::hypot(camera.fx * db.y(), camera.fy * db.x()) + std::fabs(db.z()) * corner_px);
   };
   // The bias prior is centred on the given bias, or on the log's own (below) for the searches
   // that start there.
   Eigen::Vector3d bias_centre = given.gyro_bias_rad_s;
-  auto bias_drift_px = [&](const MotionParameters& p) { return drift_px(p.gyro_bias_rad_s - bias_centre); };
+  auto bias_drift_px = [&](const MotionParameters& p) {
+    return drift_px(p.gyro_bias_rad_s - bias_centre);
+  };
   auto bias_prior_cost = [&](const MotionParameters& p) {
     const double drift = bias_drift_px(p);
     return options.bias_prior * drift * drift;
@@ -275,7 +289,8 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
   // moves the kernels visibly and lies within the bias bound.
   const LogBias log_bias = EstimateLogBias(log, options.log_bias_min_span_s);
   const Eigen::Vector3d log_bias_change = log_bias.bias_rad_s - given.gyro_bias_rad_s;
-  summary.log_bias_searched = options.log_bias_search && options.targets.gyro_bias && log_bias.usable &&
+  summary.log_bias_searched = options.log_bias_search && options.targets.gyro_bias &&
+                              log_bias.usable &&
                               drift_px(log_bias_change) >= options.log_bias_min_drift_px &&
                               log_bias_change.cwiseAbs().maxCoeff() <= options.max_bias_rad_s;
   summary.log_bias = log_bias.bias_rad_s;
@@ -294,10 +309,13 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
     ++summary.evaluations;
   }
   // Each curve normalized by its own spread: median -> 0, minimum -> -1; then summed.
-  struct Normalizer { double median = 0, spread = 1; };
+  struct Normalizer {
+    double median = 0, spread = 1;
+  };
   auto normalizer = [](const std::vector<double>& c) {
     std::vector<double> finite;
-    for (double v : c) if (std::isfinite(v)) finite.push_back(v);
+    for (double v : c)
+      if (std::isfinite(v)) finite.push_back(v);
     Normalizer n;
     if (finite.empty()) return n;
     std::sort(finite.begin(), finite.end());
@@ -317,7 +335,8 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
     summary.coarse_curve.emplace_back(offsets[i] * 1e-9, costs[i]);
   }
   if (offsets.empty() || !std::isfinite(*std::min_element(costs.begin(), costs.end()))) {
-    return finish("kept the given values: the log does not cover the exposure around the given offset");
+    return finish(
+        "kept the given values: the log does not cover the exposure around the given offset");
   }
   // Local minima of a curve, best first, at least `separation` apart.
   const int64_t separation = std::max<int64_t>(3 * step, exposure.duration_ns / 2);
@@ -343,7 +362,8 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
   // Runner-up basin at the coarse scale: relative to the curve's spread.
   {
     std::vector<double> finite;
-    for (double c : costs) if (std::isfinite(c)) finite.push_back(c);
+    for (double c : costs)
+      if (std::isfinite(c)) finite.push_back(c);
     std::sort(finite.begin(), finite.end());
     const double median = finite[finite.size() / 2];
     const double best = costs[starts[0]];
@@ -407,15 +427,18 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
   int64_t start_offset = 0;
   auto in_bounds = [&](const MotionParameters& p) {
     if (fit_offset && std::llabs(p.time_offset_ns - start_offset) > separation) return false;
-    if ((p.gyro_bias_rad_s - given.gyro_bias_rad_s).cwiseAbs().maxCoeff() > options.max_bias_rad_s) return false;
+    if ((p.gyro_bias_rad_s - given.gyro_bias_rad_s).cwiseAbs().maxCoeff() > options.max_bias_rad_s)
+      return false;
     if (std::llabs(p.time_offset_ns - given.time_offset_ns) > range + step) return false;
-    if (p.readout_ns < 0 || std::fabs((p.readout_ns - given.readout_ns) * 1e-6) > readout_reach_ms) return false;
+    if (p.readout_ns < 0 || std::fabs((p.readout_ns - given.readout_ns) * 1e-6) > readout_reach_ms)
+      return false;
     return true;
   };
   auto simplex_steps = [&]() {
     std::vector<double> steps;
     if (fit_offset) steps.push_back(std::max(1.0, step * 1e-6));
-    if (free_bias) for (int a = 0; a < 3; ++a) steps.push_back(1.0);
+    if (free_bias)
+      for (int a = 0; a < 3; ++a) steps.push_back(1.0);
     if (fit_readout) steps.push_back(std::max(1.0, 0.2 * readout_reach_ms));
     return steps;
   };
@@ -425,7 +448,8 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
   // tell a kernel from its mirror image and prefers wrong basins on some photos; measured in
   // docs/calibration.md): the sparsity of the deconvolved patches.
   std::unique_ptr<BlurObjective> check_storage;
-  const bool own_check_patches = options.vote_patches > 0 && options.vote_patches != options.patches;
+  const bool own_check_patches =
+      options.vote_patches > 0 && options.vote_patches != options.patches;
   if (!second || fine_side != coarse_side || own_check_patches) {
     BlurObjectiveOptions o = objective_options;
     o.measure = BlurMeasure::kDeconvSparsity;
@@ -451,8 +475,8 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
     free_bias = fit_bias && !(from_log_bias && options.log_bias_fixed);
     const std::vector<double> steps = simplex_steps(), x0(steps.size(), 0.0);
     if (options.decorrelate_bias && fit_offset && fit_bias) {
-      acceleration = MeanAngularAcceleration(log, exposure.start_ns - base,
-                                             exposure.end_ns() - base);
+      acceleration =
+          MeanAngularAcceleration(log, exposure.start_ns - base, exposure.end_ns() - base);
     }
     auto f = [&](const std::vector<double>& x) {
       const MotionParameters p = unpack(x, base);
@@ -515,7 +539,8 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
   const int measures = extra_measure ? 4 : 3;
   for (int m = 0; m < measures; ++m) {
     std::size_t first = 0;
-    for (std::size_t i = 1; i < count; ++i) if (score_of(i, m) < score_of(first, m)) first = i;
+    for (std::size_t i = 1; i < count; ++i)
+      if (score_of(i, m) < score_of(first, m)) first = i;
     if (std::isfinite(score_of(first, m))) ++votes[first];
   }
   // Candidates that ended in the same basin (offsets within basin_merge_ms; the given values
@@ -527,7 +552,8 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
   for (std::size_t i = 0; i < count; ++i) basin_spectral[i] = score_of(i, 0);
   for (std::size_t i = 0; i + 1 < count; ++i) {
     for (std::size_t j = 0; j + 1 < count; ++j) {
-      const double apart_ms = std::fabs(summary.candidates[i].offset_s - summary.candidates[j].offset_s) * 1e3;
+      const double apart_ms =
+          std::fabs(summary.candidates[i].offset_s - summary.candidates[j].offset_s) * 1e3;
       if (j == i || apart_ms > options.basin_merge_ms) continue;
       basin_votes[i] += votes[j];
       basin_spectral[i] = std::min(basin_spectral[i], score_of(j, 0));
@@ -536,8 +562,8 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
   std::size_t chosen = 0;
   for (std::size_t i = 1; i < count; ++i) {
     const auto key = [&](std::size_t k) {
-      return std::make_tuple(-basin_votes[k], basin_spectral[k], -votes[k], !summary.candidates[k].from_log_bias,
-                             score_of(k, 0));
+      return std::make_tuple(-basin_votes[k], basin_spectral[k], -votes[k],
+                             !summary.candidates[k].from_log_bias, score_of(k, 0));
     };
     if (key(i) < key(chosen)) chosen = i;
   }
@@ -553,7 +579,8 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
   summary.cost_best = best_cost;
   summary.cost_given = summary.candidates.back().fine_cost;
   summary.margin_given = summary.cost_given - best_cost;
-  if (!std::isfinite(best_cost)) return finish("kept the given values: no candidate could be evaluated");
+  if (!std::isfinite(best_cost))
+    return finish("kept the given values: no candidate could be evaluated");
   // Confidence: the share of the measures that agree on the chosen basin.
   result.confidence = std::min(1.0, basin_votes[chosen] / static_cast<double>(measures));
   summary.detail = fine.Detail(refined_parameters[chosen]);
@@ -565,10 +592,12 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
     for (std::size_t i = 0; i < patches; ++i) {
       std::size_t first = 0;
       for (std::size_t k = 1; k < count; ++k) {
-        if (summary.candidates[k].patch_costs[m][i] < summary.candidates[first].patch_costs[m][i]) first = k;
+        if (summary.candidates[k].patch_costs[m][i] < summary.candidates[first].patch_costs[m][i])
+          first = k;
       }
       best_here += first == chosen;
-      beats_given += summary.candidates[chosen].patch_costs[m][i] < summary.candidates.back().patch_costs[m][i];
+      beats_given += summary.candidates[chosen].patch_costs[m][i] <
+                     summary.candidates.back().patch_costs[m][i];
     }
     summary.patch_agreement.push_back(patches ? static_cast<double>(best_here) / patches : 0.0);
     summary.patch_beats_given.push_back(patches ? static_cast<double>(beats_given) / patches : 0.0);
@@ -601,7 +630,8 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
     const BlurObjective& judge = sparsity_on(options.valley_judge_patches);
     auto fit_cost = [&](const MotionParameters& p) {
       const Eigen::Vector3d db = p.gyro_bias_rad_s - given.gyro_bias_rad_s;
-      if (db.cwiseAbs().maxCoeff() > options.max_bias_rad_s) return std::numeric_limits<double>::infinity();
+      if (db.cwiseAbs().maxCoeff() > options.max_bias_rad_s)
+        return std::numeric_limits<double>::infinity();
       if (std::llabs(p.time_offset_ns - given.time_offset_ns) > range + step) {
         return std::numeric_limits<double>::infinity();
       }
@@ -617,7 +647,8 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
     // Moved only where the autocorrelation cue is not worse there (the sparsity judge alone was
     // confidently wrong on one photo in 24: docs/calibration.md, "Valley walk").
     if (walk.parameters.time_offset_ns != best.time_offset_ns &&
-        (!options.valley_gate || autocorrelation.Cost(walk.parameters) <= autocorrelation.Cost(best))) {
+        (!options.valley_gate ||
+         autocorrelation.Cost(walk.parameters) <= autocorrelation.Cost(best))) {
       summary.valley_shift_ms = (walk.parameters.time_offset_ns - best.time_offset_ns) * 1e-6;
       best = walk.parameters;
       best_score = check.Cost(best);
@@ -630,7 +661,8 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
     const BlurObjective& judge = sparsity_on(options.valley_judge_patches);
     const MotionParameters from = best;
     double lowest = judge.Cost(from);
-    const int reach = static_cast<int>(std::floor(options.log_bias_scan_ms / options.log_bias_scan_step_ms));
+    const int reach =
+        static_cast<int>(std::floor(options.log_bias_scan_ms / options.log_bias_scan_step_ms));
     for (int i = -reach; i <= reach; ++i) {
       MotionParameters p = from;
       p.time_offset_ns += std::llround(i * options.log_bias_scan_step_ms * 1e6);
@@ -661,8 +693,10 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
     auto g = [&](const std::vector<double>& x) {
       const MotionParameters p = unpack_polish(x);
       const Eigen::Vector3d db = p.gyro_bias_rad_s - given.gyro_bias_rad_s;
-      if (db.cwiseAbs().maxCoeff() > options.max_bias_rad_s) return std::numeric_limits<double>::infinity();
-      if (polish_offset && std::fabs(x[3]) > options.polish_offset_ms) return std::numeric_limits<double>::infinity();
+      if (db.cwiseAbs().maxCoeff() > options.max_bias_rad_s)
+        return std::numeric_limits<double>::infinity();
+      if (polish_offset && std::fabs(x[3]) > options.polish_offset_ms)
+        return std::numeric_limits<double>::infinity();
       const double drift = bias_drift_px(p);
       return polish.Cost(p) + options.polish_bias_prior * drift * drift;
     };
@@ -671,8 +705,8 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
     std::vector<double> steps(zero.size(), options.polish_step_rad_s);
     if (polish_offset) steps[3] = 0.5 * options.polish_offset_ms;
     const double start_value = g(zero);
-    const std::vector<double> x = NelderMead(g, zero, steps, options.polish_evaluations,
-                                             &value, &summary.evaluations);
+    const std::vector<double> x =
+        NelderMead(g, zero, steps, options.polish_evaluations, &value, &summary.evaluations);
     const MotionParameters polished = unpack_polish(x);
     // Kept only where the autocorrelation cue agrees that it is better (the sparsity measure
     // alone overshoots on some photos; docs/calibration.md).

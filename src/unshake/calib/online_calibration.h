@@ -48,9 +48,9 @@ struct OnlineCalibrationOptions {
   int fine_long_side_px = 1600;
   int patches = 8;
   int min_patch_px = 128;  // BlurObjectiveOptions::min_patch_px (measured there)
-  int refine_starts = 3;          // the best coarse minima refined
+  int refine_starts = 3;   // the best coarse minima refined
   int max_refine_evaluations = 100;
-  double max_bias_rad_s = 0.2;    // per component, around the given bias
+  double max_bias_rad_s = 0.2;  // per component, around the given bias
   // A Gaussian prior on the bias change, in the units it is observable in: cost +=
   // bias_prior * drift², drift = the kernel drift (px) the change causes over the exposure at the
   // frame corner. Keeps an unobservable bias at its given value.
@@ -105,7 +105,8 @@ struct OnlineCalibrationOptions {
   // "Valley walk"). Needs both the offset and the bias calibrated.
   bool valley_walk = true;
   ValleyWalkOptions valley;
-  bool valley_gate = true;  // the walk's move is kept only where the autocorrelation cue is not worse
+  bool valley_gate =
+      true;  // the walk's move is kept only where the autocorrelation cue is not worse
   int valley_judge_patches = 24;
   // Last, the offset (and, if `reblur.fit_bias`, the bias) fitted to the pixels of deconvolved
   // patches (calib/reblur_fit.h), kept where its data term drops. Measured with the pipeline's
@@ -142,10 +143,10 @@ struct OnlineCalibrationSummary {
   double coarse_scale = 1, fine_scale = 1;
   int coarse_patch_px = 0, fine_patch_px = 0;
   double texture = 0;
-  double detail = 0;   // BlurObjective::Detail at the chosen candidate (fine scale)
+  double detail = 0;      // BlurObjective::Detail at the chosen candidate (fine scale)
   int light_streaks = 0;  // streaks found (used when their confidence is high enough)
   double streak_confidence = 0;
-  double blur_px = 0;  // the largest blur over the searched offsets (full resolution)
+  double blur_px = 0;     // the largest blur over the searched offsets (full resolution)
   double cost_given = 0;  // at the fine scale
   double cost_best = 0;
   // How much better the chosen basin is than the runner-up basin (sparsity units) and than the
@@ -159,8 +160,8 @@ struct OnlineCalibrationSummary {
     double offset_s = 0;
     Eigen::Vector3d bias = Eigen::Vector3d::Zero();
     bool from_log_bias = false;  // refined around the log's own bias
-    double fine_cost = 0;     // the refinement's measure at the fine scale
-    double coarse_score = 0;  // the coarse combined score
+    double fine_cost = 0;        // the refinement's measure at the fine scale
+    double coarse_score = 0;     // the coarse combined score
     std::vector<double> checks;  // sparsity, autocorrelation (fine scale)[, extra_measure]
     std::vector<std::vector<double>> patch_costs;  // spectral, sparsity, autocorrelation
   };
@@ -170,7 +171,7 @@ struct OnlineCalibrationSummary {
   std::vector<double> patch_agreement, patch_beats_given;
   Eigen::Vector3d log_bias = Eigen::Vector3d::Zero();  // the log's long-run mean (calib/log_bias.h)
   bool log_bias_searched = false, log_bias_chosen = false;
-  double valley_shift_ms = 0;      // where the valley walk moved the offset (0: not run or stayed)
+  double valley_shift_ms = 0;  // where the valley walk moved the offset (0: not run or stayed)
   std::vector<ValleyWalkResult::Point> valley_profile;
   double reblur_cost_change = 0;  // the reblur fit's data term, end over start − 1
   double seconds = 0;

@@ -22,8 +22,6 @@
 namespace unshake {
 namespace {
 
-bool Verbose() { return std::getenv("UNSHAKE_PIVOT_VERBOSE") != nullptr; }
-
 struct PivotCase {
   const char* photo;
   double at_s;
@@ -68,26 +66,12 @@ TEST(RotationCentre, RecoversThePivotOverDepthOnSimulatedPhotos) {
     o.seed = 5;
     const cv::Mat blurred = QuantizeLikeFile(SimulateBlur(sharp, truth, camera, exposure, o));
     RotationCentreOptions options;
-    if (const char* m = std::getenv("UNSHAKE_PIVOT_MEASURE")) options.measure = ParseBlurMeasure(m);
-    if (std::getenv("UNSHAKE_PIVOT_Z_ONLY")) options.lateral = false;
-    const std::clock_t cpu0 = std::clock();
-    const auto wall0 = std::chrono::steady_clock::now();
     const RotationCentreEstimate e = EstimateRotationCentre(blurred, rotation, camera, exposure, options);
-    const double cpu_s = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
-    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     const Eigen::Vector3d want = pc.pivot_m / pc.depth_m;
     const double psnr_rotation = WienerPsnr(sharp, blurred, rotation, camera, exposure);
     const double psnr_truth = WienerPsnr(sharp, blurred, truth, camera, exposure);
     const double psnr_estimate =
         WienerPsnr(sharp, blurred, WithPivotOverDepth(rotation, e.pivot_over_depth), camera, exposure);
-    if (Verbose()) {
-      std::printf("%s: r/Z [%.3f %.3f %.3f] (true [%.3f %.3f %.3f]), cost %.5f (rotation only %.5f), "
-                  "kernels move %.1f px, %d evaluations; PSNR rotation only %.2f, estimate %.2f, "
-                  "true pivot %.2f; %.1f s CPU, %.1f s wall\n",
-                  pc.photo, e.pivot_over_depth.x(), e.pivot_over_depth.y(), e.pivot_over_depth.z(),
-                  want.x(), want.y(), want.z(), e.cost, e.cost_rotation_only, e.kernel_change_px,
-                  e.evaluations, psnr_rotation, psnr_estimate, psnr_truth, cpu_s, wall_s);
-    }
     EXPECT_NEAR(e.pivot_over_depth.z(), want.z(), 0.04) << pc.photo;
     if (options.lateral) {
       EXPECT_LT((e.pivot_over_depth.head<2>() - want.head<2>()).norm(), 0.06) << pc.photo;
@@ -117,7 +101,6 @@ TEST(RotationCentre, NoPivotGivesNearZero) {
   RotationCentreOptions options;
   options.lateral = false;
   const RotationCentreEstimate e = EstimateRotationCentre(blurred, rotation, camera, exposure, options);
-  if (Verbose()) std::printf("no pivot: r/Z z %.3f, kernels move %.2f px\n", e.pivot_over_depth.z(), e.kernel_change_px);
   EXPECT_NEAR(e.pivot_over_depth.z(), 0.0, 0.04);
 }
 
