@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <deque>
 #ifdef __GLIBC__
 #include <malloc.h>
@@ -188,6 +189,25 @@ class FrameRestorer {
   int uncovered_ = 0, in_range_ = 0;
 };
 
+// Numbers beyond physical sense are errors, not frames passed through: no gyro turns faster
+// than kMaxRateRadS (consumer gyros saturate at 35 rad/s), no lens sees less than ~1° or
+// more than ~170° across the frame.
+constexpr double kMaxRateRadS = 100;
+void CheckPhysicalSense(const ImuLog& log, const Camera& camera) {
+  const SensorSeries& gyro = log.gyro_rad_s();
+  for (std::size_t i = 0; i < gyro.size(); ++i) {
+    Require(gyro.values[i].allFinite() && gyro.values[i].norm() <= kMaxRateRadS,
+            "video: gyro sample " + std::to_string(i) + " (t " + std::to_string(gyro.t_ns[i] * 1e-9) +
+                " s) turns faster than 100 rad/s");
+  }
+  for (double f : {camera.fx, camera.fy}) {
+    char what[160];
+    std::snprintf(what, sizeof what, "video: a focal length of %g px for a %d px wide frame is beyond any lens "
+                  "(0.04 to 60 widths)", f, camera.width);
+    Require(f >= 0.04 * camera.width && f <= 60.0 * camera.width, what);
+  }
+}
+
 }  // namespace
 
 FrameTiming TimingFromTable(std::vector<FrameTime> times) {
@@ -208,6 +228,7 @@ VideoResult DeblurVideo(FrameSource& source, const FrameTiming& timing, const Im
   Require(source.frame_size() == cv::Size(options.camera.width, options.camera.height),
           "video: the frames are not of the camera's size");
   Require(!log.gyro_rad_s().empty(), "video: the IMU log has no gyro samples");
+  CheckPhysicalSense(log, options.camera);
   const Clock::time_point start = Clock::now();
   VideoResult result;
   result.report["frames"] = nlohmann::json::array();

@@ -186,17 +186,33 @@ TEST(VideoPipeline, ALogOfAnotherClockIsAnError) {
   EXPECT_THROW(DeblurVideo(*source, TimingFromTable(late), c.log, Options(c.camera), sink), std::invalid_argument);
 }
 
-TEST(VideoPipeline, AnAbsurdGyroPassesTheFramesThrough) {
-  // 2000 rad/s: kernels far wider than the frame. No allocation of them, no crash: the input.
+TEST(VideoPipeline, ABlurBeyondAQuarterOfTheFramePassesThrough) {
+  // About 40 rad/s (a camera thrown): kernels far wider than the frame. No allocation of them,
+  // no crash: the input.
   const Clip c = MakeClip(Eigen::Vector3d(0.1, 0.1, 0), 1.0, 2);
   SensorSeries gyro = c.log.gyro_rad_s();
-  for (auto& w : gyro.values) w *= 20000;
+  for (auto& w : gyro.values) w *= 300;
   auto source = MemoryFrameSource({c.frames[0].blurred, c.frames[1].blurred});
   MemoryFrameSink sink;
   const VideoResult r = DeblurVideo(*source, TimingFromTable(c.times), ImuLog(gyro, {}, {}, "spun"),
                                     Options(c.camera), sink);
   EXPECT_EQ(r.skipped, 2);
   EXPECT_TRUE(sink.passed_through[0] && sink.passed_through[1]);
+}
+
+TEST(VideoPipeline, NumbersBeyondPhysicalSenseAreErrors) {
+  const Clip c = MakeClip(Eigen::Vector3d(0.1, 0.1, 0), 1.0, 2);
+  SensorSeries gyro = c.log.gyro_rad_s();
+  gyro.values[10] = Eigen::Vector3d(1e308, 0, 0);
+  auto source = MemoryFrameSource(Blurred(c));
+  MemoryFrameSink sink;
+  EXPECT_THROW(DeblurVideo(*source, TimingFromTable(c.times), ImuLog(gyro, {}, {}, "absurd"), Options(c.camera), sink),
+               std::invalid_argument);
+  VideoOptions huge_focal = Options(c.camera);
+  huge_focal.camera.fx = huge_focal.camera.fy = 1e308;
+  auto again = MemoryFrameSource(Blurred(c));
+  EXPECT_THROW(DeblurVideo(*again, TimingFromTable(c.times), c.log, huge_focal, sink), std::invalid_argument);
+  EXPECT_TRUE(sink.frames.empty());
 }
 
 }  // namespace
