@@ -1,7 +1,6 @@
 #include "unshake/sensor/frame_times.h"
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <string>
 
@@ -17,14 +16,9 @@ constexpr double kMaxExposureS = 10;
 // Camera clocks count from boot or from the epoch: up to a few decades in seconds.
 constexpr double kMaxTimeS = 4e9;
 
-std::string Lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
-  return s;
-}
-
 int Column(const std::vector<std::string>& header, const std::string& prefix) {
   for (std::size_t i = 0; i < header.size(); ++i) {
-    if (Lower(header[i]).rfind(prefix, 0) == 0) return static_cast<int>(i);
+    if (ToLower(header[i]).rfind(prefix, 0) == 0) return static_cast<int>(i);
   }
   return -1;
 }

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "unshake/sensor/text_table.h"
 #include "unshake/util/errors.h"
 
 namespace unshake {
@@ -20,11 +21,6 @@ std::string Trim(const std::string& s) {
   if (begin == std::string::npos) return "";
   const auto end = s.find_last_not_of(" \t\r");
   return s.substr(begin, end - begin + 1);
-}
-
-std::string Lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
 }
 
 // Splits at commas, trimming each field (a gcsv is plain CSV).
@@ -48,7 +44,7 @@ std::optional<double> ParseNumber(const std::string& s) {
   const char* end = s.data() + s.size();
   auto [ptr, ec] = std::from_chars(s.data(), end, v);
   if (ec == std::errc() && ptr == end && !s.empty()) return v;
-  const std::string l = Lower(s);
+  const std::string l = ToLower(s);
   if (l == "nan" || l == "-nan" || l == "+nan") return std::nan("");
   if (l == "inf" || l == "+inf" || l == "infinity") return INFINITY;
   if (l == "-inf" || l == "-infinity") return -INFINITY;
@@ -116,7 +112,7 @@ ImuLog ReadGcsv(const std::filesystem::path& path) {
     const std::string s = Trim(raw);
     if (s.empty() || s[0] == '#') continue;
     const std::vector<std::string> fields = SplitCommas(s);
-    if (Lower(fields[0]) == "t") {
+    if (ToLower(fields[0]) == "t") {
       columns = fields;
       break;
     }
@@ -124,7 +120,7 @@ ImuLog ReadGcsv(const std::filesystem::path& path) {
       throw ParseError(file, line, "expected a key,value header line, got \"" + s + "\"");
     }
     // A value may itself contain commas (notes); keep everything after the first one.
-    meta[Lower(fields[0])] = {Trim(s.substr(s.find(',') + 1)), line};
+    meta[ToLower(fields[0])] = {Trim(s.substr(s.find(',') + 1)), line};
   }
   if (columns.empty()) throw ParseError(file, line, "no \"t,gx,gy,gz,...\" column header");
   const int header_line = line;
@@ -147,7 +143,7 @@ ImuLog ReadGcsv(const std::filesystem::path& path) {
   // Columns by name, so a logger may order them as it likes.
   std::map<std::string, int> index;
   for (std::size_t i = 0; i < columns.size(); ++i) {
-    const std::string name = Lower(columns[i]);
+    const std::string name = ToLower(columns[i]);
     if (index.count(name)) throw ParseError(file, header_line, "duplicate column \"" + name + "\"");
     index[name] = static_cast<int>(i);
   }

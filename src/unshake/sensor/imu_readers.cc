@@ -13,11 +13,6 @@ namespace unshake {
 
 namespace {
 
-std::string Lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(c));
-  return s;
-}
-
 // Builds the log, turning validation failures into a ParseError naming the row's line.
 ImuLog MakeLog(const std::filesystem::path& path, SensorSeries gyro, SensorSeries accel,
                SensorSeries mag, const std::vector<int>& gyro_lines) {
@@ -46,9 +41,9 @@ void RequireColumns(const std::filesystem::path& path, const TableRow& row,
 ImuLog ReadCsv(const std::filesystem::path& path) {
   const Table table = ReadTable(path);
   const bool ns = !table.header.empty() &&
-                  (Lower(table.header[0]).find("nanosec") != std::string::npos ||
-                   Lower(table.header[0]).find("[ns]") != std::string::npos ||
-                   Lower(table.header[0]) == "t_ns");
+                  (ToLower(table.header[0]).find("nanosec") != std::string::npos ||
+                   ToLower(table.header[0]).find("[ns]") != std::string::npos ||
+                   ToLower(table.header[0]) == "t_ns");
   SensorSeries gyro, accel, mag;
   std::vector<int> lines;
   for (const TableRow& row : table.rows) {
@@ -126,7 +121,7 @@ ImuLog ReadLai(const std::filesystem::path& path) {
 }  // namespace
 
 ImuFormat DetectImuFormat(const std::filesystem::path& path) {
-  const std::string ext = Lower(path.extension().string());
+  const std::string ext = ToLower(path.extension().string());
   if (ext == ".gcsv") return ImuFormat::kGcsv;
   if (ext == ".mp4" || ext == ".raw" || ext == ".bin" || ext == ".gpmf") return ImuFormat::kGpmf;
   std::ifstream in(path);
@@ -154,7 +149,7 @@ ImuFormat DetectImuFormat(const std::filesystem::path& path) {
 }
 
 ImuFormat ParseImuFormat(const std::string& name) {
-  const std::string n = Lower(name);
+  const std::string n = ToLower(name);
   if (n == "auto") return ImuFormat::kAuto;
   if (n == "csv") return ImuFormat::kCsv;
   if (n == "android") return ImuFormat::kAndroid;

@@ -22,6 +22,9 @@ struct Table {
 // or non-finite field elsewhere is a ParseError with its line.
 Table ReadTable(const std::filesystem::path& path);
 
+// ASCII lower case (headers, keys and format names are matched case-blind).
+std::string ToLower(std::string s);
+
 // Splits a line at commas, tabs and spaces (runs of blanks count once).
 std::vector<std::string> SplitFields(const std::string& line);
 
