@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "unshake/sensor/camera.h"
@@ -67,7 +69,24 @@ std::vector<FrameTime> ToFrameTimes(const std::filesystem::path& path, const Tab
 }  // namespace
 
 std::vector<FrameTime> ReadFrameTimes(const std::filesystem::path& path) {
-  return ToFrameTimes(path, ReadTable(path));
+  Table table = ReadTable(path);
+  // Android's header names hold spaces ("Exposure time[nanosec]"), which ReadTable also splits
+  // at: a comma-separated header is split at its commas only.
+  if (!table.header.empty()) {
+    std::ifstream in(path);
+    std::string line;
+    while (std::getline(in, line) && (line.empty() || line[0] == '#')) {
+    }
+    if (line.find(',') != std::string::npos) {
+      table.header.clear();
+      std::stringstream fields(line);
+      for (std::string field; std::getline(fields, field, ',');) {
+        const auto begin = field.find_first_not_of(" \t\r"), end = field.find_last_not_of(" \t\r");
+        table.header.push_back(begin == std::string::npos ? "" : field.substr(begin, end - begin + 1));
+      }
+    }
+  }
+  return ToFrameTimes(path, table);
 }
 
 }  // namespace unshake
