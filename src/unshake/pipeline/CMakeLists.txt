@@ -1,1 +1,1 @@
-unshake_add_stage(pipeline DEPS unshake_guard unshake_calib TEST_DEPS unshake_sim)
+unshake_add_stage(pipeline DEPS unshake_guard unshake_faces unshake_calib TEST_DEPS unshake_sim)

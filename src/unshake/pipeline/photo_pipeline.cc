@@ -234,7 +234,7 @@ PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOp
   }
   // The guard decides before restoring (guard/guard.h): a blur too small to restore, or a log
   // that does not explain the photo, leaves the input as it is.
-  nlohmann::json guard;
+  nlohmann::json guard, faces_report;
   LogConsistency consistency;
   const bool skip = GuardSkips(result.field, options.guard);
   if (!skip && options.guard.enabled && options.guard.check_log) {
@@ -256,6 +256,13 @@ PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOp
     result.deconv = restored.summary;
     result.latent = std::move(restored.latent);
     guard = DeblurredReport(result.field, consistency, options.guard);
+    if (options.faces.enabled) {
+      timer.Start("faces");
+      FaceAdaptiveResult faces =
+          AdaptFaces(blurred, result.latent, restore_field, result.deconv.noise_sigma, options.faces);
+      result.latent = std::move(faces.latent);
+      faces_report = faces.Report();
+    }
   }
   timer.Stop();
   const DeconvSummary& d = result.deconv;
@@ -272,6 +279,7 @@ PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOp
                    {"warnings", result.warnings}};
   result.report["translation"] = DescribeTranslation(translation);
   if (options.refine) result.report["refinement"] = refinement;
+  if (!faces_report.is_null()) result.report["faces"] = faces_report;
   return result;
 }
 

@@ -12,6 +12,7 @@
 #include "unshake/guard/guard.h"
 #include "unshake/kernel/kernel_field.h"
 #include "unshake/motion/translation_source.h"
+#include "unshake/pipeline/face_adaptive.h"
 #include "unshake/restore/deconvolve.h"
 #include "unshake/sensor/camera.h"
 #include "unshake/sensor/imu_log.h"
@@ -40,6 +41,9 @@ struct PhotoOptions {
   // Never worse than the input (guard/guard.h): skip a blur too small to restore, keep the input
   // where the log does not explain the photo's blur.
   GuardOptions guard;
+  // Faces given the full or a gentle restoration, as the face classifier decides
+  // (face_adaptive.h); the report then has "faces".
+  FaceAdaptiveOptions faces;
 };
 
 struct PhotoResult {
