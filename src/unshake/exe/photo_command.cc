@@ -29,6 +29,8 @@ struct PhotoArgs {
   std::string calibrate_targets;  // its optional list
   bool refine = false;            // --refine
   bool no_guard = false;          // --no-guard
+  bool no_faces = false;          // --no-faces
+  bool fuse_gyro_bias = false;    // --fuse-gyro-bias
 };
 
 void RunPhoto(PhotoArgs a) {
@@ -68,6 +70,9 @@ void RunPhoto(PhotoArgs a) {
   if (a.calibrate) options.calibration.targets = CalibrationTargets::Parse(a.calibrate_targets);
   options.refine = a.refine;
   options.guard.enabled = !a.no_guard;
+  options.faces.enabled = !a.no_faces;
+  Require(!(a.fuse_gyro_bias && !a.gyro_bias.empty()), "--fuse-gyro-bias and --gyro-bias are exclusive");
+  options.fuse_gyro_bias = a.fuse_gyro_bias;
   options.progress = TerminalProgress();
   PhotoResult result = DeblurPhoto(blurred, log, options);
   EndProgress();
@@ -120,6 +125,11 @@ void AddPhotoCommand(CLI::App& app) {
                 "refine the gyro's kernels from the photo (Hu et al. 2016; report: refinement)");
   cmd->add_flag("--no-guard", args->no_guard,
                 "restore even where the blur is under 1.5 px or the log does not explain the photo");
+  cmd->add_flag("--no-faces", args->no_faces,
+                "no face-adaptive choice between the full and a gentle restoration (report: faces)");
+  cmd->add_flag("--fuse-gyro-bias", args->fuse_gyro_bias,
+                "take the gyro bias from sensor fusion of the gyro with the accelerometer (and "
+                "magnetometer) over the whole log");
   cmd->add_option("--report", args->report, "write a JSON report of what was done");
   cmd->add_option("--kernels", args->kernels, "draw the kernel field over the photo (PNG)");
   cmd->add_option("--compare", args->compare,

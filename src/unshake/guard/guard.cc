@@ -78,12 +78,22 @@ nlohmann::json Describe(const LogConsistency& log) {
 
 }  // namespace
 
+nlohmann::json BlurCategory(double blur_px) {
+  // The seed's categories of consumer-photo blur (px of the longest kernel).
+  static constexpr double kUpperPx[] = {11, 21, 41, 61};
+  int index = 0;
+  while (index < 4 && blur_px > kUpperPx[index]) ++index;
+  const std::string label = index < 4 ? "<= " + std::to_string(static_cast<int>(kUpperPx[index])) + " px" : "> 61 px";
+  return {{"index", index + 1}, {"label", label}};
+}
+
 nlohmann::json SkippedReport(const KernelField& field, const GuardOptions& options) {
   const double blur = PredictedBlurPx(field);
   return {{"decision", "skipped"},
           {"reason", "the predicted blur (" + Px(blur) + ") is below " + Px(options.skip_below_px) +
                          ": the input is the output"},
-          {"predicted_blur_px", blur}};
+          {"predicted_blur_px", blur},
+          {"blur_category", BlurCategory(blur)}};
 }
 
 nlohmann::json KeptInputReport(const KernelField& field, const LogConsistency& log) {
@@ -91,6 +101,7 @@ nlohmann::json KeptInputReport(const KernelField& field, const LogConsistency& l
           {"reason", "other moments of the log explain the photo's blur better than the given one "
                      "(another moment's log, or a wrong offset?): the input is the output"},
           {"predicted_blur_px", PredictedBlurPx(field)},
+          {"blur_category", BlurCategory(PredictedBlurPx(field))},
           {"log_consistency", Describe(log)}};
 }
 
@@ -103,7 +114,11 @@ nlohmann::json DeblurredReport(const KernelField& field, const LogConsistency& l
   } else if (options.check_log) {
     reason += "; the log could not be checked against the photo (too little texture or log)";
   }
-  nlohmann::json j = {{"decision", "deblurred"}, {"reason", reason}, {"predicted_blur_px", PredictedBlurPx(field)}};
+  const double blur = PredictedBlurPx(field);
+  nlohmann::json j = {{"decision", "deblurred"},
+                      {"reason", reason},
+                      {"predicted_blur_px", blur},
+                      {"blur_category", BlurCategory(blur)}};
   if (options.check_log) j["log_consistency"] = Describe(log);
   return j;
 }

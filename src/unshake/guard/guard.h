@@ -38,6 +38,10 @@ double PredictedBlurPx(const KernelField& field);
 // Whether rule 1 applies (then nothing needs restoring).
 bool GuardSkips(const KernelField& field, const GuardOptions& options);
 
+// The seed's blur category of a predicted blur: {"index": 1…5, "label": "<= 11 px" … "> 61 px"}
+// (≤ 11, ≤ 21, ≤ 41, ≤ 61, > 61 px). Reported; docs/guard.md has what each gains.
+nlohmann::json BlurCategory(double blur_px);
+
 // The report's "guard" entry for each outcome.
 nlohmann::json SkippedReport(const KernelField& field, const GuardOptions& options);
 nlohmann::json KeptInputReport(const KernelField& field, const LogConsistency& log);

@@ -161,6 +161,20 @@ nlohmann::json CalibrateRotationCentre(const cv::Mat& blurred, const ImuLog& log
 PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOptions& options) {
   Require(blurred.cols == options.camera.width && blurred.rows == options.camera.height,
           "photo size differs from the camera's (use CameraForImage)");
+  if (options.fuse_gyro_bias) {  // the bias from sensor fusion, then deblur with it
+    PhotoOptions fused = options;
+    fused.fuse_gyro_bias = false;
+    const int64_t start_imu_ns = options.exposure.start_ns - options.camera.time_offset_ns;
+    const OrientationTrack track = FuseOrientation(log, options.fusion);
+    fused.gyro_bias_rad_s = track.BiasAt(start_imu_ns);
+    PhotoResult result = DeblurPhoto(blurred, log, fused);
+    const Eigen::Vector3d& b = fused.gyro_bias_rad_s;
+    result.report["gyro_bias"] = {{"source", "sensor fusion (complementary filter)"},
+                                  {"rad_s", {b.x(), b.y(), b.z()}},
+                                  {"accelerometer_corrections", track.corrected_samples},
+                                  {"magnetometer", !log.mag_ut().empty()}};
+    return result;
+  }
   if (options.calibrate) {  // calibrate, then deblur with the calibrated values
     ReportProgress(options.progress, "calibration", 0);
     const OnlineCalibrationResult c =

@@ -11,6 +11,7 @@
 #include "unshake/calib/online_calibration.h"
 #include "unshake/guard/guard.h"
 #include "unshake/kernel/kernel_field.h"
+#include "unshake/motion/orientation_filter.h"
 #include "unshake/motion/translation_source.h"
 #include "unshake/pipeline/face_adaptive.h"
 #include "unshake/restore/deconvolve.h"
@@ -23,6 +24,10 @@ struct PhotoOptions {
   Camera camera;      // of the photo's size (see CameraForImage)
   Exposure exposure;  // on the camera clock
   Eigen::Vector3d gyro_bias_rad_s = Eigen::Vector3d::Zero();
+  // Take the gyro bias from sensor fusion instead (motion/orientation_filter.h): the bias the
+  // complementary filter has learned from the accelerometer (and magnetometer) by the exposure.
+  bool fuse_gyro_bias = false;
+  OrientationFilterOptions fusion;
   // Camera translation and scene depth (docs/translation.md); off (a far scene) by default.
   TranslationOptions translation;
   KernelFieldOptions kernels;
