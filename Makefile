@@ -4,7 +4,7 @@ JOBS ?= $(shell nproc)
 # Everything the build, the tests and the demo use, from Debian.
 DEBIAN_PACKAGES := cmake g++ make pkg-config libopencv-dev libopencv-contrib-dev libfftw3-dev \
   libeigen3-dev libceres-dev libcli11-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev \
-  libpng-dev libjpeg-dev libtiff-dev libdeflate-dev libexiv2-dev \
+  libpng-dev libjpeg-dev libtiff-dev libdeflate-dev libexiv2-dev libdlib-dev \
   libavformat-dev libavcodec-dev libswscale-dev libavutil-dev \
   tesseract-ocr tesseract-ocr-eng
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)

@@ -121,7 +121,8 @@ std::vector<FaceRow> RunCase(const cv::Mat& sharp_full, const ImuLog& log, doubl
   o.faces.enabled = false;
   const PhotoResult full = DeblurPhoto(blurred, log, o);
   const FaceAdaptiveResult adapted =
-      AdaptFaces(blurred, full.latent, full.field, full.deconv.noise_sigma, face_options);
+      AdaptFaces(blurred, full.latent, DetectFaces(blurred, face_options.detection), full.field,
+                 full.deconv.noise_sigma, face_options);
   const cv::Mat gentle = GentleRestoration(blurred, full.field, full.deconv.noise_sigma, face_options);
   std::vector<FaceRow> rows;
   for (const Face& truth : DetectFaces(sharp)) {
@@ -208,11 +209,16 @@ void Train(const std::vector<FaceRow>& rows) {
     x.col(j) = (x.col(j) - m[0]) / scales[j];
   }
   cv::Ptr<cv::ml::LogisticRegression> lr = cv::ml::LogisticRegression::create();
-  lr->setLearningRate(0.1);
-  lr->setIterations(2000);
-  lr->setRegularization(cv::ml::LogisticRegression::REG_L2);
+  lr->setLearningRate(1.0);
+  lr->setIterations(20000);
+  lr->setRegularization(cv::ml::LogisticRegression::REG_DISABLE);
   lr->setTrainMethod(cv::ml::LogisticRegression::BATCH);
   lr->train(x, cv::ml::ROW_SAMPLE, y);
+  cv::Mat predicted;
+  lr->predict(x, predicted);
+  int right = 0;
+  for (int i = 0; i < n; ++i) right += (predicted.at<int>(i) == 1) == (y.at<float>(i) > 0.5f);
+  std::printf("training accuracy %d/%d\n", right, n);
   const cv::Mat w = lr->get_learnt_thetas();  // 1 × (d + 1): bias first
   std::printf("trained on %d faces (%d gentle better):\n  c.bias = %.4f;\n", n,
               static_cast<int>(cv::sum(y)[0]), w.at<float>(0));

@@ -26,21 +26,6 @@ cv::Mat UnsharpMask(const cv::Mat& image, double amount, double sigma_px) {
   return image + amount * (image - smooth);
 }
 
-// The faces of the deblurred photo, and those of the blurred one that it lost (a face the
-// restoration damaged is the one that most needs the gentle choice): 34 of 60 faces of
-// bench/face_bench's noisy and offset cases were found only in the blurred photo.
-std::vector<Face> FindFaces(const cv::Mat& blurred, const cv::Mat& deblurred,
-                            const FaceDetectionOptions& options) {
-  std::vector<Face> faces = DetectFaces(deblurred, options);
-  for (const Face& f : DetectFaces(blurred, options)) {
-    const bool known = std::any_of(faces.begin(), faces.end(), [&](const Face& g) {
-      return (f.box_px & g.box_px).area() > 0.3 * std::min(f.box_px.area(), g.box_px.area());
-    });
-    if (!known) faces.push_back(f);
-  }
-  return faces;
-}
-
 }  // namespace
 
 void FaceAdaptiveOptions::Validate() const {
@@ -77,14 +62,25 @@ cv::Mat FeatheredMask(cv::Size size, const cv::Rect& box, double feather_px) {
   return mask;
 }
 
+std::vector<Face> MergeFaces(std::vector<Face> faces, const std::vector<Face>& more) {
+  for (const Face& f : more) {
+    const bool known = std::any_of(faces.begin(), faces.end(), [&](const Face& g) {
+      return (f.box_px & g.box_px).area() > 0.3 * std::min(f.box_px.area(), g.box_px.area());
+    });
+    if (!known) faces.push_back(f);
+  }
+  return faces;
+}
+
 FaceAdaptiveResult AdaptFaces(const cv::Mat& blurred, const cv::Mat& deblurred,
-                              const KernelField& field, double noise_sigma,
-                              const FaceAdaptiveOptions& options, const FaceClassifier& classifier) {
+                              const std::vector<Face>& faces_in_blurred, const KernelField& field,
+                              double noise_sigma, const FaceAdaptiveOptions& options,
+                              const FaceClassifier& classifier) {
   options.Validate();
   FaceAdaptiveResult result;
   result.latent = deblurred;
   if (!options.enabled) return result;
-  for (const Face& face : FindFaces(blurred, deblurred, options.detection)) {
+  for (const Face& face : MergeFaces(DetectFaces(deblurred, options.detection), faces_in_blurred)) {
     FaceOutcome o;
     o.face = face;
     const cv::Point centre = (face.box_px.tl() + face.box_px.br()) / 2;

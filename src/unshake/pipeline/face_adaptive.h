@@ -51,10 +51,16 @@ struct FaceAdaptiveResult {
   nlohmann::json Report() const;
 };
 
-// Decides and blends each face of `deblurred` (the full restoration of `blurred` with `field`).
+// `faces`, and those of `more` that overlap none of them (by 30% of the smaller box).
+std::vector<Face> MergeFaces(std::vector<Face> faces, const std::vector<Face>& more);
+
+// Decides and blends each face of `deblurred` (the full restoration of `blurred` with
+// `field`): the faces found in it, and those of `faces_in_blurred` it lost (a face the
+// restoration damaged is the one that most needs the gentle choice). The pipeline finds the
+// blurred photo's faces while it restores, on the core the restoration leaves idle at times.
 FaceAdaptiveResult AdaptFaces(const cv::Mat& blurred, const cv::Mat& deblurred,
-                              const KernelField& field, double noise_sigma,
-                              const FaceAdaptiveOptions& options,
+                              const std::vector<Face>& faces_in_blurred, const KernelField& field,
+                              double noise_sigma, const FaceAdaptiveOptions& options,
                               const FaceClassifier& classifier = FaceClassifier::Trained());
 
 }  // namespace unshake

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <future>
 #include <sstream>
 
 #include "unshake/calib/kernel_refinement.h"
@@ -248,7 +249,7 @@ PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOp
   }
   // The guard decides before restoring (guard/guard.h): a blur too small to restore, or a log
   // that does not explain the photo, leaves the input as it is.
-  nlohmann::json guard, faces_report;
+  nlohmann::json guard, faces_report, low_light_report;
   LogConsistency consistency;
   const bool skip = GuardSkips(result.field, options.guard);
   if (!skip && options.guard.enabled && options.guard.check_log) {
@@ -266,17 +267,27 @@ PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOp
     timer.Start("restore");
     DeconvOptions deconv = options.deconv;
     deconv.progress = options.progress;
+    std::future<std::vector<Face>> blurred_faces = std::async(std::launch::async, [&] {
+      return options.faces.enabled ? DetectFaces(blurred, options.faces.detection) : std::vector<Face>{};
+    });
     DeconvResult restored = DeconvolveField(blurred, restore_field, deconv);
     result.deconv = restored.summary;
     result.latent = std::move(restored.latent);
     guard = DeblurredReport(result.field, consistency, options.guard);
     if (options.faces.enabled) {
       timer.Start("faces");
-      FaceAdaptiveResult faces =
-          AdaptFaces(blurred, result.latent, restore_field, result.deconv.noise_sigma, options.faces);
+      FaceAdaptiveResult faces = AdaptFaces(blurred, result.latent, blurred_faces.get(), restore_field,
+                                            result.deconv.noise_sigma, options.faces);
       result.latent = std::move(faces.latent);
       faces_report = faces.Report();
     }
+    timer.Start("low_light");
+    const LowLightResult low_light = DenoiseResidual(result.latent, result.deconv.noise_sigma, options.low_light);
+    result.latent = low_light.latent;
+    low_light_report = {{"applied", low_light.applied},
+                        {"input_noise_sigma", result.deconv.noise_sigma},
+                        {"residual_noise_code_values", low_light.residual_noise},
+                        {"strength", low_light.strength}};
   }
   timer.Stop();
   const DeconvSummary& d = result.deconv;
@@ -294,6 +305,7 @@ PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOp
   result.report["translation"] = DescribeTranslation(translation);
   if (options.refine) result.report["refinement"] = refinement;
   if (!faces_report.is_null()) result.report["faces"] = faces_report;
+  if (!low_light_report.is_null()) result.report["low_light"] = low_light_report;
   return result;
 }
 

@@ -15,6 +15,7 @@
 #include "unshake/motion/translation_source.h"
 #include "unshake/pipeline/face_adaptive.h"
 #include "unshake/restore/deconvolve.h"
+#include "unshake/restore/low_light.h"
 #include "unshake/sensor/camera.h"
 #include "unshake/sensor/imu_log.h"
 
@@ -49,6 +50,9 @@ struct PhotoOptions {
   // Faces given the full or a gentle restoration, as the face classifier decides
   // (face_adaptive.h); the report then has "faces".
   FaceAdaptiveOptions faces;
+  // Noisy photos: the restoration's residual noise removed (restore/low_light.h); the report
+  // then has "low_light".
+  LowLightOptions low_light;
 };
 
 struct PhotoResult {

@@ -1,1 +1,1 @@
-unshake_add_stage(restore DEPS unshake_kernel)
+unshake_add_stage(restore DEPS unshake_kernel opencv_photo)
