@@ -235,6 +235,11 @@ CameraCalibrationResult CalibrateCamera(const std::vector<PhotoPair>& pairs,
   const auto start = std::chrono::steady_clock::now();
   options.Validate();
   initial.Validate();
+  // The fit matches features through pinhole homographies; a lens's distortion would bias fx
+  // and the axes, and the result would carry coefficients it never fitted.
+  Require(initial.lens.is_pinhole(), "calibration: the camera's " +
+                                         LensModelName(initial.lens.model) +
+                                         " lens is not modelled by `calibrate` (pinhole only)");
   const int n = static_cast<int>(times_ns.size());
   Require(n >= 2, "calibration: need at least two photos");
   const int64_t offset = initial.time_offset_ns;
@@ -391,6 +396,9 @@ CameraCalibrationResult CalibrateCameraFromPhotos(const std::function<cv::Mat(in
   const auto start = std::chrono::steady_clock::now();
   options.Validate();
   initial.Validate();
+  Require(initial.lens.is_pinhole(), "calibration: the camera's " +
+                                         LensModelName(initial.lens.model) +
+                                         " lens is not modelled by `calibrate` (pinhole only)");
   const int n = static_cast<int>(times_ns.size());
   Require(n >= 2, "calibration: need at least two photos");
   RequirePhotosCovered(log, times_ns, initial.time_offset_ns);  // before the slow part

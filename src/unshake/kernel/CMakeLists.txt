@@ -1,1 +1,1 @@
-unshake_add_stage(kernel DEPS unshake_motion)
+unshake_add_stage(kernel DEPS unshake_motion TEST_DEPS opencv_calib3d)

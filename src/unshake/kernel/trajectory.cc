@@ -34,11 +34,28 @@ double Trajectory::SpanPx() const {
 Eigen::Vector2d Trajectory::MeanPx() const {
   Eigen::Vector2d mean = Eigen::Vector2d::Zero();
   for (const auto& d : displacement_px) mean += d;
-  return displacement_px.empty() ? mean : Eigen::Vector2d(mean / static_cast<double>(displacement_px.size()));
+  return displacement_px.empty()
+             ? mean
+             : Eigen::Vector2d(mean / static_cast<double>(displacement_px.size()));
 }
 
 void Trajectory::ShiftBy(const Eigen::Vector2d& offset) {
   for (auto& d : displacement_px) d -= offset;
+}
+
+Eigen::Vector3d RowWarp::LensRayPx(const Camera& c, const Eigen::Vector2d& p) {
+  const Eigen::Vector3d ray = c.PixelToRay(p);
+  return {c.fx * ray.x() + c.cx * ray.z(), c.fy * ray.y() + c.cy * ray.z(), ray.z()};
+}
+
+Eigen::Vector2d RowWarp::ApplyToLensRay(const Eigen::Vector3d& ray_px,
+                                        double inverse_depth_m) const {
+  const Camera& c = *lens_camera;
+  Eigen::Vector3d h = rotation_px * ray_px;
+  if (inverse_depth_m != 0) {
+    h += (h.z() * inverse_depth_m / (1 - inverse_depth_m * translation_z_m)) * translation_px;
+  }
+  return c.RayToPixel({(h.x() - c.cx * h.z()) / c.fx, (h.y() - c.cy * h.z()) / c.fy, h.z()});
 }
 
 std::vector<RowWarp> RowWarps(const CameraMotion& motion, const Camera& camera,
@@ -49,11 +66,15 @@ std::vector<RowWarp> RowWarps(const CameraMotion& motion, const Camera& camera,
   const int64_t t_ref = exposure.reference_ns();
   const int64_t row_start = exposure.RowStartNs(y, camera.height);
   const bool translation = motion.has_translation();
+  // One copy of the camera for the row's warps, only where the lens needs it.
+  const std::shared_ptr<const Camera> lens_camera =
+      camera.lens.is_pinhole() ? nullptr : std::make_shared<const Camera>(camera);
   std::vector<RowWarp> warps(samples);
   for (int j = 0; j < samples; ++j) {
     const int64_t t =
         row_start + std::llround((j + 0.5) / samples * static_cast<double>(exposure.duration_ns));
     warps[j].rotation_px = K * motion.RefFromCam(t_ref, t) * K_inv;
+    warps[j].lens_camera = lens_camera;
     if (translation) {
       const Eigen::Vector3d tau = motion.RefDisplacement(t_ref, t);
       warps[j].translation_px = K * tau;
@@ -74,6 +95,13 @@ Trajectory WarpTrajectory(const std::vector<RowWarp>& warps, const Eigen::Vector
   Trajectory trajectory;
   trajectory.displacement_px.resize(warps.size());
   trajectory.weight.assign(warps.size(), 1.0);
+  if (!warps.empty() && warps[0].lens_camera) {
+    const Eigen::Vector3d ray_px = RowWarp::LensRayPx(*warps[0].lens_camera, p);
+    for (std::size_t j = 0; j < warps.size(); ++j) {
+      trajectory.displacement_px[j] = p - warps[j].ApplyToLensRay(ray_px, inverse_depth_m);
+    }
+    return trajectory;
+  }
   for (std::size_t j = 0; j < warps.size(); ++j) {
     trajectory.displacement_px[j] = p - warps[j].Apply(p, inverse_depth_m);
   }

@@ -1,10 +1,13 @@
 #include "unshake/sensor/camera.h"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 
+#include "unshake/sensor/lens_profile.h"
 #include "unshake/util/atomic_file.h"
 #include "unshake/util/errors.h"
 
@@ -18,17 +21,46 @@ Eigen::Matrix3d Camera::K() const {
   return k;
 }
 
+Eigen::Vector3d Camera::PixelToRay(const Eigen::Vector2d& p) const {
+  return lens.Undistort({(p.x() - cx) / fx, (p.y() - cy) / fy});
+}
+
+Eigen::Vector2d Camera::RayToPixel(const Eigen::Vector3d& ray) const {
+  const Eigen::Vector2d d = lens.Distort(ray);
+  return {fx * d.x() + cx, fy * d.y() + cy};
+}
+
+// A lens model fitted on a smaller field can fold back before the frame's corners: there the
+// pixel has no ray and every trajectory through it would be NaN. The corners and edge middles
+// bound the radius of every pixel.
+static void RequireLensCoversFrame(const Camera& c) {
+  const double w = c.width - 1.0, h = c.height - 1.0;
+  for (const Eigen::Vector2d& p :
+       {Eigen::Vector2d(0, 0), Eigen::Vector2d(w, 0), Eigen::Vector2d(0, h), Eigen::Vector2d(w, h),
+        Eigen::Vector2d(w / 2, 0), Eigen::Vector2d(w / 2, h), Eigen::Vector2d(0, h / 2),
+        Eigen::Vector2d(w, h / 2)}) {
+    const Eigen::Vector2d back = c.RayToPixel(c.PixelToRay(p));
+    Require(back.allFinite() && (back - p).norm() < 1e-6,
+            "camera: the " + LensModelName(c.lens.model) + " lens model has no inverse at pixel (" +
+                std::to_string(static_cast<int>(p.x())) + ", " +
+                std::to_string(static_cast<int>(p.y())) +
+                "): its coefficients do not fit a frame this size");
+  }
+}
+
 void Camera::Validate() const {
   Require(width > 0 && height > 0, "camera: width and height must be positive");
   Require(std::isfinite(fx) && std::isfinite(fy) && fx > 0 && fy > 0,
           "camera: fx and fy must be positive");
   Require(std::isfinite(cx) && std::isfinite(cy), "camera: cx and cy must be finite");
-  Require(cam_from_imu.allFinite() &&
-              (cam_from_imu * cam_from_imu.transpose() - Eigen::Matrix3d::Identity()).norm() <
-                  1e-6 &&
-              cam_from_imu.determinant() > 0,
-          "camera: imu_to_camera must be a proper rotation (orthonormal, determinant +1)");
+  Require(
+      cam_from_imu.allFinite() &&
+          (cam_from_imu * cam_from_imu.transpose() - Eigen::Matrix3d::Identity()).norm() < 1e-6 &&
+          cam_from_imu.determinant() > 0,
+      "camera: imu_to_camera must be a proper rotation (orthonormal, determinant +1)");
   Require(readout_ns >= 0, "camera: readout_s must not be negative");
+  lens.Validate();
+  if (!lens.is_pinhole()) RequireLensCoversFrame(*this);
 }
 
 Camera Camera::Scaled(double s) const {
@@ -42,54 +74,144 @@ Camera Camera::Scaled(double s) const {
   return c;
 }
 
-Camera ReadCameraJson(const std::filesystem::path& path) {
+namespace {
+
+nlohmann::json ParseJsonFile(const std::filesystem::path& path) {
   std::ifstream in(path);
   if (!in) throw IoError(path.string(), "cannot open camera file");
-  nlohmann::json j;
   try {
-    j = nlohmann::json::parse(in);
+    return nlohmann::json::parse(in);
   } catch (const nlohmann::json::parse_error& e) {
     throw ParseError(path.string(), 0, std::string("not valid JSON: ") + e.what());
   }
-  const std::string file = path.string();
-  auto number = [&](const char* key, bool required, double fallback) -> double {
-    if (!j.contains(key)) {
-      if (required) throw ParseError(file, 0, std::string("missing field \"") + key + "\"");
+}
+
+// DESIGN.md's keys; "calibration" is the record `unshake calibrate` writes beside them.
+const char* const kCameraKeys[] = {"width",
+                                   "height",
+                                   "fx",
+                                   "fy",
+                                   "cx",
+                                   "cy",
+                                   "imu_to_camera",
+                                   "time_offset_s",
+                                   "readout_s",
+                                   "distortion_model",
+                                   "distortion_coeffs",
+                                   "calibration"};
+
+// A misspelt key ("readout", "time_offset") would silently leave its default: refuse it, and
+// point at the key it most likely meant (one that starts with it, or it with that one).
+void RequireKnownKeys(const nlohmann::json& j, const std::string& file) {
+  for (const auto& item : j.items()) {
+    const std::string& key = item.key();
+    const auto known = [&](const char* k) { return key == k; };
+    if (std::any_of(std::begin(kCameraKeys), std::end(kCameraKeys), known)) continue;
+    std::string hint;
+    for (const char* k : kCameraKeys) {
+      const std::string name = k;
+      if (name.rfind(key, 0) == 0 || key.rfind(name, 0) == 0)
+        hint = " (did you mean \"" + name + "\"?)";
+    }
+    std::string list;
+    for (const char* k : kCameraKeys) list += std::string(list.empty() ? "" : ", ") + k;
+    throw ParseError(file, 0, "unknown key \"" + key + "\"" + hint + "; a camera JSON has " + list);
+  }
+}
+
+class JsonNumbers {
+ public:
+  JsonNumbers(const nlohmann::json& j, const std::string& file) : j_(j), file_(file) {}
+  double Get(const char* key, bool required, double fallback) const {
+    if (!j_.contains(key)) {
+      if (required) throw ParseError(file_, 0, std::string("missing field \"") + key + "\"");
       return fallback;
     }
-    if (!j[key].is_number()) throw ParseError(file, 0, std::string("\"") + key + "\" must be a number");
-    const double v = j[key].get<double>();
-    if (!std::isfinite(v)) throw ParseError(file, 0, std::string("\"") + key + "\" is not finite");
+    if (!j_[key].is_number()) {
+      throw ParseError(file_, 0, std::string("\"") + key + "\" must be a number");
+    }
+    const double v = j_[key].get<double>();
+    if (!std::isfinite(v)) throw ParseError(file_, 0, std::string("\"") + key + "\" is not finite");
     return v;
-  };
+  }
+
+ private:
+  const nlohmann::json& j_;
+  const std::string& file_;
+};
+
+Eigen::Matrix3d ReadImuToCamera(const nlohmann::json& j, const std::string& file) {
+  Eigen::Matrix3d m = Eigen::Matrix3d::Identity();
+  if (!j.contains("imu_to_camera")) return m;
+  const auto& a = j["imu_to_camera"];
+  bool ok = a.is_array() && a.size() == 3;
+  for (int r = 0; ok && r < 3; ++r) {
+    ok = a[r].is_array() && a[r].size() == 3;
+    for (int col = 0; ok && col < 3; ++col) {
+      ok = a[r][col].is_number();
+      if (ok) m(r, col) = a[r][col].get<double>();
+    }
+  }
+  if (!ok) throw ParseError(file, 0, "\"imu_to_camera\" must be a 3x3 array of numbers");
+  return m;
+}
+
+LensDistortion ReadDistortion(const nlohmann::json& j, const std::string& file) {
+  if (!j.contains("distortion_model")) {
+    if (j.contains("distortion_coeffs")) {
+      throw ParseError(file, 0,
+                       "\"distortion_coeffs\" needs \"distortion_model\" (fisheye or "
+                       "brown-conrady)");
+    }
+    return {};
+  }
+  if (!j["distortion_model"].is_string()) {
+    throw ParseError(file, 0, "\"distortion_model\" must be a string");
+  }
+  LensModel model;
+  try {
+    model = ParseLensModel(j["distortion_model"].get<std::string>());
+  } catch (const std::invalid_argument& e) {
+    throw ParseError(file, 0, std::string("\"distortion_model\": ") + e.what());
+  }
+  const nlohmann::json none;
+  return LensFromCoefficients(model,
+                              j.contains("distortion_coeffs") ? j["distortion_coeffs"] : none, file,
+                              "distortion_coeffs");
+}
+
+Camera CameraFromJson(const nlohmann::json& j, const std::string& file) {
+  RequireKnownKeys(j, file);
+  const JsonNumbers number(j, file);
   Camera c;
-  const double width = number("width", true, 0), height = number("height", true, 0);
+  const double width = number.Get("width", true, 0), height = number.Get("height", true, 0);
   if (width < 1 || height < 1 || width != std::floor(width) || height != std::floor(height)) {
     throw ParseError(file, 0, "\"width\" and \"height\" must be positive integers");
   }
   c.width = static_cast<int>(width);
   c.height = static_cast<int>(height);
-  c.fx = number("fx", true, 0);
-  c.fy = number("fy", false, c.fx);
+  c.fx = number.Get("fx", true, 0);
+  c.fy = number.Get("fy", false, c.fx);
   if (c.fx <= 0 || c.fy <= 0) throw ParseError(file, 0, "\"fx\" and \"fy\" must be positive");
-  c.cx = number("cx", false, (c.width - 1) / 2.0);
-  c.cy = number("cy", false, (c.height - 1) / 2.0);
-  c.time_offset_ns = SecondsToNs(number("time_offset_s", false, 0));
-  const double readout_s = number("readout_s", false, 0);
+  c.cx = number.Get("cx", false, (c.width - 1) / 2.0);
+  c.cy = number.Get("cy", false, (c.height - 1) / 2.0);
+  c.time_offset_ns = SecondsToNs(number.Get("time_offset_s", false, 0));
+  const double readout_s = number.Get("readout_s", false, 0);
   if (readout_s < 0) throw ParseError(file, 0, "\"readout_s\" must not be negative");
   c.readout_ns = SecondsToNs(readout_s);
-  if (j.contains("imu_to_camera")) {
-    const auto& m = j["imu_to_camera"];
-    bool ok = m.is_array() && m.size() == 3;
-    for (int r = 0; ok && r < 3; ++r) {
-      ok = m[r].is_array() && m[r].size() == 3;
-      for (int col = 0; ok && col < 3; ++col) {
-        ok = m[r][col].is_number();
-        if (ok) c.cam_from_imu(r, col) = m[r][col].get<double>();
-      }
-    }
-    if (!ok) throw ParseError(file, 0, "\"imu_to_camera\" must be a 3x3 array of numbers");
-  }
+  c.cam_from_imu = ReadImuToCamera(j, file);
+  c.lens = ReadDistortion(j, file);
+  return c;
+}
+
+}  // namespace
+
+Camera ReadCameraJson(const std::filesystem::path& path) {
+  const nlohmann::json j = ParseJsonFile(path);
+  const std::string file = path.string();
+  if (!j.is_object()) throw ParseError(file, 0, "a camera file must hold a JSON object");
+  Camera c =
+      IsGyroflowLensProfile(j) ? CameraFromGyroflowProfile(j, file) : CameraFromJson(j, file);
   try {
     c.Validate();
   } catch (const std::invalid_argument& e) {
@@ -107,6 +229,13 @@ nlohmann::json CameraToJson(const Camera& c) {
                       {"cy", c.cy},
                       {"time_offset_s", c.time_offset_ns * 1e-9},
                       {"readout_s", c.readout_ns * 1e-9}};
+  if (!c.lens.is_pinhole()) {
+    j["distortion_model"] = LensModelName(c.lens.model);
+    j["distortion_coeffs"] = nlohmann::json::array();
+    for (int i = 0; i < LensCoefficientCount(c.lens.model); ++i) {
+      j["distortion_coeffs"].push_back(c.lens.coeffs[i]);
+    }
+  }
   j["imu_to_camera"] = nlohmann::json::array();
   for (int r = 0; r < 3; ++r) {
     j["imu_to_camera"].push_back(

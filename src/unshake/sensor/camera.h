@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <nlohmann/json_fwd.hpp>
 
+#include "unshake/sensor/lens.h"
+
 namespace unshake {
 
 struct Camera {
@@ -14,16 +16,24 @@ struct Camera {
   Eigen::Matrix3d cam_from_imu = Eigen::Matrix3d::Identity();
   int64_t time_offset_ns = 0;  // camera_time = imu_time + time_offset
   int64_t readout_ns = 0;      // rolling shutter: first row to last row
+  LensDistortion lens;         // pinhole unless the camera file gives a distortion model
 
   Eigen::Matrix3d K() const;
-  // Throws std::invalid_argument if sizes or focal lengths are not positive or cam_from_imu is
-  // not a proper rotation.
+  // The ray pixel `p` sees, in camera axes and of positive scale: K⁻¹, then the lens's
+  // undistortion. NaN where the lens model cannot be inverted.
+  Eigen::Vector3d PixelToRay(const Eigen::Vector2d& p) const;
+  // Where a ray lands, in pixels: the lens's distortion, then K.
+  Eigen::Vector2d RayToPixel(const Eigen::Vector3d& ray) const;
+  // Throws std::invalid_argument if sizes or focal lengths are not positive, cam_from_imu is
+  // not a proper rotation, or the lens model folds back inside the frame.
   void Validate() const;
   // The same camera for an image scaled by `s` (pixel centres stay at integers).
   Camera Scaled(double s) const;
 };
 
-// Reads DESIGN.md's camera JSON; throws IoError / ParseError naming the file and field.
+// Reads a camera file: DESIGN.md's camera JSON (an unknown key is an error that names it) or a
+// Gyroflow lens profile (docs/formats.md), told apart by their keys. Throws IoError /
+// ParseError naming the file and the field.
 Camera ReadCameraJson(const std::filesystem::path& path);
 void WriteCameraJson(const std::filesystem::path& path, const Camera& camera);
 // The camera JSON object WriteCameraJson writes (for files that add fields to it).

@@ -125,6 +125,9 @@ std::vector<SimulatedFrame> SimulateWalkingClip(const cv::Mat& texture, const Ca
                                                 const Camera& camera, const WalkingClipOptions& o) {
   o.Validate();
   camera.Validate();
+  // The plane is rendered through K alone; a distorting lens would be silently dropped.
+  Require(camera.lens.is_pinhole(), "walking clip: only a pinhole camera is simulated, not a " +
+                                        LensModelName(camera.lens.model) + " lens");
   Require(texture.type() == CV_32FC1 || texture.type() == CV_32FC3,
           "walking clip: the texture must be CV_32FC1 or CV_32FC3");
   Require(texture.cols >= 2 && texture.rows >= 2, "walking clip: the texture is too small");

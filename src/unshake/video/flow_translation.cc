@@ -103,6 +103,16 @@ TranslationField ResidualVelocity(const cv::Mat& to_neighbour, const cv::Mat& tr
   for (int y = 0; y < h; ++y) {
     neighbour_px_from_world[y] = K * motion.WorldFromCam(row_time(neighbour, y)).toRotationMatrix().transpose();
   }
+  // Through a distorting lens the rotation's flow goes pixel → ray → turned ray → pixel; the
+  // pinhole keeps its plain matrix product.
+  const bool lens = !camera.lens.is_pinhole();
+  auto rotated_pixel = [&](const Eigen::Matrix3d& world_from_cam, double x, double y, int y_there,
+                           Eigen::Vector2d* q_px) {
+    const Eigen::Vector3d ray = neighbour_px_from_world[y_there] * (world_from_cam * camera.PixelToRay({x, y}));
+    if (!(ray.z() > 0)) return false;
+    *q_px = camera.RayToPixel(K_inv * ray);
+    return q_px->allFinite();
+  };
   TranslationField field;
   field.tiles_x = tiles_x;
   field.tiles_y = tiles_y;
@@ -113,7 +123,8 @@ TranslationField ResidualVelocity(const cv::Mat& to_neighbour, const cv::Mat& tr
   for (int v = 0; v < to_neighbour.rows; ++v) {
     const double y = v * s + centre;
     const int64_t t_self = row_time(self, y);
-    const Eigen::Matrix3d world_from_px = motion.WorldFromCam(t_self).toRotationMatrix() * K_inv;
+    const Eigen::Matrix3d world_from_cam = motion.WorldFromCam(t_self).toRotationMatrix();
+    const Eigen::Matrix3d world_from_px = world_from_cam * K_inv;
     const cv::Vec2f* f = to_neighbour.ptr<cv::Vec2f>(v);
     const uchar* ok = trusted.ptr<uchar>(v);
     const int ty = std::min(tiles_y - 1, static_cast<int>(y * tiles_y / h));
@@ -124,9 +135,15 @@ TranslationField ResidualVelocity(const cv::Mat& to_neighbour, const cv::Mat& tr
       if (!ok[u]) continue;
       const Eigen::Vector2d measured(f[u][0] * s, f[u][1] * s);
       const int y_there = std::clamp(static_cast<int>(std::lround(y + measured.y())), 0, h - 1);
-      const Eigen::Vector3d q = neighbour_px_from_world[y_there] * (world_from_px * Eigen::Vector3d(x, y, 1));
-      if (q.z() <= 0) continue;
-      const Eigen::Vector2d rotation_flow = q.head<2>() / q.z() - Eigen::Vector2d(x, y);
+      Eigen::Vector2d q_px;
+      if (lens) {
+        if (!rotated_pixel(world_from_cam, x, y, y_there, &q_px)) continue;
+      } else {
+        const Eigen::Vector3d q = neighbour_px_from_world[y_there] * (world_from_px * Eigen::Vector3d(x, y, 1));
+        if (q.z() <= 0) continue;
+        q_px = q.head<2>() / q.z();
+      }
+      const Eigen::Vector2d rotation_flow = q_px - Eigen::Vector2d(x, y);
       const double dt_s = (row_time(neighbour, y_there) - t_self) * 1e-9;
       if (std::fabs(dt_s) < 1e-6) continue;
       const Eigen::Vector2d velocity = (measured - rotation_flow) / dt_s;
