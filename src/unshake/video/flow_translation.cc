@@ -108,7 +108,8 @@ TranslationField ResidualVelocity(const cv::Mat& to_neighbour, const cv::Mat& tr
   const bool lens = !camera.lens.is_pinhole();
   auto rotated_pixel = [&](const Eigen::Matrix3d& world_from_cam, double x, double y, int y_there,
                            Eigen::Vector2d* q_px) {
-    const Eigen::Vector3d ray = neighbour_px_from_world[y_there] * (world_from_cam * camera.PixelToRay({x, y}));
+    const Eigen::Vector3d ray =
+        neighbour_px_from_world[y_there] * (world_from_cam * camera.PixelToRay({x, y}));
     if (!(ray.z() > 0)) return false;
     *q_px = camera.RayToPixel(K_inv * ray);
     return q_px->allFinite();
@@ -139,7 +140,8 @@ TranslationField ResidualVelocity(const cv::Mat& to_neighbour, const cv::Mat& tr
       if (lens) {
         if (!rotated_pixel(world_from_cam, x, y, y_there, &q_px)) continue;
       } else {
-        const Eigen::Vector3d q = neighbour_px_from_world[y_there] * (world_from_px * Eigen::Vector3d(x, y, 1));
+        const Eigen::Vector3d q =
+            neighbour_px_from_world[y_there] * (world_from_px * Eigen::Vector3d(x, y, 1));
         if (q.z() <= 0) continue;
         q_px = q.head<2>() / q.z();
       }
