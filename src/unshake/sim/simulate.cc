@@ -55,9 +55,16 @@ cv::Mat SimulateBlur(const cv::Mat& latent, const CameraMotion& motion, const Ca
     const std::vector<RowWarp> warps = RowWarps(motion, camera, exposure, y, n);
     std::vector<double> inverse_depth(w);
     for (int x = 0; x < w; ++x) inverse_depth[x] = WarpInverseDepth(motion, camera, {x, y});
+    // Through a lens each pixel is undistorted once, not at every sub-sample.
+    std::vector<Eigen::Vector3d> lens_ray_px;
+    if (!camera.lens.is_pinhole()) {
+      for (int x = 0; x < w; ++x) lens_ray_px.push_back(RowWarp::LensRayPx(camera, {x, y}));
+    }
     for (int j = 0; j < n; ++j) {
       for (int x = 0; x < w; ++x) {
-        const Eigen::Vector2d q = warps[j].Apply({x, y}, inverse_depth[x]);
+        const Eigen::Vector2d q = lens_ray_px.empty()
+                                      ? warps[j].Apply({x, y}, inverse_depth[x])
+                                      : warps[j].ApplyToLensRay(lens_ray_px[x], inverse_depth[x]);
         const double qx = std::clamp(q.x(), 0.0, w - 1.0);
         const double qy = std::clamp(q.y(), 0.0, h - 1.0);
         const int x0 = std::min(static_cast<int>(qx), w - 2 < 0 ? 0 : w - 2);
