@@ -168,4 +168,27 @@ TEST_F(LensProfileCli, MisspeltCameraKeyIsOneErrorLine) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// A profile the kernels cannot honour (an anamorphic stretch, another lens model) is refused in
+// one line naming the field, nothing written.
+TEST_F(LensProfileCli, UnsupportedProfileIsOneErrorLine) {
+  nlohmann::json profile = nlohmann::json::parse(Profile());
+  profile["input_horizontal_stretch"] = 1.33;
+  Write("anamorphic.json", profile.dump());
+  profile["input_horizontal_stretch"] = 1.0;
+  profile["distortion_model"] = "poly5";
+  Write("poly5.json", profile.dump());
+  for (const auto& [file, needle] :
+       {std::pair<std::string, std::string>{"anamorphic.json", "input_horizontal_stretch"},
+        {"poly5.json", "poly5"}}) {
+    const fs::path out = dir_ / "k.png";
+    const ToolRun r = RunTool("kernels --imu " + (dir_ / "imu.csv").string() + " --camera " +
+                              (dir_ / file).string() + " --exposure-start 10.2" +
+                              " --exposure 0.025 -o " + out.string());
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find(needle), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out));
+  }
+}
+
 }  // namespace
