@@ -25,29 +25,39 @@ int Column(const std::vector<std::string>& header, const std::string& prefix) {
   return -1;
 }
 
-// The rows as frame times: seconds columns (ours) or nanosecond columns (Android's).
+// DeepGyro's images.txt: no header, two columns "t_ns exposure_ns" on every row.
+bool IsDeepGyroImages(const Table& table) {
+  return table.header.empty() && !table.rows.empty() && table.rows.front().values.size() == 2;
+}
+
+// The rows as frame times: seconds columns (ours) or nanosecond columns (Android's, DeepGyro's).
 std::vector<FrameTime> ToFrameTimes(const std::filesystem::path& path, const Table& table) {
   const auto& h = table.header;
   const int android_start = Column(h, "timestamp[nanosec]");
-  const bool android = android_start >= 0;
-  const int frame = android ? -1 : 0;
-  const int start = android ? android_start : 1;
-  const int exposure = android ? Column(h, "exposure time[nanosec]") : 2;
+  const bool android = android_start >= 0, deepgyro = IsDeepGyroImages(table);
+  const int frame = android || deepgyro ? -1 : 0;
+  const int start = android ? android_start : deepgyro ? 0 : 1;
+  const int exposure = android ? Column(h, "exposure time[nanosec]") : deepgyro ? 1 : 2;
   const int readout = android ? Column(h, "frame readout time[nanosec]") : -1;
-  if (android && exposure < 0) throw ParseError(path.string(), 1, "no \"Exposure time[nanosec]\" column");
-  const double unit_s = android ? 1e-9 : 1.0;
+  if (android && exposure < 0)
+    throw ParseError(path.string(), 1, "no \"Exposure time[nanosec]\" column");
+  const double unit_s = android || deepgyro ? 1e-9 : 1.0;
   const int needed = std::max({start, exposure, readout, frame}) + 1;
   std::vector<FrameTime> times;
   for (const TableRow& row : table.rows) {
-    const auto fail = [&](const std::string& what) { throw ParseError(path.string(), row.line, what); };
+    const auto fail = [&](const std::string& what) {
+      throw ParseError(path.string(), row.line, what);
+    };
     if (static_cast<int>(row.values.size()) < needed) {
       fail("expected " + std::to_string(needed) + " columns (frame,exposure_start_s,exposure_s)");
     }
     if (frame >= 0 && row.values[frame] != static_cast<double>(times.size())) {
-      fail("frame " + std::to_string(times.size()) + " expected here (frames count from 0, in order)");
+      fail("frame " + std::to_string(times.size()) +
+           " expected here (frames count from 0, in order)");
     }
     const double start_s = row.values[start] * unit_s, exposure_s = row.values[exposure] * unit_s;
-    if (!(std::fabs(start_s) <= kMaxTimeS)) fail("exposure start beyond 4e9 s (nanoseconds typed as seconds?)");
+    if (!(std::fabs(start_s) <= kMaxTimeS))
+      fail("exposure start beyond 4e9 s (nanoseconds typed as seconds?)");
     if (!(exposure_s > 0 && exposure_s <= kMaxExposureS)) fail("exposure must be in (0, 10] s");
     FrameTime t;
     t.exposure_start_ns = SecondsToNs(start_s);
@@ -82,7 +92,8 @@ std::vector<FrameTime> ReadFrameTimes(const std::filesystem::path& path) {
       std::stringstream fields(line);
       for (std::string field; std::getline(fields, field, ',');) {
         const auto begin = field.find_first_not_of(" \t\r"), end = field.find_last_not_of(" \t\r");
-        table.header.push_back(begin == std::string::npos ? "" : field.substr(begin, end - begin + 1));
+        table.header.push_back(begin == std::string::npos ? ""
+                                                          : field.substr(begin, end - begin + 1));
       }
     }
   }

@@ -1,7 +1,8 @@
 // Per-frame exposure times of a video or an image sequence (DESIGN.md, "Files"): unshake's
-// frame-times CSV `frame,exposure_start_s,exposure_s` (camera clock, frame counted from 0), and
+// frame-times CSV `frame,exposure_start_s,exposure_s` (camera clock, frame counted from 0),
 // Android's movie_metadata.csv (`Timestamp[nanosec]`, `Exposure time[nanosec]`,
-// `Frame readout time[nanosec]`, one row per frame in order).
+// `Frame readout time[nanosec]`, one row per frame in order), and DeepGyro's images.txt (no
+// header, `t_ns exposure_ns` per row, one row per frame in order).
 #pragma once
 
 #include <cstdint>

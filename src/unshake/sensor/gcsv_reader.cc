@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "unshake/sensor/text_table.h"
+#include "unshake/sensor/time_values.h"
 #include "unshake/util/errors.h"
 
 namespace unshake {
@@ -29,8 +30,8 @@ std::vector<std::string> SplitCommas(const std::string& line) {
   std::size_t start = 0;
   while (true) {
     const std::size_t comma = line.find(',', start);
-    fields.push_back(Trim(line.substr(start, comma == std::string::npos ? std::string::npos
-                                                                        : comma - start)));
+    fields.push_back(
+        Trim(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
     if (comma == std::string::npos) break;
     start = comma + 1;
   }
@@ -79,6 +80,47 @@ std::optional<AxisMap> ParseOrientation(const std::string& text) {
   return map;
 }
 
+using Meta = std::map<std::string, std::pair<std::string, int>>;  // key -> (value, line)
+
+constexpr double kGravityM_S2 = 9.80665;  // the spec's accelerometer unit is g
+constexpr double kMicroteslaPerGauss = 100;
+
+// A scale factor from the header, or Gyroflow's default where the line is left out
+// (telemetry-parser: tscale 0.001, the others 1).
+double Scale(const std::string& file, const Meta& meta, const std::string& key, double fallback) {
+  const auto it = meta.find(key);
+  if (it == meta.end()) return fallback;
+  const auto v = ParseNumber(it->second.first);
+  if (!v || !std::isfinite(*v) || *v == 0) {
+    throw ParseError(
+        file, it->second.second,
+        "\"" + key + "\" must be a finite non-zero number, got \"" + it->second.first + "\"");
+  }
+  return *v;
+}
+
+// frame_readout_time (milliseconds, spec v1.2) with frame_readout_direction; only top to bottom
+// (0, the default) is a readout unshake's rolling-shutter model has.
+std::optional<int64_t> FrameReadoutNs(const std::string& file, const Meta& meta) {
+  const auto it = meta.find("frame_readout_time");
+  if (it == meta.end()) return std::nullopt;
+  const auto ms = ParseNumber(it->second.first);
+  if (!ms || !(*ms >= 0 && *ms <= 1000)) {
+    throw ParseError(
+        file, it->second.second,
+        "frame_readout_time must be in [0, 1000] ms, got \"" + it->second.first + "\"");
+  }
+  if (const auto d = meta.find("frame_readout_direction"); d != meta.end()) {
+    const std::string direction = ToLower(d->second.first);
+    if (direction != "0" && direction != "toptobottom") {
+      throw ParseError(file, d->second.second,
+                       "frame_readout_direction \"" + d->second.first +
+                           "\" is not supported (only 0, top to bottom)");
+    }
+  }
+  return std::llround(*ms * 1e6);
+}
+
 }  // namespace
 
 ImuLog ReadGcsv(const std::filesystem::path& path) {
@@ -96,8 +138,8 @@ ImuLog ReadGcsv(const std::filesystem::path& path) {
     if (line == 1 && s.rfind("\xEF\xBB\xBF", 0) == 0) s = Trim(s.substr(3));
     if (s.empty()) continue;
     if (s != "GYROFLOW IMU LOG" && s != "CAMERA IMU LOG") {
-      throw ParseError(file, line, "not a .gcsv log: expected \"GYROFLOW IMU LOG\", got \"" + s +
-                                       "\"");
+      throw ParseError(file, line,
+                       "not a .gcsv log: expected \"GYROFLOW IMU LOG\", got \"" + s + "\"");
     }
     magic = true;
     break;
@@ -105,14 +147,14 @@ ImuLog ReadGcsv(const std::filesystem::path& path) {
   if (!magic) throw ParseError(file, 0, "empty file, expected \"GYROFLOW IMU LOG\"");
 
   // key,value metadata until the column header (its first field is "t").
-  std::map<std::string, std::pair<std::string, int>> meta;  // key -> (value, line)
+  Meta meta;
   std::vector<std::string> columns;
   while (std::getline(in, raw)) {
     ++line;
     const std::string s = Trim(raw);
     if (s.empty() || s[0] == '#') continue;
     const std::vector<std::string> fields = SplitCommas(s);
-    if (ToLower(fields[0]) == "t") {
+    if (ToLower(fields[0]) == "t" || ToLower(fields[0]) == "time") {
       columns = fields;
       break;
     }
@@ -125,29 +167,16 @@ ImuLog ReadGcsv(const std::filesystem::path& path) {
   if (columns.empty()) throw ParseError(file, line, "no \"t,gx,gy,gz,...\" column header");
   const int header_line = line;
 
-  auto scale = [&](const std::string& key, bool required) -> double {
-    auto it = meta.find(key);
-    if (it == meta.end()) {
-      if (required) throw ParseError(file, header_line, "missing header line \"" + key + ",...\"");
-      return 1.0;
-    }
-    const auto v = ParseNumber(it->second.first);
-    if (!v || !std::isfinite(*v) || *v == 0) {
-      throw ParseError(file, it->second.second,
-                       "\"" + key + "\" must be a finite non-zero number, got \"" +
-                           it->second.first + "\"");
-    }
-    return *v;
-  };
-
   // Columns by name, so a logger may order them as it likes.
   std::map<std::string, int> index;
   for (std::size_t i = 0; i < columns.size(); ++i) {
-    const std::string name = ToLower(columns[i]);
+    std::string name = ToLower(columns[i]);
+    if (name == "time") name = "t";
     if (index.count(name)) throw ParseError(file, header_line, "duplicate column \"" + name + "\"");
     index[name] = static_cast<int>(i);
   }
-  auto group = [&](const char* a, const char* b, const char* c) -> std::optional<std::array<int, 3>> {
+  auto group = [&](const char* a, const char* b,
+                   const char* c) -> std::optional<std::array<int, 3>> {
     const int n = static_cast<int>(index.count(a) + index.count(b) + index.count(c));
     if (n == 0) return std::nullopt;
     if (n != 3) {
@@ -161,10 +190,11 @@ ImuLog ReadGcsv(const std::filesystem::path& path) {
   const auto accel_cols = group("ax", "ay", "az");
   const auto mag_cols = group("mx", "my", "mz");
 
-  const double tscale_s = scale("tscale", true);
-  const double gscale = scale("gscale", true);
-  const double ascale = scale("ascale", accel_cols.has_value());
-  const double mscale = scale("mscale", mag_cols.has_value());
+  const double tscale_s = Scale(file, meta, "tscale", 0.001);
+  const double gscale_rad_s = Scale(file, meta, "gscale", 1);
+  const double ascale_m_s2 = Scale(file, meta, "ascale", 1) * kGravityM_S2;
+  const double mscale_ut = Scale(file, meta, "mscale", 1) * kMicroteslaPerGauss;
+  const std::optional<int64_t> readout_ns = FrameReadoutNs(file, meta);
 
   AxisMap orientation;
   if (auto it = meta.find("orientation"); it != meta.end()) {
@@ -172,7 +202,8 @@ ImuLog ReadGcsv(const std::filesystem::path& path) {
     if (!map) {
       throw ParseError(file, it->second.second,
                        "orientation must be a permutation of X, Y, Z (lowercase = inverted), got "
-                       "\"" + it->second.first + "\"");
+                       "\"" +
+                           it->second.first + "\"");
     }
     orientation = *map;
   }
@@ -185,8 +216,9 @@ ImuLog ReadGcsv(const std::filesystem::path& path) {
     if (s.empty() || s[0] == '#') continue;
     const std::vector<std::string> fields = SplitCommas(s);
     if (fields.size() != columns.size()) {
-      throw ParseError(file, line, "expected " + std::to_string(columns.size()) +
-                                       " columns, got " + std::to_string(fields.size()));
+      throw ParseError(file, line,
+                       "expected " + std::to_string(columns.size()) + " columns, got " +
+                           std::to_string(fields.size()));
     }
     row.resize(fields.size());
     for (std::size_t i = 0; i < fields.size(); ++i) {
@@ -195,11 +227,9 @@ ImuLog ReadGcsv(const std::filesystem::path& path) {
       if (!std::isfinite(*v)) throw ParseError(file, line, "value is not finite");
       row[i] = *v;
     }
-    const double t_s = row[index["t"]] * tscale_s;
-    if (!std::isfinite(t_s) || std::fabs(t_s) > 9.2e9) {
-      throw ParseError(file, line, "timestamp out of range");
-    }
-    const int64_t t_ns = std::llround(t_s * 1e9);
+    const std::optional<int64_t> t = TrySecondsToNs(row[index["t"]] * tscale_s);
+    if (!t) throw ParseError(file, line, "timestamp out of range (beyond ±9e9 s)");
+    const int64_t t_ns = *t;
     if (!gyro.empty() && t_ns <= gyro.t_ns.back()) {
       throw ParseError(file, line, "timestamps must increase");
     }
@@ -207,21 +237,24 @@ ImuLog ReadGcsv(const std::filesystem::path& path) {
       return orientation.Apply(Eigen::Vector3d(row[c[0]], row[c[1]], row[c[2]]) * k);
     };
     gyro.t_ns.push_back(t_ns);
-    gyro.values.push_back(vec(*gyro_cols, gscale));
+    gyro.values.push_back(vec(*gyro_cols, gscale_rad_s));
     if (accel_cols) {
       accel.t_ns.push_back(t_ns);
-      accel.values.push_back(vec(*accel_cols, ascale));
+      accel.values.push_back(vec(*accel_cols, ascale_m_s2));
     }
     if (mag_cols) {
       mag.t_ns.push_back(t_ns);
-      mag.values.push_back(vec(*mag_cols, mscale));
+      mag.values.push_back(vec(*mag_cols, mscale_ut));
     }
   }
   if (gyro.size() < 2) {
-    throw ParseError(file, 0, "needs at least two gyro samples, has " + std::to_string(gyro.size()));
+    throw ParseError(file, 0,
+                     "needs at least two gyro samples, has " + std::to_string(gyro.size()));
   }
   try {
-    return ImuLog(std::move(gyro), std::move(accel), std::move(mag), file);
+    ImuLog log(std::move(gyro), std::move(accel), std::move(mag), file);
+    if (readout_ns) log.set_frame_readout_ns(*readout_ns);
+    return log;
   } catch (const std::invalid_argument& e) {
     throw ParseError(file, 0, e.what());
   }

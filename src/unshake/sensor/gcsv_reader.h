@@ -3,15 +3,18 @@
 //   GYROFLOW IMU LOG            (or CAMERA IMU LOG)
 //   version,1.3
 //   orientation,YxZ             (optional, default XYZ)
-//   tscale,0.001                (required: seconds per t unit)
-//   gscale,0.00122173047        (required: rad/s per gyro unit)
-//   ascale,0.00048828125        (required with ax,ay,az: m/s^2 per unit, as Gyroflow stores it)
-//   mscale,...                  (required with mx,my,mz)
-//   t,gx,gy,gz[,ax,ay,az[,mx,my,mz]]
+//   frame_readout_time,15.23    (optional: rolling-shutter readout, milliseconds)
+//   frame_readout_direction,0   (optional: only 0, top to bottom, is accepted)
+//   tscale,0.001                (seconds per t unit; default 0.001, as Gyroflow's)
+//   gscale,0.00122173047        (rad/s per gyro unit; default 1)
+//   ascale,0.00048828125        (g per accelerometer unit, as the spec says; default 1)
+//   mscale,...                  (gauss per magnetometer unit; default 1)
+//   t,gx,gy,gz[,ax,ay,az[,mx,my,mz]]     (the time column may be called "time")
 //   0,39,86,183,-1137,-15689,-2986
 //
 // Other key,value lines (id, note, vendor, lens info, ...) are read and ignored. Columns are
-// found by name. Physical value = raw x scale; time = t x tscale seconds.
+// found by name. Physical value = raw x scale (accelerometer g -> m/s^2 x 9.80665, magnetometer
+// gauss -> uT x 100); time = t x tscale seconds. The readout is the log's frame_readout_ns().
 //
 // orientation: the i-th output axis is the input axis the i-th letter names, negated when the
 // letter is lowercase, exactly as Gyroflow's telemetry-parser `orient()` does it:

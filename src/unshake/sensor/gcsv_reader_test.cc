@@ -18,7 +18,8 @@ std::filesystem::path Write(const std::string& name, const std::string& text) {
 }
 
 void ExpectParseError(const std::filesystem::path& path, int line, const std::string& needle) {
-  testing::ExpectParseError([](const std::filesystem::path& p) { ReadGcsv(p); }, path, line, needle);
+  testing::ExpectParseError([](const std::filesystem::path& p) { ReadGcsv(p); }, path, line,
+                            needle);
 }
 
 const char kHeader[] =
@@ -45,15 +46,18 @@ TEST(GcsvReader, ScalesTimeGyroAndAccel) {
   EXPECT_EQ(log.gyro_rad_s().values[0], Eigen::Vector3d(1, 2, 3));
   EXPECT_EQ(log.gyro_rad_s().values[1], Eigen::Vector3d(-1, 0, 1));
   ASSERT_EQ(log.accel_m_s2().size(), 3u);
-  EXPECT_EQ(log.accel_m_s2().values[1], Eigen::Vector3d(0, 0, 10));
+  // ascale gives g (spec v1.3): 40 x 0.25 = 10 g.
+  EXPECT_TRUE(log.accel_m_s2().values[1].isApprox(Eigen::Vector3d(0, 0, 10 * 9.80665)));
+  EXPECT_FALSE(log.frame_readout_ns().has_value());
   EXPECT_TRUE(log.mag_ut().empty());
   // ReadImuLog dispatches on the extension and on the magic line.
   EXPECT_EQ(DetectImuFormat(path), ImuFormat::kGcsv);
   const auto renamed = Write("basic.log", std::string(kHeader) + "t,gx,gy,gz\n0,1,1,1\n1,1,1,1\n");
   EXPECT_EQ(DetectImuFormat(renamed), ImuFormat::kGcsv);
   EXPECT_EQ(ReadImuLog(renamed).gyro_rad_s().size(), 2u);
-  const auto neutral = Write("neutral.csv", "CAMERA IMU LOG\ntscale,1\ngscale,1\nt,gx,gy,gz\n"
-                                            "0,1,1,1\n1,1,1,1\n");
+  const auto neutral = Write("neutral.csv",
+                             "CAMERA IMU LOG\ntscale,1\ngscale,1\nt,gx,gy,gz\n"
+                             "0,1,1,1\n1,1,1,1\n");
   EXPECT_EQ(DetectImuFormat(neutral), ImuFormat::kGcsv);
 }
 
@@ -73,7 +77,24 @@ TEST(GcsvReader, GyroOnlyAndMagnetometer) {
                                               "1,0,0,0,0,0,0,10,20,30\n");
   const ImuLog m = ReadGcsv(with_mag);
   ASSERT_EQ(m.mag_ut().size(), 2u);
-  EXPECT_TRUE(m.mag_ut().values[0].isApprox(Eigen::Vector3d(1, 2, 3)));
+  // mscale gives gauss; 1 gauss = 100 uT.
+  EXPECT_TRUE(m.mag_ut().values[0].isApprox(Eigen::Vector3d(100, 200, 300)));
+}
+
+// What Gyroflow assumes where a line is left out: tscale 0.001 s, gscale and ascale 1; a "time"
+// column is the "t" column; frame_readout_time is milliseconds.
+TEST(GcsvReader, DefaultsTimeColumnAndReadout) {
+  const auto path = Write("defaults.gcsv",
+                          "GYROFLOW IMU LOG\nversion,1.3\nframe_readout_time,15.25\n"
+                          "frame_readout_direction,0\ntime,gx,gy,gz,ax,ay,az\n"
+                          "10,0.5,0,0,0,0,1\n20,0.5,0,0,0,0,1\n");
+  const ImuLog log = ReadGcsv(path);
+  EXPECT_EQ(log.gyro_rad_s().t_ns[0], 10000000);
+  EXPECT_EQ(log.gyro_rad_s().t_ns[1], 20000000);
+  EXPECT_EQ(log.gyro_rad_s().values[0], Eigen::Vector3d(0.5, 0, 0));
+  EXPECT_DOUBLE_EQ(log.accel_m_s2().values[0].z(), 9.80665);
+  ASSERT_TRUE(log.frame_readout_ns().has_value());
+  EXPECT_EQ(*log.frame_readout_ns(), 15250000);
 }
 
 TEST(GcsvReader, OrientationPermutesAndNegatesAxes) {
@@ -90,7 +111,7 @@ TEST(GcsvReader, OrientationPermutesAndNegatesAxes) {
   EXPECT_EQ(read("zXy").gyro_rad_s().values[0], Eigen::Vector3d(-3, 1, -2));
   EXPECT_EQ(read("xyz").gyro_rad_s().values[0], Eigen::Vector3d(-1, -2, -3));
   // The accelerometer turns with the gyro.
-  EXPECT_EQ(read("YxZ").accel_m_s2().values[0], Eigen::Vector3d(20, -10, 30));
+  EXPECT_TRUE(read("YxZ").accel_m_s2().values[0].isApprox(Eigen::Vector3d(20, -10, 30) * 9.80665));
   // Not a permutation.
   for (const std::string bad : {"XXZ", "XY", "ABC", "XYZW"}) {
     const auto path = Write("orient_bad.gcsv", "GYROFLOW IMU LOG\norientation," + bad +
@@ -102,30 +123,38 @@ TEST(GcsvReader, OrientationPermutesAndNegatesAxes) {
 
 TEST(GcsvReader, MalformedContentNamesTheLine) {
   ExpectParseError(Write("magic.gcsv", "t,gx,gy,gz\n0,1,2,3\n"), 1, "GYROFLOW IMU LOG");
-  ExpectParseError(Write("notscale.gcsv", "GYROFLOW IMU LOG\ngscale,1\nt,gx,gy,gz\n0,1,2,3\n"), 3,
-                   "tscale");
-  ExpectParseError(Write("noascale.gcsv",
-                         "GYROFLOW IMU LOG\ntscale,1\ngscale,1\nt,gx,gy,gz,ax,ay,az\n0,1,2,3,4,5,6\n"),
-                   4, "ascale");
-  ExpectParseError(Write("badscale.gcsv",
-                         "GYROFLOW IMU LOG\ntscale,fast\ngscale,1\nt,gx,gy,gz\n0,1,2,3\n"),
-                   2, "tscale");
-  ExpectParseError(Write("nan.gcsv", "GYROFLOW IMU LOG\ntscale,1\ngscale,1\nt,gx,gy,gz\n"
-                                     "0,1,2,3\n1,nan,2,3\n2,1,2,3\n"),
+  ExpectParseError(Write("zeroscale.gcsv", "GYROFLOW IMU LOG\ngscale,0\nt,gx,gy,gz\n0,1,2,3\n"), 2,
+                   "gscale");
+  ExpectParseError(Write("readout.gcsv", "GYROFLOW IMU LOG\nframe_readout_time,fast\nt,gx,gy,gz\n"),
+                   2, "frame_readout_time");
+  ExpectParseError(Write("direction.gcsv",
+                         "GYROFLOW IMU LOG\nframe_readout_time,10\n"
+                         "frame_readout_direction,1\nt,gx,gy,gz\n"),
+                   3, "frame_readout_direction");
+  ExpectParseError(
+      Write("badscale.gcsv", "GYROFLOW IMU LOG\ntscale,fast\ngscale,1\nt,gx,gy,gz\n0,1,2,3\n"), 2,
+      "tscale");
+  ExpectParseError(Write("nan.gcsv",
+                         "GYROFLOW IMU LOG\ntscale,1\ngscale,1\nt,gx,gy,gz\n"
+                         "0,1,2,3\n1,nan,2,3\n2,1,2,3\n"),
                    6, "not finite");
-  ExpectParseError(Write("order.gcsv", "GYROFLOW IMU LOG\ntscale,1\ngscale,1\nt,gx,gy,gz\n"
-                                       "0,1,2,3\n2,1,2,3\n2,1,2,3\n"),
+  ExpectParseError(Write("order.gcsv",
+                         "GYROFLOW IMU LOG\ntscale,1\ngscale,1\nt,gx,gy,gz\n"
+                         "0,1,2,3\n2,1,2,3\n2,1,2,3\n"),
                    7, "increase");
-  ExpectParseError(Write("cols.gcsv", "GYROFLOW IMU LOG\ntscale,1\ngscale,1\nt,gx,gy,gz\n"
-                                      "0,1,2,3\n1,1,2\n"),
+  ExpectParseError(Write("cols.gcsv",
+                         "GYROFLOW IMU LOG\ntscale,1\ngscale,1\nt,gx,gy,gz\n"
+                         "0,1,2,3\n1,1,2\n"),
                    6, "columns");
-  ExpectParseError(Write("word.gcsv", "GYROFLOW IMU LOG\ntscale,1\ngscale,1\nt,gx,gy,gz\n"
-                                      "0,1,2,3\n1,1,x2,3\n"),
+  ExpectParseError(Write("word.gcsv",
+                         "GYROFLOW IMU LOG\ntscale,1\ngscale,1\nt,gx,gy,gz\n"
+                         "0,1,2,3\n1,1,x2,3\n"),
                    6, "not a number");
   ExpectParseError(Write("noheader.gcsv", "GYROFLOW IMU LOG\ntscale,1\ngscale,1\n"), 3,
                    "column header");
-  ExpectParseError(Write("nogyro.gcsv", "GYROFLOW IMU LOG\ntscale,1\ngscale,1\nt,ax,ay,az\n"
-                                        "0,1,2,3\n"),
+  ExpectParseError(Write("nogyro.gcsv",
+                         "GYROFLOW IMU LOG\ntscale,1\ngscale,1\nt,ax,ay,az\n"
+                         "0,1,2,3\n"),
                    4, "gx,gy,gz");
   ExpectParseError(Write("one.gcsv", "GYROFLOW IMU LOG\ntscale,1\ngscale,1\nt,gx,gy,gz\n0,1,2,3\n"),
                    0, "two gyro samples");

@@ -23,7 +23,9 @@ static void Validate(const SensorSeries& s, const std::string& what, const std::
 }
 
 ImuLog::ImuLog(SensorSeries gyro, SensorSeries accel, SensorSeries mag, std::string source)
-    : gyro_(std::move(gyro)), accel_(std::move(accel)), mag_(std::move(mag)),
+    : gyro_(std::move(gyro)),
+      accel_(std::move(accel)),
+      mag_(std::move(mag)),
       source_(std::move(source)) {
   Validate(gyro_, "gyro", source_, 2);
   Validate(accel_, "accelerometer", source_, 0);

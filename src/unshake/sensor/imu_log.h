@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -39,12 +40,18 @@ class ImuLog {
   // median intervals inside it.
   void RequireCoverage(int64_t begin_ns, int64_t end_ns, double max_gap_intervals = 4.0) const;
 
+  // The camera's rolling-shutter readout (first row to last) as the log states it (a .gcsv's
+  // frame_readout_time); nullopt where the log says nothing.
+  const std::optional<int64_t>& frame_readout_ns() const { return frame_readout_ns_; }
+  void set_frame_readout_ns(int64_t readout_ns) { frame_readout_ns_ = readout_ns; }
+
   // Descriptions of gaps longer than `max_gap_intervals` anywhere (real logs have some).
   std::vector<std::string> Gaps(double max_gap_intervals = 4.0) const;
 
  private:
   SensorSeries gyro_, accel_, mag_;
   std::string source_;
+  std::optional<int64_t> frame_readout_ns_;
 };
 
 }  // namespace unshake

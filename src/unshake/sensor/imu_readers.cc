@@ -4,14 +4,28 @@
 #include <cmath>
 #include <fstream>
 
+#include "unshake/sensor/csv_columns.h"
 #include "unshake/sensor/gcsv_reader.h"
 #include "unshake/sensor/gpmf_reader.h"
 #include "unshake/sensor/text_table.h"
+#include "unshake/sensor/time_values.h"
 #include "unshake/util/errors.h"
 
 namespace unshake {
 
 namespace {
+
+constexpr char kKnownFormats[] =
+    "known: CSV (t,gx,gy,gz,... or named columns: EuRoC/Kalibr, rostopic echo -p, Sensor Logger), "
+    "Android imu.txt, t_ns TSV, Lai gyro.txt, Gyroflow .gcsv, GoPro MP4/MOV/LRV or raw GPMF";
+
+// A time in `unit_s` seconds as int64 ns; a ParseError naming the line where it has none.
+int64_t RowTimeNs(const std::filesystem::path& path, const TableRow& row, double value,
+                  double unit_s) {
+  const std::optional<int64_t> t_ns = TrySecondsToNs(value * unit_s);
+  if (!t_ns) throw ParseError(path.string(), row.line, "timestamp out of range (beyond ±9e9 s)");
+  return *t_ns;
+}
 
 // Builds the log, turning validation failures into a ParseError naming the row's line.
 ImuLog MakeLog(const std::filesystem::path& path, SensorSeries gyro, SensorSeries accel,
@@ -39,16 +53,20 @@ void RequireColumns(const std::filesystem::path& path, const TableRow& row,
 }
 
 ImuLog ReadCsv(const std::filesystem::path& path) {
+  // Named columns first (their units are in the names); else DESIGN.md's positions.
+  if (const auto layout = LayoutFromHeader(path, ReadCsvHeaderLine(path))) {
+    return ReadNamedCsv(path, *layout);
+  }
   const Table table = ReadTable(path);
-  const bool ns = !table.header.empty() &&
-                  (ToLower(table.header[0]).find("nanosec") != std::string::npos ||
-                   ToLower(table.header[0]).find("[ns]") != std::string::npos ||
-                   ToLower(table.header[0]) == "t_ns");
+  const bool ns =
+      !table.header.empty() && (ToLower(table.header[0]).find("nanosec") != std::string::npos ||
+                                ToLower(table.header[0]).find("[ns]") != std::string::npos ||
+                                ToLower(table.header[0]) == "t_ns");
   SensorSeries gyro, accel, mag;
   std::vector<int> lines;
   for (const TableRow& row : table.rows) {
     RequireColumns(path, row, {4, 7, 10}, "t,gx,gy,gz[,ax,ay,az[,mx,my,mz]]");
-    const int64_t t = ns ? std::llround(row.values[0]) : std::llround(row.values[0] * 1e9);
+    const int64_t t = RowTimeNs(path, row, row.values[0], ns ? 1e-9 : 1.0);
     const auto& v = row.values;
     gyro.t_ns.push_back(t);
     gyro.values.emplace_back(v[1], v[2], v[3]);
@@ -73,7 +91,7 @@ ImuLog ReadAndroid(const std::filesystem::path& path) {
     RequireColumns(path, row, {5}, "type t_ns x y z");
     const auto& v = row.values;
     const int type = static_cast<int>(v[0]);
-    const int64_t t = std::llround(v[1]);
+    const int64_t t = RowTimeNs(path, row, v[1], 1e-9);
     const Eigen::Vector3d value(v[2], v[3], v[4]);
     SensorSeries* series = type == 4 ? &gyro : type == 1 ? &accel : type == 2 ? &mag : nullptr;
     if (series == nullptr) continue;  // other Android sensors
@@ -93,7 +111,7 @@ ImuLog ReadNsTsv(const std::filesystem::path& path) {
   std::vector<int> lines;
   for (const TableRow& row : table.rows) {
     RequireColumns(path, row, {4}, "t_ns wx wy wz");
-    gyro.t_ns.push_back(std::llround(row.values[0]));
+    gyro.t_ns.push_back(RowTimeNs(path, row, row.values[0], 1e-9));
     gyro.values.emplace_back(row.values[1], row.values[2], row.values[3]);
     lines.push_back(row.line);
   }
@@ -108,7 +126,7 @@ ImuLog ReadLai(const std::filesystem::path& path) {
   for (const TableRow& row : table.rows) {
     RequireColumns(path, row, {7}, "ax ay az wx wy wz t");
     const auto& v = row.values;
-    const int64_t t = std::llround(v[6] * 1e9);
+    const int64_t t = RowTimeNs(path, row, v[6], 1.0);
     gyro.t_ns.push_back(t);
     gyro.values.emplace_back(v[3], v[4], v[5]);
     accel.t_ns.push_back(t);
@@ -118,12 +136,41 @@ ImuLog ReadLai(const std::filesystem::path& path) {
   return MakeLog(path, std::move(gyro), std::move(accel), {}, lines);
 }
 
+// The format the first bytes show, for binary files; nullopt for text. Throws ParseError for
+// containers unshake cannot read (naming the conversion) and for unknown binary files.
+std::optional<ImuFormat> BinaryFormat(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError(path.string(), "cannot open IMU log");
+  std::string head(4096, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  const std::string box = head.size() >= 8 ? head.substr(4, 4) : "";
+  // ISO base media (MP4, MOV, GoPro's LRV): a box size, then its type.
+  for (const char* type : {"ftyp", "moov", "mdat", "free", "wide", "skip"}) {
+    if (box == type) return ImuFormat::kGpmf;
+  }
+  if (head.rfind("DEVC", 0) == 0) return ImuFormat::kGpmf;  // a raw GPMF payload
+  if (head.rfind("#ROSBAG", 0) == 0) {
+    throw ParseError(path.string(), 0,
+                     "a ROS 1 bag is not read; convert its IMU topic to CSV: "
+                     "rostopic echo -b FILE.bag -p /imu > imu.csv");
+  }
+  if (head.rfind("\x89MCAP", 0) == 0 || head.rfind("SQLite format 3", 0) == 0) {
+    throw ParseError(path.string(), 0,
+                     "a ROS 2 bag (MCAP/SQLite) is not read; convert its IMU topic to CSV, e.g. "
+                     "with rosbags-convert to a ROS 1 bag, then rostopic echo -b FILE.bag -p /imu");
+  }
+  if (head.find('\0') != std::string::npos) {
+    throw ParseError(path.string(), 0,
+                     std::string("not an IMU log format unshake knows (") + kKnownFormats + ")");
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 ImuFormat DetectImuFormat(const std::filesystem::path& path) {
-  const std::string ext = ToLower(path.extension().string());
-  if (ext == ".gcsv") return ImuFormat::kGcsv;
-  if (ext == ".mp4" || ext == ".raw" || ext == ".bin" || ext == ".gpmf") return ImuFormat::kGpmf;
+  if (const auto binary = BinaryFormat(path)) return *binary;
   std::ifstream in(path);
   if (!in) throw IoError(path.string(), "cannot open IMU log");
   std::string line;
@@ -158,7 +205,8 @@ ImuFormat ParseImuFormat(const std::string& name) {
   if (n == "gcsv") return ImuFormat::kGcsv;
   if (n == "gpmf") return ImuFormat::kGpmf;
   throw std::invalid_argument("unknown IMU format \"" + name +
-                              "\" (auto, csv, android, tsv, lai, gcsv, gpmf)");
+                              "\" (auto, csv, android, tsv, lai, gcsv, gpmf; " + kKnownFormats +
+                              ")");
 }
 
 ImuLog ReadImuLog(const std::filesystem::path& path, ImuFormat format) {

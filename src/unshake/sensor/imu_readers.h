@@ -10,9 +10,11 @@
 namespace unshake {
 
 enum class ImuFormat {
-  kAuto,     // from the extension and the first data line
-  kCsv,      // DESIGN.md: t,gx,gy,gz[,ax,ay,az[,mx,my,mz]] in s, rad/s, m/s^2, uT; a header
-             // naming "nanosec"/"[ns]" in its first column switches t to nanoseconds
+  kAuto,     // from the content, never the extension: MP4/MOV/LRV boxes or "DEVC" (GPMF),
+             // the gcsv magic line, else the first data line of a text file
+  kCsv,      // a header naming the columns and their units (sensor/csv_columns.h: EuRoC,
+             // rostopic echo -p, Sensor Logger, ...); else DESIGN.md's positions
+             // t,gx,gy,gz[,ax,ay,az[,mx,my,mz]] in s, rad/s, m/s^2, uT
   kAndroid,  // "type t_ns x y z" rows, type 1 accel, 2 mag, 4 gyro (DeepGyro's imu.txt)
   kNsTsv,    // "t_ns wx wy wz", whitespace-separated (GyroDeblurNet's gyro logs)
   kLai,      // "ax ay az wx wy wz t_s", accelerations in g (Lai et al. 2016 gyro.txt)
@@ -23,7 +25,8 @@ enum class ImuFormat {
 // Reads `path` in `format`.
 ImuLog ReadImuLog(const std::filesystem::path& path, ImuFormat format = ImuFormat::kAuto);
 
-// The format kAuto resolves to for this file.
+// The format kAuto resolves to for this file. Throws ParseError for a ROS bag or MCAP (naming the
+// conversion to CSV) and for a binary file of no known format (listing the known ones).
 ImuFormat DetectImuFormat(const std::filesystem::path& path);
 
 // Parses a format name as the command line spells it: auto, csv, android, tsv, lai, gcsv, gpmf.

@@ -18,7 +18,8 @@ std::filesystem::path Write(const std::string& name, const std::string& text) {
 }
 
 void ExpectParseError(const std::filesystem::path& path, int line, const std::string& needle) {
-  testing::ExpectParseError([](const std::filesystem::path& p) { ReadImuLog(p); }, path, line, needle);
+  testing::ExpectParseError([](const std::filesystem::path& p) { ReadImuLog(p); }, path, line,
+                            needle);
 }
 
 double RateHz(const SensorSeries& s) {
@@ -60,7 +61,7 @@ TEST(CsvReader, ErrorsNameTheLine) {
   ExpectParseError(Write("order.csv", "0,0,0,0\n0.01,0,0,0\n# c\n0.01,0,0,0\n"), 4, "increase");
   ExpectParseError(Write("back.csv", "0,0,0,0\n0.02,0,0,0\n0.01,0,0,0\n"), 3, "increase");
   ExpectParseError(Write("cols.csv", "0,0,0,0\n0.01,0,0,0,1\n"), 2, "columns");
-  ExpectParseError(Write("text.csv", "t,gx,gy,gz\n0,0,0,0\n0.01,zero,0,0\n"), 3, "numbers");
+  ExpectParseError(Write("text.csv", "t,gx,gy,gz\n0,0,0,0\n0.01,zero,0,0\n"), 3, "number");
   EXPECT_THROW(ReadImuLog("/nonexistent/imu.csv"), IoError);
 }
 
