@@ -6,3 +6,4 @@ target_compile_definitions(unshake_e2e_test PRIVATE UNSHAKE_BINARY="$<TARGET_FIL
 add_dependencies(unshake_e2e_test unshake)
 gtest_discover_tests(unshake_e2e_test DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
                      PROPERTIES ENVIRONMENT "UNSHAKE_DATA_DEFAULT=${UNSHAKE_DATA_DIR}")
+target_compile_definitions(unshake_e2e_test PRIVATE UNSHAKE_VERSION="${PROJECT_VERSION}")

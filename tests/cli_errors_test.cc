@@ -125,7 +125,7 @@ TEST_F(CliPhotoErrors, MissingInputFile) {
 
 TEST_F(CliPhotoErrors, LogDoesNotCoverTheExposure) {
   const fs::path out = dir_ / "out.png";
-  ExpectError("photo " + photo_ + " -o " + out.string() + Motion("10.99"), "does not cover", out);
+  ExpectError("photo " + photo_ + " -o " + out.string() + Motion("10.99"), "outside the log", out);
   ExpectError("photo " + photo_ + " -o " + out.string() + Motion("9.0"), "imu.csv", out);
 }
 

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "unshake/sensor/camera.h"
+#include "unshake/sensor/time_values.h"
 #include "unshake/util/errors.h"
 
 namespace unshake {
@@ -70,7 +71,9 @@ std::vector<int64_t> ReadPhotoTimestamps(const std::filesystem::path& path,
       }
       throw ParseError(file, number, "time \"" + time + "\" is not a number (seconds)");
     }
-    if (!std::isfinite(seconds)) throw ParseError(file, number, "time is not finite");
+    if (!TrySecondsToNs(seconds)) {
+      throw ParseError(file, number, "time is not finite or beyond ±9e9 s (nanoseconds?)");
+    }
     if (rows == 0) named = !name.empty();
     if (named != !name.empty()) {
       throw ParseError(file, number, "either every line names its photo or none does");

@@ -84,14 +84,15 @@ void RunCalibrate(const CalibrateArgs& a) {
     initial.cy = (first.rows - 1) / 2.0;
   }
   if (!std::isnan(a.time_offset_s)) {
-    Require(std::isfinite(a.time_offset_s), "--time-offset must be finite");
+    Require(std::isfinite(a.time_offset_s) && std::fabs(a.time_offset_s) <= 3600,
+            "--time-offset must be within 1 h (seconds)");
     initial.time_offset_ns = SecondsToNs(a.time_offset_s);
   }
   CameraCalibrationOptions options;
   options.fit_fy = a.fit_fy;
   options.fit_principal_point = a.fit_principal_point;
   options.min_rotation_deg = a.min_rotation_deg;
-  Require(a.fit_time_offset_s >= 0 && std::isfinite(a.fit_time_offset_s),
+  Require(a.fit_time_offset_s >= 0 && a.fit_time_offset_s <= 3600,
           "--fit-time-offset must be a non-negative range in seconds");
   options.fit_time_offset = a.fit_time_offset_s > 0;
   if (options.fit_time_offset) options.time_offset_range_ns = SecondsToNs(a.fit_time_offset_s);
@@ -106,7 +107,11 @@ void RunCalibrate(const CalibrateArgs& a) {
     nlohmann::json out = CameraToJson(r.camera);
     out["calibration"] = Describe(r.summary);
     WriteJson(a.output, out);
-    std::printf("%s\n", r.summary.BriefReport().c_str());
+    if (CurrentProgressMode() == ProgressMode::kJson) {  // stdout: JSON lines only
+      std::printf("%s\n", nlohmann::json{{"summary", r.summary.BriefReport()}}.dump().c_str());
+    } else {
+      std::printf("%s\n", r.summary.BriefReport().c_str());
+    }
     if (r.summary.margin < 2) {
       std::fprintf(stderr,
                    "unshake: warning: the axes are uncertain: the next permutation fits almost "
@@ -159,6 +164,7 @@ void AddCalibrateCommand(CLI::App& app) {
                   "refuse unless the camera turns this much (RMS degrees) about two axes "
                   "between the photos")
       ->capture_default_str();
+  AddProgressOption(*cmd);
   cmd->callback([args] { RunCalibrate(*args); });
 }
 

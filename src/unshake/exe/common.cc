@@ -2,9 +2,11 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <memory>
 
 #include "unshake/util/atomic_file.h"
 #include "unshake/util/errors.h"
@@ -12,9 +14,41 @@
 namespace unshake::cli {
 
 static bool progress_drawn = false;
+static ProgressMode progress_mode = ProgressMode::kAuto;
+
+void AddProgressOption(CLI::App& app) {
+  app.add_option_function<std::string>(
+         "--progress",
+         [](const std::string& mode) {
+           progress_mode = mode == "always"  ? ProgressMode::kAlways
+                           : mode == "never" ? ProgressMode::kNever
+                           : mode == "json"  ? ProgressMode::kJson
+                                             : ProgressMode::kAuto;
+         },
+         "auto (on a terminal), always, never, json (JSON lines on stdout, for scripts)")
+      ->check(CLI::IsMember({"auto", "always", "never", "json"}));
+}
+
+ProgressMode CurrentProgressMode() { return progress_mode; }
+
+// One JSON object a line, flushed, written only when the whole percent changes (a script reads
+// a few hundred lines, not one per tile).
+static ProgressCallback JsonProgress() {
+  auto last = std::make_shared<std::pair<std::string, int>>("", -1);
+  return [last](std::string_view stage, double fraction) {
+    const int percent = static_cast<int>(std::floor(std::clamp(fraction, 0.0, 1.0) * 100));
+    if (last->first == stage && last->second == percent) return;
+    *last = {std::string(stage), percent};
+    const nlohmann::json line = {{"stage", stage}, {"fraction", percent / 100.0}};
+    std::printf("%s\n", line.dump().c_str());
+    std::fflush(stdout);
+  };
+}
 
 ProgressCallback TerminalProgress() {
-  if (!::isatty(STDERR_FILENO)) return nullptr;
+  if (progress_mode == ProgressMode::kJson) return JsonProgress();
+  if (progress_mode == ProgressMode::kNever) return nullptr;
+  if (progress_mode == ProgressMode::kAuto && !::isatty(STDERR_FILENO)) return nullptr;
   return [](std::string_view stage, double fraction) {
     std::fprintf(stderr, "\r%-10.*s %3d%%", static_cast<int>(stage.size()), stage.data(),
                  static_cast<int>(std::lround(fraction * 100)));
@@ -44,47 +78,6 @@ void CheckOutput(const std::filesystem::path& output,
   const auto parent = output.has_parent_path() ? output.parent_path() : std::filesystem::path(".");
   if (!std::filesystem::is_directory(parent))
     throw IoError(output.string(), "folder does not exist");
-}
-
-void ExposureArgs::Add(CLI::App& app) {
-  app.add_option("--imu", imu, "IMU log (CSV, .gcsv, GoPro .mp4, Android imu.txt, ...)")
-      ->required()
-      ->check(CLI::ExistingFile);
-  app.add_option("--imu-format", imu_format, "auto, csv, android, tsv, lai, gcsv, gpmf");
-  app.add_option("--camera", camera, "camera JSON (intrinsics, imu_to_camera, time offset)")
-      ->required()
-      ->check(CLI::ExistingFile);
-  app.add_option("--exposure-start", start_s, "exposure start, seconds on the camera clock")
-      ->required();
-  app.add_option("--exposure", exposure_s, "exposure time, seconds (photo: default the photo's EXIF)");
-  app.add_option("--readout", readout_s, "rolling-shutter readout, seconds (overrides the camera)");
-  app.add_option("--time-offset", time_offset_s,
-                 "camera_time - imu_time, seconds (overrides the camera)");
-}
-
-Camera ExposureArgs::LoadCamera() const {
-  Camera c = ReadCameraJson(camera);
-  if (!std::isnan(readout_s)) {
-    Require(readout_s >= 0 && std::isfinite(readout_s),
-            "--readout must be finite and not negative");
-    c.readout_ns = SecondsToNs(readout_s);
-  }
-  if (!std::isnan(time_offset_s)) {
-    Require(std::isfinite(time_offset_s), "--time-offset must be finite");
-    c.time_offset_ns = SecondsToNs(time_offset_s);
-  }
-  return c;
-}
-
-Exposure ExposureArgs::MakeExposure(const Camera& camera) const {
-  Require(std::isfinite(start_s), "--exposure-start must be finite");
-  Require(!std::isnan(exposure_s), "--exposure is needed (seconds)");
-  Require(std::isfinite(exposure_s) && exposure_s > 0 && exposure_s <= 60, "--exposure must be in (0, 60] s");
-  Exposure e;
-  e.start_ns = SecondsToNs(start_s);
-  e.duration_ns = SecondsToNs(exposure_s);
-  e.readout_ns = camera.readout_ns;
-  return e;
 }
 
 void TranslationArgs::Add(CLI::App& app) {

@@ -48,7 +48,8 @@ void RunDeconvolve(const DeconvolveArgs& a) {
         "\"windows\": %d, \"masked_windows\": %d, \"cg_iterations\": %d, "
         "\"cg_residual\": %.3g, \"clipped_pixels\": %d, \"forward_model\": \"%s\"}\n",
         MethodName(s.method).c_str(), s.noise_sigma, s.regularization, s.windows, s.masked_windows,
-        s.cg_iterations, s.cg_residual, s.clipped_pixels, ForwardModelName(s.forward_model).c_str());
+        s.cg_iterations, s.cg_residual, s.clipped_pixels,
+        ForwardModelName(s.forward_model).c_str());
   }
 }
 }  // namespace
@@ -86,6 +87,7 @@ void AddDeconvolveCommand(CLI::App& app) {
       ->check(CLI::IsMember({"auto", "tiles", "eff"}));
   cmd->add_flag("--summary", args->summary, "print what the restore did as JSON");
   cmd->add_flag("--linear", args->linear, "the images hold linear values, not sRGB");
+  AddProgressOption(*cmd);
   cmd->callback([args] { RunDeconvolve(*args); });
 }
 

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   mallopt(M_TRIM_THRESHOLD, 512 << 20);
   unshake::UseHugePageMatAllocator();  // and large images on huge pages (fewer page faults)
   CLI::App app{"unshake: remove motion blur using the motion itself (gyro logs, adjacent frames)"};
+  app.set_version_flag("--version", "unshake " UNSHAKE_VERSION);
   app.require_subcommand(1);
   unshake::cli::AddPhotoCommand(app);
   unshake::cli::AddDeconvolveCommand(app);
@@ -44,6 +45,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     unshake::cli::EndProgress();

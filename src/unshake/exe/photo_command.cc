@@ -32,29 +32,22 @@ struct PhotoArgs {
 };
 
 void RunPhoto(PhotoArgs a) {
-  CheckOutput(a.output, {a.input, a.exposure.imu, a.exposure.camera, a.translation.depth_grid});
-  if (!a.report.empty()) CheckOutput(a.report, {a.input, a.exposure.imu, a.exposure.camera});
-  if (!a.kernels.empty()) CheckOutput(a.kernels, {a.input, a.exposure.imu, a.exposure.camera});
-  if (!a.compare.empty()) CheckOutput(a.compare, {a.input, a.exposure.imu, a.exposure.camera});
+  const ExposureArgs& x = a.exposure;
+  CheckOutput(a.output, {a.input, x.imu, x.camera, x.frame_times, a.translation.depth_grid});
+  if (!a.report.empty()) CheckOutput(a.report, {a.input, x.imu, x.camera, x.frame_times});
+  if (!a.kernels.empty()) CheckOutput(a.kernels, {a.input, x.imu, x.camera, x.frame_times});
+  if (!a.compare.empty()) CheckOutput(a.compare, {a.input, x.imu, x.camera, x.frame_times});
   PhotoOptions options;
   options.deconv.method = ParseDeconvMethod(a.method);
   options.deconv.noise_sigma = a.noise;
   options.deconv.forward_model = ParseForwardModel(a.forward_model);
-  const Camera camera = a.exposure.LoadCamera();
-  // The exposure time from the flag, else from the photo's EXIF.
-  const PhotoMetadata metadata = ReadPhotoMetadata(a.input);
-  std::string exposure_source = "--exposure";
-  if (std::isnan(a.exposure.exposure_s) && metadata.exposure_s) {
-    a.exposure.exposure_s = *metadata.exposure_s;
-    exposure_source = "EXIF ExposureTime";
-  } else if (!std::isnan(a.exposure.exposure_s) && metadata.exposure_s &&
-             std::fabs(*metadata.exposure_s - a.exposure.exposure_s) > 1e-6) {
-    exposure_source = "--exposure (EXIF says " + std::to_string(*metadata.exposure_s) + " s)";
-  }
-  Require(!std::isnan(a.exposure.exposure_s), "--exposure is needed: the photo has no EXIF ExposureTime");
-  options.exposure = a.exposure.MakeExposure(camera);
-  options.translation = a.translation.Make();
+  Camera camera = a.exposure.LoadCamera();
   const ImuLog log = ReadImuLog(a.exposure.imu, ParseImuFormat(a.exposure.imu_format));
+  // The timing from the flags, the frame-times file, the photo's EXIF (exe/exposure_timing.cc).
+  const ExposureTiming timing =
+      a.exposure.Resolve(camera, log, ReadPhotoMetadata(a.input).exposure_s);
+  options.exposure = timing.exposure;
+  options.translation = a.translation.Make();
   const cv::Mat blurred = ReadImage(a.input, a.linear);
   std::string scaled;
   options.camera = CameraForImage(camera, blurred.cols, blurred.rows, &scaled);
@@ -92,8 +85,7 @@ void RunPhoto(PhotoArgs a) {
   }
   if (!a.report.empty()) {
     result.report["input"] = a.input;
-    result.report["timing"] = {{"exposure_s", options.exposure.duration_ns * 1e-9},
-                               {"exposure_source", exposure_source}};
+    result.report["timing"] = timing.report;
     result.report["output"] = a.output;
     WriteJson(a.report, result.report);
   }
@@ -110,22 +102,27 @@ void AddPhotoCommand(CLI::App& app) {
   cmd->add_option("-o,--output", args->output, "the deblurred photo")->required();
   args->exposure.Add(*cmd);
   args->translation.Add(*cmd);
+  AddProgressOption(*cmd);
   cmd->add_option("--method", args->method, "auto, wiener, gauss, rl, hl");
   cmd->add_option("--noise", args->noise, "noise sigma in linear light (default: estimated)");
-  cmd->add_option("--forward-model", args->forward_model,
-                  "auto, tiles (per-tile windows blended) or eff (then the exact model across tiles)")
+  cmd->add_option(
+         "--forward-model", args->forward_model,
+         "auto, tiles (per-tile windows blended) or eff (then the exact model across tiles)")
       ->check(CLI::IsMember({"auto", "tiles", "eff"}));
   cmd->add_flag("--linear", args->linear, "the photo holds linear values, not sRGB");
   cmd->add_flag("--refine", args->refine,
                 "refine the gyro's kernels from the photo (Hu et al. 2016; report: refinement)");
-  cmd->add_flag("--no-guard", args->no_guard,
-                "restore even where the blur is under 1.5 px or the log does not explain the photo");
+  cmd->add_flag(
+      "--no-guard", args->no_guard,
+      "restore even where the blur is under 1.5 px or the log does not explain the photo");
   cmd->add_option("--report", args->report, "write a JSON report of what was done");
   cmd->add_option("--kernels", args->kernels, "draw the kernel field over the photo (PNG)");
   cmd->add_option("--compare", args->compare,
                   "write blurred | deblurred | kernel field side by side");
-  cmd->add_option("--gyro-bias", args->gyro_bias, "gyro bias BX,BY,BZ in rad/s, IMU axes (subtracted)")
-      ->delimiter(',')->expected(3);
+  cmd->add_option("--gyro-bias", args->gyro_bias,
+                  "gyro bias BX,BY,BZ in rad/s, IMU axes (subtracted)")
+      ->delimiter(',')
+      ->expected(3);
   CLI::Option* calibrate =
       cmd->add_option(
              "--calibrate", args->calibrate_targets,

@@ -11,6 +11,7 @@
 #include "unshake/image/image_io.h"
 #include "unshake/kernel/flutter_code.h"
 #include "unshake/pipeline/sequence_pipeline.h"
+#include "unshake/sensor/time_values.h"
 #include "unshake/util/atomic_file.h"
 #include "unshake/util/errors.h"
 
@@ -27,7 +28,7 @@ struct SequenceArgs {
 
 int64_t PositiveNs(double s, const std::string& what) {
   Require(std::isfinite(s) && s > 0, what + " must be a positive number of seconds");
-  const int64_t ns = static_cast<int64_t>(std::llround(s * 1e9));
+  const int64_t ns = CheckedSecondsToNs(s, what);
   Require(ns > 0, what + " is shorter than a nanosecond");
   return ns;
 }
@@ -100,7 +101,9 @@ void RunSequence(const SequenceArgs& a) {
       throw IoError(a.frames[i], "differs in size or channels from " + a.frames[0]);
     }
   }
+  options.progress = TerminalProgress();
   SequenceResult result = DeblurSequence(frames, options);
+  EndProgress();
 
   // Everything is computed: only now create the folder and write (each file atomically).
   fs::create_directories(dir);
@@ -114,7 +117,12 @@ void RunSequence(const SequenceArgs& a) {
   }
   j["files"] = files;
   WriteJson(report, j);
-  std::printf("%s\n", result.summary.c_str());
+  // With --progress json stdout holds JSON lines only: the summary is one more.
+  if (CurrentProgressMode() == ProgressMode::kJson) {
+    std::printf("%s\n", nlohmann::json{{"summary", result.summary}}.dump().c_str());
+  } else {
+    std::printf("%s\n", result.summary.c_str());
+  }
 }
 }  // namespace
 
@@ -141,6 +149,7 @@ void AddSequenceCommand(CLI::App& app) {
                   "conjugate-gradient refinements of the border-aware solve (0: direct only)");
   cmd->add_option("--report", args->report, "report JSON (default DIR/sequence_report.json)");
   cmd->add_flag("--linear", args->linear, "the images hold linear values, not sRGB");
+  AddProgressOption(*cmd);
   cmd->callback([args] { RunSequence(*args); });
 }
 

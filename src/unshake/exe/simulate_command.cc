@@ -21,12 +21,13 @@ struct SimulateArgs {
 };
 
 void RunSimulate(const SimulateArgs& a) {
-  CheckOutput(a.output, {a.input, a.exposure.imu, a.exposure.camera, a.translation.depth_grid});
-  const Camera camera = a.exposure.LoadCamera();
-  PhotoOptions photo;  // the motion is the photo pipeline's, so kernels match the simulation
-  photo.exposure = a.exposure.MakeExposure(camera);
-  photo.translation = a.translation.Make();
+  const ExposureArgs& x = a.exposure;
+  CheckOutput(a.output, {a.input, x.imu, x.camera, x.frame_times, a.translation.depth_grid});
+  Camera camera = a.exposure.LoadCamera();
   const ImuLog log = ReadImuLog(a.exposure.imu, ParseImuFormat(a.exposure.imu_format));
+  PhotoOptions photo;  // the motion is the photo pipeline's, so kernels match the simulation
+  photo.exposure = a.exposure.Resolve(camera, log).exposure;  // the sharp photo's EXIF is not it
+  photo.translation = a.translation.Make();
   const cv::Mat sharp = ReadImage(a.input, a.linear);
   photo.camera = CameraForImage(camera, sharp.cols, sharp.rows);
   const CameraMotion motion = PhotoMotion(log, photo);

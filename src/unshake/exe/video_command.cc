@@ -67,13 +67,18 @@ std::pair<int, int> ParseFrameRange(const std::string& text) {
   return {static_cast<int>(first), static_cast<int>(last)};
 }
 
-// Draws "frames 120/362, 6.1 frames/s, 40 s left" on a terminal; stops the job on Ctrl-C.
+// Draws "frames 120/362, 6.1 frames/s, 40 s left" as --progress says (JSON lines with
+// --progress json); stops the job on Ctrl-C.
 ProgressCallback VideoProgress(int total) {
-  const bool terminal = isatty(STDERR_FILENO);
+  const ProgressMode mode = CurrentProgressMode();
+  const bool draw =
+      mode == ProgressMode::kAlways || (mode == ProgressMode::kAuto && isatty(STDERR_FILENO));
+  const ProgressCallback json = mode == ProgressMode::kJson ? TerminalProgress() : nullptr;
   const auto start = std::chrono::steady_clock::now();
-  return [terminal, total, start](std::string_view, double fraction) {
+  return [draw, json, total, start](std::string_view stage, double fraction) {
     if (interrupted) throw std::runtime_error("interrupted: no output written");
-    if (!terminal) return;
+    if (json) json(stage, fraction);
+    if (!draw) return;
     const double done = fraction * total;
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const double rate = done / std::max(seconds, 1e-9);
@@ -238,6 +243,7 @@ void AddVideoCommand(CLI::App& app) {
       ->check(CLI::Range(0, 51));
   cmd->add_flag("--no-translation", args->no_translation, "rotation only: no flow translation");
   cmd->add_flag("--no-guard", args->no_guard, "restore every frame, even where the kernels look wrong");
+  AddProgressOption(*cmd);
   cmd->callback([args] { RunVideo(*args); });
 }
 

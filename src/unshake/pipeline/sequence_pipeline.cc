@@ -218,6 +218,7 @@ SequenceResult DeblurSequence(const std::vector<cv::Mat>& frames, const Sequence
       const YawTrial t = SearchYaw(ctx, k, predicted);
       yaw[k] = t.yaw_deg;
       u[k] = t.u;
+      ReportProgress(options.progress, "motion", (k + 1.0) / n);
     }
     // The sequence's velocity: the median of the frames' (robust to a bad pair).
     std::vector<double> ux, uy;
@@ -279,6 +280,7 @@ SequenceResult DeblurSequence(const std::vector<cv::Mat>& frames, const Sequence
     fr.regularization = r.summary.regularization;
     fr.observed_border_fraction = r.summary.observed_border_fraction;
     fr.gradient_energy = GradientEnergy(result.deblurred[k]);
+    ReportProgress(options.progress, "restore", (k + 1.0) / n);
   }
   timer.Stop();
   result.seconds = timer.seconds();

@@ -13,6 +13,7 @@
 #include "unshake/kernel/linear_kernel.h"
 #include "unshake/motion/template_matching.h"
 #include "unshake/restore/linear_blur.h"
+#include "unshake/util/progress.h"
 
 namespace unshake {
 
@@ -37,6 +38,7 @@ struct SequenceOptions {
   // deblur.iterations = 0 is the real-time direct solve; `unshake sequence` uses 80 (the
   // border-aware refinement, docs/robot.md).
   LinearDeblurOptions deblur;
+  ProgressCallback progress;  // "motion" per frame (yaw auto), "restore" per frame
   void Validate() const;
 };
 

@@ -66,11 +66,14 @@ void RequireExposureInLog(const ImuLog& log, double start_s, double end_s, doubl
   const double begin_s = log.begin_ns() * 1e-9 + time_offset_s;
   const double log_end_s = log.end_ns() * 1e-9 + time_offset_s;
   if (start_s >= begin_s && end_s <= log_end_s) return;
+  // Where only the end runs past the log, say where it ends.
+  const std::string end = start_s >= begin_s && start_s <= log_end_s
+                              ? " (the exposure ends at " + Format(end_s, "%.15g") + " s)"
+                              : "";
   throw std::invalid_argument(
-      what + " " + Format(start_s, "%.9g") + " s is outside the log: the log covers " +
-      Format(begin_s, "%.3f") + "–" + Format(log_end_s, "%.3f") +
-      " s on the camera clock (exposure " + Format(start_s, "%.9g") + "–" + Format(end_s, "%.9g") +
-      " s)" + UnitSuggestion(start_s, begin_s, log_end_s));
+      what + " " + Format(start_s, "%.15g") + " s is outside the log: the log covers " +
+      Format(begin_s, "%.3f") + "–" + Format(log_end_s, "%.3f") + " s on the camera clock" + end +
+      " (" + log.source() + ")" + UnitSuggestion(start_s, begin_s, log_end_s));
 }
 
 }  // namespace unshake
