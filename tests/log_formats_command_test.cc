@@ -104,6 +104,8 @@ TEST_F(LogFormats, GcsvInGWithItsOwnReadoutGivesThePlainCsvWithReadout) {
   EXPECT_NE(expected, without_readout);  // the readout matters here
   EXPECT_EQ(Tiles("--imu " + imu + " --exposure-start 10.3 --exposure 0.05"), expected);
   EXPECT_EQ(Timing()["readout_source"], "IMU log frame_readout_time");
+  EXPECT_EQ(Tiles("--imu " + plain_ + " --exposure-start 10.3 --exposure 1/20 --readout 1/80"),
+            expected);
   // The flag overrides the log's readout.
   EXPECT_EQ(Tiles("--imu " + imu + " --exposure-start 10.3 --exposure 0.05 --readout 0"),
             without_readout);

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <memory>
 
+#include "unshake/sensor/time_values.h"
 #include "unshake/util/atomic_file.h"
 #include "unshake/util/errors.h"
 
@@ -60,6 +61,20 @@ ProgressCallback TerminalProgress() {
 void EndProgress() {
   if (progress_drawn) std::fprintf(stderr, "\r%-16s\r", "");
   progress_drawn = false;
+}
+
+CLI::Validator SecondsOrFraction() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        if (text.find('/') == std::string::npos) return "";
+        const double seconds = ParseDurationText(text);
+        if (!std::isfinite(seconds)) return "not seconds or a fraction such as 1/50: " + text;
+        char decimal[32];
+        std::snprintf(decimal, sizeof decimal, "%.17g", seconds);
+        text = decimal;
+        return "";
+      },
+      "SECONDS");
 }
 
 void WriteJson(const std::filesystem::path& path, const nlohmann::json& json) {

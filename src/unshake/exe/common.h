@@ -26,6 +26,9 @@ ProgressCallback TerminalProgress();
 // Ends a progress line, if one was drawn.
 void EndProgress();
 
+// A CLI11 transform for options read as seconds: a fraction such as 1/50 becomes its decimal.
+CLI::Validator SecondsOrFraction();
+
 // Writes JSON atomically.
 void WriteJson(const std::filesystem::path& path, const nlohmann::json& json);
 

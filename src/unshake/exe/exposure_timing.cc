@@ -122,7 +122,8 @@ void ExposureArgs::Add(CLI::App& app) {
   app.add_option("--frame", frame, "the row of --frame-times, counted from 0")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--readout", readout_s,
-                 "rolling-shutter readout, seconds (overrides the camera and the log)");
+                 "rolling-shutter readout, seconds (overrides the camera and the log)")
+      ->transform(SecondsOrFraction());
   app.add_option("--time-offset", time_offset_s,
                  "camera_time - imu_time, seconds (overrides the camera)");
 }

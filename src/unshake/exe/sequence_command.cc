@@ -45,7 +45,8 @@ void RunSequence(const SequenceArgs& a) {
     const FlutterCode code = a.code == "raskar" ? RaskarCode() : ParseFlutterCode(a.code, "cli");
     options.shutter = ShutterTimeline::Coded(code, PositiveNs(a.chop_s, "--chop"));
   } else {
-    Require(!std::isnan(a.exposure_s), "give the shutter timing: --exposure T or --code BITS --chop S");
+    Require(!std::isnan(a.exposure_s),
+            "give the shutter timing: --exposure T or --code BITS --chop S");
     Require(std::isnan(a.chop_s), "--chop goes with --code");
     options.shutter = ShutterTimeline::Plain(PositiveNs(a.exposure_s, "--exposure"));
   }
@@ -59,7 +60,8 @@ void RunSequence(const SequenceArgs& a) {
     } catch (const std::exception&) {
       used = 0;
     }
-    Require(used == a.yaw.size() && std::isfinite(deg), "--yaw must be auto or degrees, got \"" + a.yaw + "\"");
+    Require(used == a.yaw.size() && std::isfinite(deg),
+            "--yaw must be auto or degrees, got \"" + a.yaw + "\"");
     options.yaw_deg = deg;
   }
   options.focal_px = a.focal_px;
@@ -128,22 +130,29 @@ void RunSequence(const SequenceArgs& a) {
 
 void AddSequenceCommand(CLI::App& app) {
   auto args = std::make_shared<SequenceArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "sequence", "deblur a robot side-camera sequence: velocity from adjacent frames, plain or coded exposure");
+  CLI::App* cmd = app.add_subcommand("sequence",
+                                     "deblur a robot side-camera sequence: velocity from adjacent "
+                                     "frames, plain or coded exposure");
   cmd->add_option("FRAME", args->frames, "the frames, in time order (at least two)")
-      ->required()->check(CLI::ExistingFile);
-  cmd->add_option("-o,--output", args->output, "folder for the deblurred frames (DIR/<input file name>)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("-o,--output", args->output,
+                  "folder for the deblurred frames (DIR/<input file name>)")
       ->required();
   cmd->add_option("--frame-interval", args->interval_s, "time between frames, seconds")->required();
-  auto* exposure = cmd->add_option("--exposure", args->exposure_s, "plain exposure time, seconds");
+  auto* exposure =
+      cmd->add_option("--exposure", args->exposure_s, "plain exposure time, seconds (0.02 or 1/50)")
+          ->transform(SecondsOrFraction());
   auto* code = cmd->add_option("--code", args->code,
                                "flutter code, 0/1 per chop, first chop first (or \"raskar\")");
-  auto* chop = cmd->add_option("--chop", args->chop_s, "length of one chop of the code, seconds");
+  auto* chop = cmd->add_option("--chop", args->chop_s, "length of one chop of the code, seconds")
+                   ->transform(SecondsOrFraction());
   exposure->excludes(code);
   code->excludes(exposure);
   chop->needs(code);
   cmd->add_option("--yaw", args->yaw, "camera yaw to the wall: auto, or degrees (default 0)");
-  cmd->add_option("--focal", args->focal_px, "focal length in pixels for --yaw (default: frame width)");
+  cmd->add_option("--focal", args->focal_px,
+                  "focal length in pixels for --yaw (default: frame width)");
   cmd->add_option("--noise", args->noise, "noise sigma in linear light (default: estimated)");
   cmd->add_option("--iterations", args->iterations,
                   "conjugate-gradient refinements of the border-aware solve (0: direct only)");

@@ -234,7 +234,8 @@ void AddVideoCommand(CLI::App& app) {
                   "CSV frame,exposure_start_s,exposure_s (or Android movie_metadata.csv)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--exposure", args->exposure, "exposure time of every frame, s (0.02 or 1/50)");
-  cmd->add_option("--readout", args->readout_s, "rolling-shutter readout, s (overrides the camera)");
+  cmd->add_option("--readout", args->readout_s, "rolling-shutter readout, s (overrides the camera)")
+      ->transform(SecondsOrFraction());
   cmd->add_option("--time-offset", args->time_offset_s, "camera_time - imu_time, s (overrides the camera)");
   cmd->add_option("--gyro-bias", args->gyro_bias, "gyro bias BX,BY,BZ in rad/s, IMU axes")->delimiter(',')->expected(3);
   cmd->add_option("--frames", args->frames, "A:B: restore only frames A..B (counted from 0); the rest pass through");

@@ -114,8 +114,9 @@ const char* const kAccelPrefixes[] = {"a",
                                       "field.linear_acceleration.",
                                       "linear_acceleration_",
                                       "linear_acceleration.",
+                                      "acceleration",
                                       nullptr};
-const char* const kMagPrefixes[] = {"m", "mag_", "magn_", nullptr};
+const char* const kMagPrefixes[] = {"m", "mag_", "magn_", "magneticfield", nullptr};
 const char* const kBare[] = {"", nullptr};
 
 struct Names {
@@ -137,7 +138,8 @@ std::string DialectOf(const std::vector<ColumnName>& columns) {
 int FindTime(const Names& n, double& unit_s, const std::filesystem::path& path) {
   const bool ns_default = n.dialect == "rostopic echo -p" || n.dialect == "Sensor Logger";
   int found = -1;
-  for (const char* wanted : {"field.header.stamp", "timestamp", "time", "t", "stamp"}) {
+  for (const char* wanted :
+       {"field.header.stamp", "timestamp", "time", "t", "stamp", "samplingtime"}) {
     for (std::size_t i = 0; i < n.columns.size() && found < 0; ++i) {
       const ColumnName& c = n.columns[i];
       for (const char* suffix : {"", "_ns", "_us", "_ms", "_s"}) {

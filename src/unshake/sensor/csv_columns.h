@@ -2,8 +2,10 @@
 // EuRoC/Kalibr (`#timestamp [ns],w_RS_S_x [rad s^-1],...,a_RS_S_x [m s^-2],...`), `rostopic echo
 // -p` of sensor_msgs/Imu (`%time,field.header.seq,field.header.stamp,...,
 // field.angular_velocity.x,...,field.linear_acceleration.x,...`, times in ns), Android capture
-// apps (`Timestamp[nanosec], gx[rad/s], ...`) and Sensor Logger's Gyroscope.csv
-// (`time,seconds_elapsed,z,y,x`, time in ns since the epoch, rad/s).
+// apps (`Timestamp[nanosec], gx[rad/s], ...`) and Sensor Logger: Android's Gyroscope.csv
+// (`time,seconds_elapsed,z,y,x`, time in ns since the epoch, rad/s) and the iOS export
+// (`SamplingTime, AccelerationX, ..., GyroX, ..., MagneticFieldX, ...`, seconds, rad/s, m/s^2,
+// uT; the column names telemetry-parser reads).
 //
 // Units come from the names: a bracketed or parenthesised unit (`[ns]`, `(deg/s)`, `[g]`) or a
 // suffix (`t_ns`, `time_ms`, `gx_dps`); without one, time is seconds, rotation rad/s,

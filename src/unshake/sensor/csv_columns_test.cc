@@ -76,6 +76,20 @@ TEST(NamedCsv, SensorLoggerGyroscopeColumnsInAnyOrder) {
   EXPECT_TRUE(log.accel_m_s2().empty());
 }
 
+TEST(NamedCsv, SensorLoggerIosExport) {
+  const auto path =
+      Write("sensorlogger_ios.csv",
+            "SamplingTime, AccelerationX, AccelerationY, AccelerationZ, GyroX, GyroY, "
+            "GyroZ, MagneticFieldX, MagneticFieldY, MagneticFieldZ\n"
+            "1700000000.000, 0, -9.8, 0, 0.1, 0.2, 0.3, 20, 30, 40\n"
+            "1700000000.010, 0, -9.8, 0, 0.4, 0.5, 0.6, 20, 30, 40\n");
+  const ImuLog log = ReadImuLog(path);
+  EXPECT_NEAR(log.gyro_rad_s().t_ns[1] * 1e-9, 1700000000.010, 1e-6);
+  EXPECT_EQ(log.gyro_rad_s().values[1], Eigen::Vector3d(0.4, 0.5, 0.6));
+  EXPECT_EQ(log.accel_m_s2().values[0], Eigen::Vector3d(0, -9.8, 0));
+  EXPECT_EQ(log.mag_ut().values[0], Eigen::Vector3d(20, 30, 40));
+}
+
 TEST(NamedCsv, UnitsFromBracketsAndSuffixes) {
   const auto path = Write("units.csv",
                           "time_ms,gx [deg/s],gy [deg/s],gz [deg/s],ax [g],ay [g],az [g]\n"
