@@ -121,58 +121,62 @@ std::optional<int64_t> FrameReadoutNs(const std::string& file, const Meta& meta)
   return std::llround(*ms * 1e6);
 }
 
-}  // namespace
+// The file read line by line, counting lines for the errors.
+struct Lines {
+  std::ifstream in;
+  std::string file;
+  int number = 0;
 
-ImuLog ReadGcsv(const std::filesystem::path& path) {
-  const std::string file = path.string();
-  std::ifstream in(path);
-  if (!in) throw IoError(file, "cannot open .gcsv log");
-
-  std::string raw;
-  int line = 0;
-  // The magic first line (BOM and blank lines tolerated before it).
-  bool magic = false;
-  while (std::getline(in, raw)) {
-    ++line;
-    std::string s = Trim(raw);
-    if (line == 1 && s.rfind("\xEF\xBB\xBF", 0) == 0) s = Trim(s.substr(3));
-    if (s.empty()) continue;
-    if (s != "GYROFLOW IMU LOG" && s != "CAMERA IMU LOG") {
-      throw ParseError(file, line,
-                       "not a .gcsv log: expected \"GYROFLOW IMU LOG\", got \"" + s + "\"");
+  // The next line that is not blank or a '#' comment, trimmed; false at the end.
+  bool Next(std::string& s) {
+    for (std::string raw; std::getline(in, raw);) {
+      ++number;
+      s = Trim(raw);
+      if (number == 1 && s.rfind("\xEF\xBB\xBF", 0) == 0) s = Trim(s.substr(3));  // a BOM
+      if (!s.empty() && s[0] != '#') return true;
     }
-    magic = true;
-    break;
+    return false;
   }
-  if (!magic) throw ParseError(file, 0, "empty file, expected \"GYROFLOW IMU LOG\"");
+};
 
-  // key,value metadata until the column header (its first field is "t").
-  Meta meta;
-  std::vector<std::string> columns;
-  while (std::getline(in, raw)) {
-    ++line;
-    const std::string s = Trim(raw);
-    if (s.empty() || s[0] == '#') continue;
+void ReadMagic(Lines& lines) {
+  std::string s;
+  if (!lines.Next(s)) throw ParseError(lines.file, 0, "empty file, expected \"GYROFLOW IMU LOG\"");
+  if (s != "GYROFLOW IMU LOG" && s != "CAMERA IMU LOG") {
+    throw ParseError(lines.file, lines.number,
+                     "not a .gcsv log: expected \"GYROFLOW IMU LOG\", got \"" + s + "\"");
+  }
+}
+
+// key,value metadata until the column header (its first field "t" or "time"), which it returns.
+std::vector<std::string> ReadMeta(Lines& lines, Meta& meta) {
+  std::string s;
+  while (lines.Next(s)) {
     const std::vector<std::string> fields = SplitCommas(s);
-    if (ToLower(fields[0]) == "t" || ToLower(fields[0]) == "time") {
-      columns = fields;
-      break;
-    }
+    if (ToLower(fields[0]) == "t" || ToLower(fields[0]) == "time") return fields;
     if (fields.size() < 2 || fields[0].empty()) {
-      throw ParseError(file, line, "expected a key,value header line, got \"" + s + "\"");
+      throw ParseError(lines.file, lines.number,
+                       "expected a key,value header line, got \"" + s + "\"");
     }
     // A value may itself contain commas (notes); keep everything after the first one.
-    meta[ToLower(fields[0])] = {Trim(s.substr(s.find(',') + 1)), line};
+    meta[ToLower(fields[0])] = {Trim(s.substr(s.find(',') + 1)), lines.number};
   }
-  if (columns.empty()) throw ParseError(file, line, "no \"t,gx,gy,gz,...\" column header");
-  const int header_line = line;
+  throw ParseError(lines.file, lines.number, "no \"t,gx,gy,gz,...\" column header");
+}
 
-  // Columns by name, so a logger may order them as it likes.
+// Where the columns are, found by name so a logger may order them as it likes.
+struct Columns {
+  int count = 0, t = 0;
+  std::array<int, 3> gyro{};
+  std::optional<std::array<int, 3>> accel, mag;
+};
+
+Columns FindColumns(const std::string& file, int line, const std::vector<std::string>& names) {
   std::map<std::string, int> index;
-  for (std::size_t i = 0; i < columns.size(); ++i) {
-    std::string name = ToLower(columns[i]);
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    std::string name = ToLower(names[i]);
     if (name == "time") name = "t";
-    if (index.count(name)) throw ParseError(file, header_line, "duplicate column \"" + name + "\"");
+    if (index.count(name)) throw ParseError(file, line, "duplicate column \"" + name + "\"");
     index[name] = static_cast<int>(i);
   }
   auto group = [&](const char* a, const char* b,
@@ -180,72 +184,88 @@ ImuLog ReadGcsv(const std::filesystem::path& path) {
     const int n = static_cast<int>(index.count(a) + index.count(b) + index.count(c));
     if (n == 0) return std::nullopt;
     if (n != 3) {
-      throw ParseError(file, header_line,
+      throw ParseError(file, line,
                        std::string("columns ") + a + "," + b + "," + c + " must come together");
     }
     return std::array<int, 3>{index[a], index[b], index[c]};
   };
-  const auto gyro_cols = group("gx", "gy", "gz");
-  if (!gyro_cols) throw ParseError(file, header_line, "no gx,gy,gz columns");
-  const auto accel_cols = group("ax", "ay", "az");
-  const auto mag_cols = group("mx", "my", "mz");
+  Columns c;
+  c.count = static_cast<int>(names.size());
+  c.t = index["t"];
+  const auto gyro = group("gx", "gy", "gz");
+  if (!gyro) throw ParseError(file, line, "no gx,gy,gz columns");
+  c.gyro = *gyro;
+  c.accel = group("ax", "ay", "az");
+  c.mag = group("mx", "my", "mz");
+  return c;
+}
 
+AxisMap Orientation(const std::string& file, const Meta& meta) {
+  const auto it = meta.find("orientation");
+  if (it == meta.end()) return {};
+  const auto map = ParseOrientation(it->second.first);
+  if (!map) {
+    throw ParseError(file, it->second.second,
+                     "orientation must be a permutation of X, Y, Z (lowercase = inverted), got \"" +
+                         it->second.first + "\"");
+  }
+  return *map;
+}
+
+// One data row's numbers, all finite, as many as the header has names.
+std::vector<double> ReadRow(const Lines& lines, const std::string& s, int count) {
+  const std::vector<std::string> fields = SplitCommas(s);
+  if (static_cast<int>(fields.size()) != count) {
+    throw ParseError(
+        lines.file, lines.number,
+        "expected " + std::to_string(count) + " columns, got " + std::to_string(fields.size()));
+  }
+  std::vector<double> row(fields.size());
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    const auto v = ParseNumber(fields[i]);
+    if (!v) throw ParseError(lines.file, lines.number, "not a number: \"" + fields[i] + "\"");
+    if (!std::isfinite(*v)) throw ParseError(lines.file, lines.number, "value is not finite");
+    row[i] = *v;
+  }
+  return row;
+}
+
+void Append(SensorSeries& series, int64_t t_ns, const Eigen::Vector3d& value) {
+  series.t_ns.push_back(t_ns);
+  series.values.push_back(value);
+}
+
+}  // namespace
+
+ImuLog ReadGcsv(const std::filesystem::path& path) {
+  Lines lines{std::ifstream(path), path.string()};
+  const std::string& file = lines.file;
+  if (!lines.in) throw IoError(file, "cannot open .gcsv log");
+  ReadMagic(lines);
+  Meta meta;
+  const std::vector<std::string> names = ReadMeta(lines, meta);
+  const Columns c = FindColumns(file, lines.number, names);
   const double tscale_s = Scale(file, meta, "tscale", 0.001);
   const double gscale_rad_s = Scale(file, meta, "gscale", 1);
   const double ascale_m_s2 = Scale(file, meta, "ascale", 1) * kGravityM_S2;
   const double mscale_ut = Scale(file, meta, "mscale", 1) * kMicroteslaPerGauss;
   const std::optional<int64_t> readout_ns = FrameReadoutNs(file, meta);
-
-  AxisMap orientation;
-  if (auto it = meta.find("orientation"); it != meta.end()) {
-    const auto map = ParseOrientation(it->second.first);
-    if (!map) {
-      throw ParseError(file, it->second.second,
-                       "orientation must be a permutation of X, Y, Z (lowercase = inverted), got "
-                       "\"" +
-                           it->second.first + "\"");
-    }
-    orientation = *map;
-  }
+  const AxisMap orientation = Orientation(file, meta);
 
   SensorSeries gyro, accel, mag;
-  std::vector<double> row;
-  while (std::getline(in, raw)) {
-    ++line;
-    const std::string s = Trim(raw);
-    if (s.empty() || s[0] == '#') continue;
-    const std::vector<std::string> fields = SplitCommas(s);
-    if (fields.size() != columns.size()) {
-      throw ParseError(file, line,
-                       "expected " + std::to_string(columns.size()) + " columns, got " +
-                           std::to_string(fields.size()));
+  for (std::string s; lines.Next(s);) {
+    const std::vector<double> row = ReadRow(lines, s, c.count);
+    const std::optional<int64_t> t_ns = TrySecondsToNs(row[c.t] * tscale_s);
+    if (!t_ns) throw ParseError(file, lines.number, "timestamp out of range (beyond ±9e9 s)");
+    if (!gyro.empty() && *t_ns <= gyro.t_ns.back()) {
+      throw ParseError(file, lines.number, "timestamps must increase");
     }
-    row.resize(fields.size());
-    for (std::size_t i = 0; i < fields.size(); ++i) {
-      const auto v = ParseNumber(fields[i]);
-      if (!v) throw ParseError(file, line, "not a number: \"" + fields[i] + "\"");
-      if (!std::isfinite(*v)) throw ParseError(file, line, "value is not finite");
-      row[i] = *v;
-    }
-    const std::optional<int64_t> t = TrySecondsToNs(row[index["t"]] * tscale_s);
-    if (!t) throw ParseError(file, line, "timestamp out of range (beyond ±9e9 s)");
-    const int64_t t_ns = *t;
-    if (!gyro.empty() && t_ns <= gyro.t_ns.back()) {
-      throw ParseError(file, line, "timestamps must increase");
-    }
-    auto vec = [&](const std::array<int, 3>& c, double k) {
-      return orientation.Apply(Eigen::Vector3d(row[c[0]], row[c[1]], row[c[2]]) * k);
+    auto vec = [&](const std::array<int, 3>& cols, double k) {
+      return orientation.Apply(Eigen::Vector3d(row[cols[0]], row[cols[1]], row[cols[2]]) * k);
     };
-    gyro.t_ns.push_back(t_ns);
-    gyro.values.push_back(vec(*gyro_cols, gscale_rad_s));
-    if (accel_cols) {
-      accel.t_ns.push_back(t_ns);
-      accel.values.push_back(vec(*accel_cols, ascale_m_s2));
-    }
-    if (mag_cols) {
-      mag.t_ns.push_back(t_ns);
-      mag.values.push_back(vec(*mag_cols, mscale_ut));
-    }
+    Append(gyro, *t_ns, vec(c.gyro, gscale_rad_s));
+    if (c.accel) Append(accel, *t_ns, vec(*c.accel, ascale_m_s2));
+    if (c.mag) Append(mag, *t_ns, vec(*c.mag, mscale_ut));
   }
   if (gyro.size() < 2) {
     throw ParseError(file, 0,
