@@ -10,6 +10,7 @@
 #include "unshake/exe/common.h"
 #include "unshake/image/image_io.h"
 #include "unshake/sensor/imu_readers.h"
+#include "unshake/sensor/time_values.h"
 #include "unshake/util/atomic_file.h"
 #include "unshake/util/errors.h"
 
@@ -84,9 +85,7 @@ void RunCalibrate(const CalibrateArgs& a) {
     initial.cy = (first.rows - 1) / 2.0;
   }
   if (!std::isnan(a.time_offset_s)) {
-    Require(std::isfinite(a.time_offset_s) && std::fabs(a.time_offset_s) <= 3600,
-            "--time-offset must be within 1 h (seconds)");
-    initial.time_offset_ns = SecondsToNs(a.time_offset_s);
+    initial.time_offset_ns = CheckedSecondsToNs(a.time_offset_s, "--time-offset");
   }
   CameraCalibrationOptions options;
   options.fit_fy = a.fit_fy;

@@ -16,7 +16,6 @@ namespace {
 
 constexpr double kMaxExposureS = 60;
 constexpr double kMaxReadoutS = 1;
-constexpr double kMaxTimeOffsetS = 3600;
 
 std::string Seconds(double s) {
   char text[48];
@@ -130,11 +129,9 @@ void ExposureArgs::Add(CLI::App& app) {
 
 Camera ExposureArgs::LoadCamera() const {
   Camera c = ReadCameraJson(camera);
-  if (!std::isnan(time_offset_s)) {
-    Require(std::isfinite(time_offset_s) && std::fabs(time_offset_s) <= kMaxTimeOffsetS,
-            "--time-offset must be within 1 h (seconds)");
+  // Clocks may differ by years (boot time against the epoch): only int64 ns bound the offset.
+  if (!std::isnan(time_offset_s))
     c.time_offset_ns = CheckedSecondsToNs(time_offset_s, "--time-offset");
-  }
   return c;
 }
 

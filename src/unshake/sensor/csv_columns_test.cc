@@ -136,6 +136,15 @@ TEST(FormatDetection, ByContentNotExtension) {
             ImuFormat::kGpmf);
 }
 
+TEST(FormatDetection, QuickTimeOpeningWithWideIsReadAsMp4) {
+  // A .MOV may open with a 'wide' box: the MP4 reader takes it (and finds no moov here).
+  ExpectParseError(Write("clip.MOV", std::string("\0\0\0\x08"
+                                                 "wide\0\0\0\x08"
+                                                 "free",
+                                                 16)),
+                   0, "no moov");
+}
+
 TEST(FormatDetection, BagsAndUnknownBinaryAreClearErrors) {
   ExpectParseError(Write("run.bag", "#ROSBAG V2.0\n"), 0, "rostopic echo -b");
   ExpectParseError(Write("run.mcap", "\x89MCAP0\r\n"), 0, "ROS 2");

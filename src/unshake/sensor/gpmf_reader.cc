@@ -47,8 +47,7 @@ class Bytes {
   uint64_t size() const { return data_.size(); }
   const uint8_t* at(uint64_t pos, uint64_t n) const {
     if (pos > data_.size() || n > data_.size() - pos) {
-      throw ParseError(file_, 0,
-                       "truncated data at byte " + std::to_string(file_offset_ + pos));
+      throw ParseError(file_, 0, "truncated data at byte " + std::to_string(file_offset_ + pos));
     }
     return data_.data() + pos;
   }
@@ -86,25 +85,48 @@ struct PayloadData {
 
 int ElementSize(char type) {
   switch (type) {
-    case 'b': case 'B': case 'c': return 1;
-    case 's': case 'S': return 2;
-    case 'l': case 'L': case 'f': case 'F': case 'q': return 4;
-    case 'd': case 'j': case 'J': case 'Q': return 8;
-    default: return 0;
+    case 'b':
+    case 'B':
+    case 'c':
+      return 1;
+    case 's':
+    case 'S':
+      return 2;
+    case 'l':
+    case 'L':
+    case 'f':
+    case 'F':
+    case 'q':
+      return 4;
+    case 'd':
+    case 'j':
+    case 'J':
+    case 'Q':
+      return 8;
+    default:
+      return 0;
   }
 }
 
 // Reads element `i` of a numeric KLV as a double.
 double ReadNumber(const Bytes& b, uint64_t pos, char type) {
   switch (type) {
-    case 'b': return static_cast<int8_t>(b.U8(pos));
-    case 'B': return b.U8(pos);
-    case 's': return static_cast<int16_t>(b.U16(pos));
-    case 'S': return b.U16(pos);
-    case 'l': return static_cast<int32_t>(b.U32(pos));
-    case 'L': return b.U32(pos);
-    case 'j': return static_cast<double>(static_cast<int64_t>(b.U64(pos)));
-    case 'J': return static_cast<double>(b.U64(pos));
+    case 'b':
+      return static_cast<int8_t>(b.U8(pos));
+    case 'B':
+      return b.U8(pos);
+    case 's':
+      return static_cast<int16_t>(b.U16(pos));
+    case 'S':
+      return b.U16(pos);
+    case 'l':
+      return static_cast<int32_t>(b.U32(pos));
+    case 'L':
+      return b.U32(pos);
+    case 'j':
+      return static_cast<double>(static_cast<int64_t>(b.U64(pos)));
+    case 'J':
+      return static_cast<double>(b.U64(pos));
     case 'f': {
       const uint32_t u = b.U32(pos);
       float f;
@@ -117,9 +139,12 @@ double ReadNumber(const Bytes& b, uint64_t pos, char type) {
       std::memcpy(&d, &u, 8);
       return d;
     }
-    case 'q': return static_cast<int32_t>(b.U32(pos)) / 65536.0;
-    case 'Q': return static_cast<double>(static_cast<int64_t>(b.U64(pos))) / 4294967296.0;
-    default: return std::nan("");
+    case 'q':
+      return static_cast<int32_t>(b.U32(pos)) / 65536.0;
+    case 'Q':
+      return static_cast<double>(static_cast<int64_t>(b.U64(pos))) / 4294967296.0;
+    default:
+      return std::nan("");
   }
 }
 
@@ -161,8 +186,9 @@ std::string ReadString(const Bytes& b, const Klv& k) {
 std::vector<double> ReadNumbers(const Bytes& b, const Klv& k) {
   const int es = ElementSize(k.type);
   if (es == 0 || k.type == 'c' || k.type == 'F') {
-    throw ParseError(b.file(), 0, "GPMF key " + FourCcName(k.key) + " has non-numeric type '" +
-                                      std::string(1, k.type) + "'");
+    throw ParseError(
+        b.file(), 0,
+        "GPMF key " + FourCcName(k.key) + " has non-numeric type '" + std::string(1, k.type) + "'");
   }
   const uint64_t n = k.size() / es;
   std::vector<double> v(n);
@@ -237,8 +263,8 @@ std::optional<Eigen::Matrix3d> FromStreamName(const std::string& name) {
   std::size_t start = 0;
   while (true) {
     const auto comma = list.find(',', start);
-    tokens.push_back(list.substr(start, comma == std::string::npos ? std::string::npos
-                                                                   : comma - start));
+    tokens.push_back(
+        list.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
     if (comma == std::string::npos) break;
     start = comma + 1;
   }
@@ -255,7 +281,8 @@ std::optional<Eigen::Matrix3d> FromStreamName(const std::string& name) {
 }
 
 // From MTRX (row-major, output = M x stored) and ORIO (the GoPro axis of each output row).
-std::optional<Eigen::Matrix3d> FromMatrix(const std::vector<double>& mtrx, const std::string& orio) {
+std::optional<Eigen::Matrix3d> FromMatrix(const std::vector<double>& mtrx,
+                                          const std::string& orio) {
   const auto o = FromOrin(orio);
   if (!o || mtrx.size() != 9) return std::nullopt;
   Eigen::Matrix3d m;
@@ -273,11 +300,21 @@ void ReadStream(const Bytes& b, const Klv& strm, PayloadData& out) {
   std::optional<double> stmp_s;
   for (const Klv& k : ReadKlvs(b, strm.data, strm.data + strm.size())) {
     switch (k.key) {
-      case FourCc("SCAL"): scal = ReadNumbers(b, k); break;
-      case FourCc("ORIN"): orin = ReadString(b, k); break;
-      case FourCc("ORIO"): orio = ReadString(b, k); break;
-      case FourCc("STNM"): stnm = ReadString(b, k); break;
-      case FourCc("MTRX"): mtrx = ReadNumbers(b, k); break;
+      case FourCc("SCAL"):
+        scal = ReadNumbers(b, k);
+        break;
+      case FourCc("ORIN"):
+        orin = ReadString(b, k);
+        break;
+      case FourCc("ORIO"):
+        orio = ReadString(b, k);
+        break;
+      case FourCc("STNM"):
+        stnm = ReadString(b, k);
+        break;
+      case FourCc("MTRX"):
+        mtrx = ReadNumbers(b, k);
+        break;
       case FourCc("STMP"): {
         const auto v = ReadNumbers(b, k);
         if (!v.empty()) stmp_s = v[0] * 1e-6;  // microseconds
@@ -292,13 +329,13 @@ void ReadStream(const Bytes& b, const Klv& strm, PayloadData& out) {
           throw ParseError(b.file(), 0,
                            what + " at byte " + std::to_string(b.file_offset(k.data)) +
                                ": expected 3 numeric axes per sample, got type '" +
-                               std::string(1, k.type) + "' size " +
-                               std::to_string(k.struct_size));
+                               std::string(1, k.type) + "' size " + std::to_string(k.struct_size));
         }
         if (scal.empty()) scal = {1.0};
         if (scal.size() != 1 && scal.size() != 3) {
-          throw ParseError(b.file(), 0, what + ": SCAL has " + std::to_string(scal.size()) +
-                                            " values, expected 1 or 3");
+          throw ParseError(
+              b.file(), 0,
+              what + ": SCAL has " + std::to_string(scal.size()) + " values, expected 1 or 3");
         }
         Eigen::Vector3d inv_scale;
         for (int i = 0; i < 3; ++i) {
@@ -351,9 +388,9 @@ PayloadData ReadPayload(const Bytes& b) {
   PayloadData out;
   const auto top = ReadKlvs(b, 0, b.size());
   if (top.empty() || top[0].key != FourCc("DEVC") || top[0].type != 0) {
-    throw ParseError(b.file(), 0,
-                     "GPMF payload at byte " + std::to_string(b.file_offset(0)) +
-                         " does not start with a DEVC");
+    throw ParseError(
+        b.file(), 0,
+        "GPMF payload at byte " + std::to_string(b.file_offset(0)) + " does not start with a DEVC");
   }
   ReadNest(b, 0, b.size(), 0, out);
   return out;
@@ -406,8 +443,8 @@ uint32_t EntryCount(const Bytes& b, const Box& box, uint64_t count_pos, uint64_t
   if (first > box.end || uint64_t(n) * entry_bytes > box.end - first) {
     throw ParseError(b.file(), 0,
                      "MP4 '" + FourCcName(box.type) + "' at byte " +
-                         std::to_string(b.file_offset(box.begin)) + " claims " +
-                         std::to_string(n) + " entries, more than it holds");
+                         std::to_string(b.file_offset(box.begin)) + " claims " + std::to_string(n) +
+                         " entries, more than it holds");
   }
   return n;
 }
@@ -421,12 +458,16 @@ struct PayloadRef {
 std::vector<PayloadRef> FindGpmdPayloads(const Bytes& moov_bytes) {
   const Bytes& b = moov_bytes;
   const Box moov{FourCc("moov"), 0, b.size()};
+  bool camm = false;  // a Google CAMM track (handler 'camm'), not read
   for (const Box& trak : Children(b, moov.begin, moov.end)) {
     if (trak.type != FourCc("trak")) continue;
     const auto mdia = Child(b, trak, FourCc("mdia"));
     if (!mdia) continue;
     const auto hdlr = Child(b, *mdia, FourCc("hdlr"));
-    if (!hdlr || b.U32(hdlr->begin + 8) != FourCc("meta")) continue;
+    if (!hdlr || b.U32(hdlr->begin + 8) != FourCc("meta")) {
+      camm = camm || (hdlr && b.U32(hdlr->begin + 8) == FourCc("camm"));
+      continue;
+    }
     const auto mdhd = Child(b, *mdia, FourCc("mdhd"));
     const auto minf = Child(b, *mdia, FourCc("minf"));
     if (!mdhd || !minf) continue;
@@ -452,11 +493,11 @@ std::vector<PayloadRef> FindGpmdPayloads(const Bytes& moov_bytes) {
 
     // Sizes.
     const uint32_t uniform_size = b.U32(stsz->begin + 4);
-    const uint32_t n_samples =
-        EntryCount(b, *stsz, stsz->begin + 8, uniform_size == 0 ? 4 : 0);
+    const uint32_t n_samples = EntryCount(b, *stsz, stsz->begin + 8, uniform_size == 0 ? 4 : 0);
     if (n_samples > kMaxPayloads) {
-      throw ParseError(b.file(), 0, "gpmd stsz claims an implausible payload count (" +
-                                        std::to_string(n_samples) + ")");
+      throw ParseError(
+          b.file(), 0,
+          "gpmd stsz claims an implausible payload count (" + std::to_string(n_samples) + ")");
     }
     std::vector<PayloadRef> refs(n_samples);
     for (uint32_t i = 0; i < n_samples; ++i) {
@@ -483,8 +524,9 @@ std::vector<PayloadRef> FindGpmdPayloads(const Bytes& moov_bytes) {
       }
     }
     if (sample != n_samples) {
-      throw ParseError(b.file(), 0, "gpmd stsc/stco describe " + std::to_string(sample) +
-                                        " of " + std::to_string(n_samples) + " payloads");
+      throw ParseError(b.file(), 0,
+                       "gpmd stsc/stco describe " + std::to_string(sample) + " of " +
+                           std::to_string(n_samples) + " payloads");
     }
     // Times.
     const uint32_t n_stts = EntryCount(b, *stts, stts->begin + 4, 8);
@@ -500,12 +542,16 @@ std::vector<PayloadRef> FindGpmdPayloads(const Bytes& moov_bytes) {
       }
     }
     if (sample != n_samples) {
-      throw ParseError(b.file(), 0, "gpmd stts covers " + std::to_string(sample) + " of " +
-                                        std::to_string(n_samples) + " payloads");
+      throw ParseError(b.file(), 0,
+                       "gpmd stts covers " + std::to_string(sample) + " of " +
+                           std::to_string(n_samples) + " payloads");
     }
     return refs;
   }
-  throw ParseError(b.file(), 0, "no GPMF ('gpmd') track in this MP4");
+  throw ParseError(b.file(), 0,
+                   camm ? "no GPMF ('gpmd') track in this MP4; its Google CAMM track is not read "
+                          "(export the gyro to CSV first)"
+                        : "no GPMF ('gpmd') track in this MP4");
 }
 
 std::vector<uint8_t> ReadAt(std::ifstream& in, const std::string& file, uint64_t offset,
@@ -514,8 +560,9 @@ std::vector<uint8_t> ReadAt(std::ifstream& in, const std::string& file, uint64_t
   in.clear();
   in.seekg(static_cast<std::streamoff>(offset));
   in.read(reinterpret_cast<char*>(data.data()), static_cast<std::streamsize>(size));
-  if (!in) throw IoError(file, "cannot read " + std::to_string(size) + " bytes at " +
-                                   std::to_string(offset));
+  if (!in)
+    throw IoError(file,
+                  "cannot read " + std::to_string(size) + " bytes at " + std::to_string(offset));
   return data;
 }
 
@@ -572,8 +619,9 @@ SensorSeries Timeline(const std::string& file, const std::vector<TimedPayload>& 
   const double dt_s = scc > 0 ? sct / scc : 0;
   const double t0_s = mt - dt_s * mc;
   if (!(dt_s > 1e-7) || !std::isfinite(t0_s)) {
-    throw ParseError(file, 0, std::string("cannot estimate the ") + (gyro ? "GYRO" : "ACCL") +
-                                  " sample rate from the payload times");
+    throw ParseError(file, 0,
+                     std::string("cannot estimate the ") + (gyro ? "GYRO" : "ACCL") +
+                         " sample rate from the payload times");
   }
   series.t_ns.reserve(values.size());
   for (std::size_t i = 0; i < values.size(); ++i) {
@@ -581,6 +629,15 @@ SensorSeries Timeline(const std::string& file, const std::vector<TimedPayload>& 
   }
   series.values = std::move(values);
   return series;
+}
+
+// An ISO media file (MP4, MOV, GoPro's LRV) starts with one of these boxes; QuickTime files may
+// open with 'wide' or 'moov' rather than 'ftyp'.
+bool IsMp4Box(const std::vector<uint8_t>& head) {
+  for (const char* type : {"ftyp", "moov", "mdat", "free", "wide", "skip"}) {
+    if (std::memcmp(head.data() + 4, type, 4) == 0) return true;
+  }
+  return false;
 }
 
 }  // namespace
@@ -605,7 +662,7 @@ ImuLog ReadGpmf(const std::filesystem::path& path) {
     const auto& stmp = p.data.gyro ? p.data.gyro->stmp_s : std::optional<double>();
     if (stmp) p.start_s = *stmp;
     payloads.push_back(std::move(p));
-  } else if (std::memcmp(head.data() + 4, "ftyp", 4) == 0) {
+  } else if (IsMp4Box(head)) {
     // Top-level boxes, read header by header so only moov is loaded.
     std::optional<Bytes> moov;
     uint64_t pos = 0;
@@ -643,14 +700,15 @@ ImuLog ReadGpmf(const std::filesystem::path& path) {
       payloads.push_back({ReadPayload(b), r.start_s, r.duration_s});
     }
   } else {
-    throw ParseError(file, 0, "neither an MP4 ('ftyp') nor a raw GPMF payload ('DEVC')");
+    throw ParseError(file, 0,
+                     "neither an MP4/MOV ('ftyp', 'moov', ...) nor a raw GPMF payload ('DEVC')");
   }
 
   SensorSeries gyro = Timeline(file, payloads, true);
   SensorSeries accel = Timeline(file, payloads, false);
   if (gyro.size() < 2) {
-    throw ParseError(file, 0, "needs at least two GYRO samples, has " +
-                                  std::to_string(gyro.size()));
+    throw ParseError(file, 0,
+                     "needs at least two GYRO samples, has " + std::to_string(gyro.size()));
   }
   try {
     return ImuLog(std::move(gyro), std::move(accel), {}, file);
