@@ -11,6 +11,7 @@
 #include "unshake/image/image_io.h"
 #include "unshake/kernel/flutter_code.h"
 #include "unshake/pipeline/sequence_pipeline.h"
+#include "unshake/sensor/time_values.h"
 #include "unshake/util/atomic_file.h"
 #include "unshake/util/errors.h"
 
@@ -27,7 +28,7 @@ struct SequenceArgs {
 
 int64_t PositiveNs(double s, const std::string& what) {
   Require(std::isfinite(s) && s > 0, what + " must be a positive number of seconds");
-  const int64_t ns = static_cast<int64_t>(std::llround(s * 1e9));
+  const int64_t ns = CheckedSecondsToNs(s, what);
   Require(ns > 0, what + " is shorter than a nanosecond");
   return ns;
 }
@@ -44,7 +45,8 @@ void RunSequence(const SequenceArgs& a) {
     const FlutterCode code = a.code == "raskar" ? RaskarCode() : ParseFlutterCode(a.code, "cli");
     options.shutter = ShutterTimeline::Coded(code, PositiveNs(a.chop_s, "--chop"));
   } else {
-    Require(!std::isnan(a.exposure_s), "give the shutter timing: --exposure T or --code BITS --chop S");
+    Require(!std::isnan(a.exposure_s),
+            "give the shutter timing: --exposure T or --code BITS --chop S");
     Require(std::isnan(a.chop_s), "--chop goes with --code");
     options.shutter = ShutterTimeline::Plain(PositiveNs(a.exposure_s, "--exposure"));
   }
@@ -58,7 +60,8 @@ void RunSequence(const SequenceArgs& a) {
     } catch (const std::exception&) {
       used = 0;
     }
-    Require(used == a.yaw.size() && std::isfinite(deg), "--yaw must be auto or degrees, got \"" + a.yaw + "\"");
+    Require(used == a.yaw.size() && std::isfinite(deg),
+            "--yaw must be auto or degrees, got \"" + a.yaw + "\"");
     options.yaw_deg = deg;
   }
   options.focal_px = a.focal_px;
@@ -100,7 +103,9 @@ void RunSequence(const SequenceArgs& a) {
       throw IoError(a.frames[i], "differs in size or channels from " + a.frames[0]);
     }
   }
+  options.progress = TerminalProgress();
   SequenceResult result = DeblurSequence(frames, options);
+  EndProgress();
 
   // Everything is computed: only now create the folder and write (each file atomically).
   fs::create_directories(dir);
@@ -114,33 +119,46 @@ void RunSequence(const SequenceArgs& a) {
   }
   j["files"] = files;
   WriteJson(report, j);
-  std::printf("%s\n", result.summary.c_str());
+  // With --progress json stdout holds JSON lines only: the summary is one more.
+  if (CurrentProgressMode() == ProgressMode::kJson) {
+    std::printf("%s\n", nlohmann::json{{"summary", result.summary}}.dump().c_str());
+  } else {
+    std::printf("%s\n", result.summary.c_str());
+  }
 }
 }  // namespace
 
 void AddSequenceCommand(CLI::App& app) {
   auto args = std::make_shared<SequenceArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "sequence", "deblur a robot side-camera sequence: velocity from adjacent frames, plain or coded exposure");
+  CLI::App* cmd = app.add_subcommand("sequence",
+                                     "deblur a robot side-camera sequence: velocity from adjacent "
+                                     "frames, plain or coded exposure");
   cmd->add_option("FRAME", args->frames, "the frames, in time order (at least two)")
-      ->required()->check(CLI::ExistingFile);
-  cmd->add_option("-o,--output", args->output, "folder for the deblurred frames (DIR/<input file name>)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("-o,--output", args->output,
+                  "folder for the deblurred frames (DIR/<input file name>)")
       ->required();
   cmd->add_option("--frame-interval", args->interval_s, "time between frames, seconds")->required();
-  auto* exposure = cmd->add_option("--exposure", args->exposure_s, "plain exposure time, seconds");
+  auto* exposure =
+      cmd->add_option("--exposure", args->exposure_s, "plain exposure time, seconds (0.02 or 1/50)")
+          ->transform(SecondsOrFraction());
   auto* code = cmd->add_option("--code", args->code,
                                "flutter code, 0/1 per chop, first chop first (or \"raskar\")");
-  auto* chop = cmd->add_option("--chop", args->chop_s, "length of one chop of the code, seconds");
+  auto* chop = cmd->add_option("--chop", args->chop_s, "length of one chop of the code, seconds")
+                   ->transform(SecondsOrFraction());
   exposure->excludes(code);
   code->excludes(exposure);
   chop->needs(code);
   cmd->add_option("--yaw", args->yaw, "camera yaw to the wall: auto, or degrees (default 0)");
-  cmd->add_option("--focal", args->focal_px, "focal length in pixels for --yaw (default: frame width)");
+  cmd->add_option("--focal", args->focal_px,
+                  "focal length in pixels for --yaw (default: frame width)");
   cmd->add_option("--noise", args->noise, "noise sigma in linear light (default: estimated)");
   cmd->add_option("--iterations", args->iterations,
                   "conjugate-gradient refinements of the border-aware solve (0: direct only)");
   cmd->add_option("--report", args->report, "report JSON (default DIR/sequence_report.json)");
   cmd->add_flag("--linear", args->linear, "the images hold linear values, not sRGB");
+  AddProgressOption(*cmd);
   cmd->callback([args] { RunSequence(*args); });
 }
 
