@@ -5,22 +5,38 @@
 #include "unshake/exe/commands.h"
 #include "unshake/exe/common.h"
 #include "unshake/image/image_io.h"
+#include "unshake/kernel/kernel_field_io.h"
 #include "unshake/kernel/kernel_io.h"
 #include "unshake/restore/deconvolve.h"
+#include "unshake/util/errors.h"
 
 namespace unshake::cli {
 
 namespace {
 struct DeconvolveArgs {
   std::string input, kernel, output, method = "auto", colour = "auto", forward_model = "auto";
+  std::string kernel_field;  // --kernel-field, instead of --kernel
   double noise = -1, regularization = -1, alpha = 2.0 / 3.0;
   int iterations = 0, cg_iterations = -1, polish = 1;
   bool no_boundary = false, summary = false, no_refill = false;
   bool linear = false;
 };
 
+// The kernel field of --kernel-field, which must be made for the image's size.
+KernelField FieldFor(const DeconvolveArgs& a, const cv::Mat& blurred) {
+  KernelField field = ReadKernelField(a.kernel_field);
+  if (field.width() != blurred.cols || field.height() != blurred.rows) {
+    throw ParseError(a.kernel_field, 1,
+                     "the kernel field is for " + std::to_string(field.width()) + "x" +
+                         std::to_string(field.height()) + ", the image " + a.input + " is " +
+                         std::to_string(blurred.cols) + "x" + std::to_string(blurred.rows));
+  }
+  return field;
+}
+
 void RunDeconvolve(const DeconvolveArgs& a) {
-  CheckOutput(a.output, {a.input, a.kernel});
+  Require(a.kernel.empty() != a.kernel_field.empty(), "give --kernel or --kernel-field (one)");
+  CheckOutput(a.output, {a.input, a.kernel, a.kernel_field});
   DeconvOptions options;
   options.method = ParseDeconvMethod(a.method);
   options.noise_sigma = a.noise;
@@ -36,9 +52,10 @@ void RunDeconvolve(const DeconvolveArgs& a) {
                    : a.colour == "luma-chroma" ? DeconvColour::kLumaChroma
                                                : DeconvColour::kAuto;
   options.progress = TerminalProgress();
-  const cv::Mat kernel = ReadKernel(a.kernel);
   const cv::Mat blurred = ReadImage(a.input, a.linear);
-  const DeconvResult result = Deconvolve(blurred, kernel, options);
+  const DeconvResult result = a.kernel_field.empty()
+                                  ? Deconvolve(blurred, ReadKernel(a.kernel), options)
+                                  : DeconvolveField(blurred, FieldFor(a, blurred), options);
   EndProgress();
   WriteImage(a.output, result.latent, {.bit_depth = 8, .linear = a.linear});
   if (a.summary) {
@@ -48,19 +65,24 @@ void RunDeconvolve(const DeconvolveArgs& a) {
         "\"windows\": %d, \"masked_windows\": %d, \"cg_iterations\": %d, "
         "\"cg_residual\": %.3g, \"clipped_pixels\": %d, \"forward_model\": \"%s\"}\n",
         MethodName(s.method).c_str(), s.noise_sigma, s.regularization, s.windows, s.masked_windows,
-        s.cg_iterations, s.cg_residual, s.clipped_pixels, ForwardModelName(s.forward_model).c_str());
+        s.cg_iterations, s.cg_residual, s.clipped_pixels,
+        ForwardModelName(s.forward_model).c_str());
   }
 }
 }  // namespace
 
 void AddDeconvolveCommand(CLI::App& app) {
   auto args = std::make_shared<DeconvolveArgs>();
-  CLI::App* cmd = app.add_subcommand("deconvolve", "restore an image blurred by one known kernel");
+  CLI::App* cmd = app.add_subcommand(
+      "deconvolve", "restore an image blurred by one known kernel or kernel field");
   cmd->add_option("BLURRED", args->input, "the blurred image")
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("--kernel", args->kernel, "the kernel: CSV of rows or grayscale PNG, odd sizes")
-      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--kernel-field", args->kernel_field,
+                  "a spatially varying field instead (unshake kernels --field; "
+                  "docs/kernel_field.md)")
       ->check(CLI::ExistingFile);
   cmd->add_option("-o,--output", args->output, "the restored image")->required();
   cmd->add_option("--method", args->method, "auto, wiener, gauss, rl, hl");

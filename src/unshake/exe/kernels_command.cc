@@ -5,20 +5,27 @@
 #include "unshake/exe/common.h"
 #include "unshake/image/image_io.h"
 #include "unshake/kernel/kernel_draw.h"
+#include "unshake/kernel/kernel_field_io.h"
 #include "unshake/pipeline/photo_pipeline.h"
 #include "unshake/sensor/imu_readers.h"
+#include "unshake/util/errors.h"
 
 namespace unshake::cli {
 
 namespace {
 struct KernelsArgs {
-  std::string output, photo, report;
+  std::string output, photo, report, field, field_grid = "restore";
   ExposureArgs exposure;
   TranslationArgs translation;
 };
 
 void RunKernels(const KernelsArgs& a) {
-  CheckOutput(a.output, {a.photo, a.exposure.imu, a.exposure.camera, a.translation.depth_grid});
+  Require(!a.output.empty() || !a.field.empty(), "give -o PICTURE.png, --field FILE or both");
+  for (const std::string& out : {a.output, a.field, a.report}) {
+    if (!out.empty())
+      CheckOutput(out, {a.photo, a.exposure.imu, a.exposure.camera, a.translation.depth_grid});
+  }
+  Require(a.output.empty() || a.output != a.field, "-o and --field must be different files");
   PhotoOptions options;
   options.camera = a.exposure.LoadCamera();
   options.exposure = a.exposure.MakeExposure(options.camera);
@@ -29,8 +36,15 @@ void RunKernels(const KernelsArgs& a) {
     background = ReadImage(a.photo);
     options.camera = CameraForImage(options.camera, background.cols, background.rows);
   }
-  const KernelField field = PhotoKernelField(log, options);
-  WriteImage(a.output, DrawKernelField(field, background));
+  const CameraMotion motion = PhotoMotion(log, options);
+  const KernelField field =
+      BuildKernelField(motion, options.camera, options.exposure, options.kernels);
+  // The file holds the field `photo` restores with unless asked for the drawn (finer) grid, so
+  // that `deconvolve --kernel-field` repeats the photo pipeline's restore.
+  const KernelField saved =
+      a.field_grid == "restore" ? PhotoRestorationField(motion, field, options) : field;
+  if (!a.field.empty()) WriteKernelField(a.field, saved);
+  if (!a.output.empty()) WriteImage(a.output, DrawKernelField(field, background));
   if (!a.report.empty()) WriteJson(a.report, DescribeKernelField(field));
 }
 }  // namespace
@@ -40,7 +54,14 @@ void AddKernelsCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("kernels", "draw the kernel field of an exposure");
   args->exposure.Add(*cmd);
   args->translation.Add(*cmd);
-  cmd->add_option("-o,--output", args->output, "the picture (PNG)")->required();
+  cmd->add_option("-o,--output", args->output, "the picture (PNG)");
+  cmd->add_option("--field", args->field,
+                  "write the kernel field: a JSON header line, then float32 kernels "
+                  "(docs/kernel_field.md)");
+  cmd->add_option("--field-grid", args->field_grid,
+                  "the grid --field holds: restore (what photo restores with, default) or "
+                  "kernels (the finer grid drawn)")
+      ->check(CLI::IsMember({"restore", "kernels"}));
   cmd->add_option("--photo", args->photo, "draw over this photo")->check(CLI::ExistingFile);
   cmd->add_option("--report", args->report, "write the kernel extents as JSON");
   cmd->callback([args] { RunKernels(*args); });

@@ -77,6 +77,19 @@ int RestorationTilePx(const KernelField& field) {
   return std::max({32, size / 2, by_count});
 }
 
+KernelField PhotoRestorationField(const CameraMotion& motion, const KernelField& field,
+                                  const PhotoOptions& options) {
+  // Restoring tiles much smaller than their FFT margins wastes most of the work, and measured
+  // no better (docs/photo.md): restore on a grid of tiles at least half the kernel size.
+  KernelFieldOptions restore_grid = options.kernels;
+  restore_grid.min_tile_px =
+      std::max(restore_grid.min_tile_px,
+               options.restore_tile_px > 0 ? options.restore_tile_px : RestorationTilePx(field));
+  return restore_grid.min_tile_px > options.kernels.min_tile_px
+             ? BuildKernelField(motion, options.camera, options.exposure, restore_grid)
+             : field;
+}
+
 nlohmann::json DescribeKernelField(const KernelField& field) {
   nlohmann::json tiles = nlohmann::json::array();
   double max_extent = 0;
@@ -210,16 +223,7 @@ PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOp
   TranslationSummary translation;
   const CameraMotion motion = PhotoMotion(log, options, &translation);
   result.field = BuildKernelField(motion, options.camera, options.exposure, options.kernels);
-  // Restoring tiles much smaller than their FFT margins wastes most of the work, and measured
-  // no better (docs/photo.md): restore on a grid of tiles at least half the kernel size.
-  KernelFieldOptions restore_grid = options.kernels;
-  restore_grid.min_tile_px =
-      std::max(restore_grid.min_tile_px, options.restore_tile_px > 0 ? options.restore_tile_px
-                                                                      : RestorationTilePx(result.field));
-  KernelField restore_field =
-      restore_grid.min_tile_px > options.kernels.min_tile_px
-          ? BuildKernelField(motion, options.camera, options.exposure, restore_grid)
-          : result.field;
+  KernelField restore_field = PhotoRestorationField(motion, result.field, options);
   ReportProgress(options.progress, "kernels", 1);
   result.warnings = log.Gaps();
   nlohmann::json refinement;

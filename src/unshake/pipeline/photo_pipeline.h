@@ -61,6 +61,11 @@ nlohmann::json DescribeTranslation(const TranslationSummary& translation);
 // The kernel field of the exposure described by `options` (validates coverage of the log).
 KernelField PhotoKernelField(const ImuLog& log, const PhotoOptions& options);
 
+// The field DeblurPhoto restores with (before --refine): `field` (the exposure's kernel field
+// from `motion`) rebuilt on tiles of at least options.restore_tile_px, or RestorationTilePx.
+KernelField PhotoRestorationField(const CameraMotion& motion, const KernelField& field,
+                                  const PhotoOptions& options);
+
 // Deblurs a linear photo. Throws std::invalid_argument for inconsistent inputs (sizes, a log
 // that does not cover the exposure).
 PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOptions& options);
