@@ -14,5 +14,6 @@ void AddSequenceCommand(CLI::App& app);   // robot side camera (sequence_command
 void AddCodesCommand(CLI::App& app);      // flutter-shutter codes (codes_command.cc)
 void AddCalibrateCommand(CLI::App& app);  // intrinsics and axes (calibrate_command.cc)
 void AddVideoCommand(CLI::App& app);      // video and image sequences (video_command.cc)
+void AddBatchCommand(CLI::App& app);      // a CSV of photo jobs (batch_command.cc)
 
 }  // namespace unshake::cli
