@@ -51,11 +51,13 @@ function(unshake_add_stage name)
   list(FILTER srcs EXCLUDE REGEX "_test\\.cc$")
   if(srcs)
     add_library(unshake_${name} STATIC ${srcs})
-    target_include_directories(unshake_${name} PUBLIC "${PROJECT_SOURCE_DIR}/src")
+    target_include_directories(unshake_${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
+                                                      $<INSTALL_INTERFACE:include>)
     target_link_libraries(unshake_${name} PUBLIC ${ARG_DEPS})
   else()  # a stage with no code yet
     add_library(unshake_${name} INTERFACE)
-    target_include_directories(unshake_${name} INTERFACE "${PROJECT_SOURCE_DIR}/src")
+    target_include_directories(unshake_${name} INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
+                                                         $<INSTALL_INTERFACE:include>)
     target_link_libraries(unshake_${name} INTERFACE ${ARG_DEPS})
   endif()
   if(UNSHAKE_BUILD_TESTS)
@@ -71,6 +73,7 @@ function(unshake_add_stage name)
 endfunction()
 
 add_subdirectory(src/unshake)
+include(cmake/unshakeInstall.cmake)  # cmake --install: find_package(unshake), unshake.pc
 if(UNSHAKE_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
