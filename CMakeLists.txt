@@ -4,12 +4,17 @@ project(unshake VERSION 0.1.0 LANGUAGES CXX)
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# The static stage libraries also go into the Python module (a shared object).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
-option(UNSHAKE_NATIVE "Tune for this machine's CPU (-march=native)" ON)
+# Off: the x86-64 baseline, so the binaries, the installed package and the Python module run on
+# any x86-64 machine; on: this machine's CPU only (what it buys: docs/benchmarks.md).
+option(UNSHAKE_NATIVE "Tune for this machine's CPU (-march=native)" OFF)
 option(UNSHAKE_BUILD_TESTS "Build the tests" ON)
 option(UNSHAKE_BUILD_BENCH "Build the benchmarks" ON)
+option(UNSHAKE_BUILD_PYTHON "Build the Python module when pybind11 is found" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wno-deprecated-enum-enum-conversion)
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
@@ -74,6 +79,9 @@ endfunction()
 
 add_subdirectory(src/unshake)
 include(cmake/unshakeInstall.cmake)  # cmake --install: find_package(unshake), unshake.pc
+if(UNSHAKE_BUILD_PYTHON)
+  add_subdirectory(python)  # import unshake
+endif()
 if(UNSHAKE_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

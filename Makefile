@@ -6,7 +6,8 @@ DEBIAN_PACKAGES := cmake g++ make pkg-config libopencv-dev libopencv-contrib-dev
   libeigen3-dev libceres-dev libcli11-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev \
   libpng-dev libjpeg-dev libtiff-dev libdeflate-dev libexiv2-dev \
   libavformat-dev libavcodec-dev libswscale-dev libavutil-dev \
-  tesseract-ocr tesseract-ocr-eng
+  tesseract-ocr tesseract-ocr-eng \
+  pybind11-dev python3-dev python3-numpy python3-pytest
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
 .PHONY: deps build test demo bench format clean

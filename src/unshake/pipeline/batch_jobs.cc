@@ -70,6 +70,22 @@ double Number(const std::string& path, int line, const std::string& column,
   return v;
 }
 
+// "BX,BY,BZ" (quoted in the CSV), "BX BY BZ" or "BX;BY;BZ".
+std::vector<double> Numbers(const std::string& path, int line, const std::string& column,
+                            const std::string& cell) {
+  std::vector<double> values;
+  std::string token;
+  for (const char c : cell + ' ') {
+    if (c == ',' || c == ';' || c == ' ') {
+      if (!token.empty()) values.push_back(Number(path, line, column, token));
+      token.clear();
+    } else {
+      token += c;
+    }
+  }
+  return values;
+}
+
 bool YesNo(const std::string& path, int line, const std::string& column, const std::string& cell) {
   std::string v = cell;
   for (char& c : v) c = static_cast<char>(std::tolower(c));
@@ -118,6 +134,8 @@ void SetField(const std::string& path, int line, const fs::path& folder, const s
     job->refine = yes();
   else if (column == "no_guard")
     job->no_guard = yes();
+  else if (column == "gyro_bias")
+    job->gyro_bias_rad_s = Numbers(path, line, column, cell);
   else if (column == "calibrate")
     job->calibrate = yes() ? "default" : "";
 }

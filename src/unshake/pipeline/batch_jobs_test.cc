@@ -19,10 +19,11 @@ TEST(BatchJobs, ReadsColumnsLikeThePhotoFlags) {
   const fs::path csv =
       WriteTestFile(kFolder, "jobs.csv",
                     "# a comment\n"
-                    "input,output,--imu,camera,Exposure-Start,exposure,no_guard,method,report\n"
-                    "a.jpg,out/a.jpg,log.csv,/abs/cam.json,1.5,0.02,yes,hl,\n"
+                    "input,output,--imu,camera,Exposure-Start,exposure,no_guard,method,report,"
+                    "gyro-bias\n"
+                    "a.jpg,out/a.jpg,log.csv,/abs/cam.json,1.5,0.02,yes,hl,,\"0.1,0,-0.2\"\n"
                     "\n"
-                    "\"b, c.jpg\",out/b.jpg,log.csv,cam.json,2,,0,,b.json\n");
+                    "\"b, c.jpg\",out/b.jpg,log.csv,cam.json,2,,0,,b.json,\n");
   const std::vector<BatchJob> jobs = ReadBatchJobs(csv);
   ASSERT_EQ(jobs.size(), 2u);
   const fs::path dir = csv.parent_path();
@@ -35,6 +36,8 @@ TEST(BatchJobs, ReadsColumnsLikeThePhotoFlags) {
   EXPECT_TRUE(jobs[0].job.no_guard);
   EXPECT_EQ(jobs[0].job.method, "hl");
   EXPECT_TRUE(jobs[0].job.report.empty());
+  EXPECT_EQ(jobs[0].job.gyro_bias_rad_s, std::vector<double>({0.1, 0, -0.2}));
+  EXPECT_TRUE(jobs[1].job.gyro_bias_rad_s.empty());
   EXPECT_EQ(jobs[1].line, 5);
   EXPECT_EQ(jobs[1].job.input, dir / "b, c.jpg");
   EXPECT_TRUE(std::isnan(jobs[1].job.exposure_s));  // from EXIF

@@ -32,6 +32,10 @@ void PhotoJob::Validate() const {
           "readout must be finite and not negative");
   Require(std::isnan(time_offset_s) || std::isfinite(time_offset_s), "time_offset must be finite");
   Require(noise < 0 || std::isfinite(noise), "noise must be finite");
+  Require(gyro_bias_rad_s.empty() ||
+              (gyro_bias_rad_s.size() == 3 && std::isfinite(gyro_bias_rad_s[0]) &&
+               std::isfinite(gyro_bias_rad_s[1]) && std::isfinite(gyro_bias_rad_s[2])),
+          "gyro_bias needs three finite numbers BX,BY,BZ");
 }
 
 std::vector<fs::path> PhotoJob::Outputs() const {
@@ -71,6 +75,10 @@ PhotoOptions JobOptions(const PhotoJob& job, std::string* exposure_source) {
   options.deconv.method = ParseDeconvMethod(job.method);
   options.deconv.noise_sigma = job.noise;
   options.deconv.forward_model = ParseForwardModel(job.forward_model);
+  if (!job.gyro_bias_rad_s.empty()) {
+    options.gyro_bias_rad_s =
+        Eigen::Vector3d(job.gyro_bias_rad_s[0], job.gyro_bias_rad_s[1], job.gyro_bias_rad_s[2]);
+  }
   options.refine = job.refine;
   options.guard.enabled = !job.no_guard;
   options.calibrate = !job.calibrate.empty();

@@ -22,6 +22,7 @@ struct PhotoJob {
   std::string method = "auto", forward_model = "auto";
   double noise = -1;  // < 0: estimated
   bool linear = false, refine = false, no_guard = false;
+  std::vector<double> gyro_bias_rad_s;  // empty, or BX, BY, BZ in IMU axes (subtracted)
   std::string calibrate;  // empty: no online calibration; else its targets ("default": bare flag)
 
   // Throws std::invalid_argument / IoError for what the job cannot run with: a missing input,
