@@ -15,9 +15,14 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const fs::path kDir = fs::temp_directory_path() / "unshake_batch_command";
+// One folder per test: ctest runs the tests of this file in parallel processes.
+fs::path TestDir() {
+  return fs::temp_directory_path() /
+         ("unshake_batch_command_" +
+          std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+}
 
-std::string P(const std::string& name) { return (kDir / name).string(); }
+std::string P(const std::string& name) { return (TestDir() / name).string(); }
 
 std::vector<nlohmann::json> JsonLines(const std::string& text) {
   std::vector<nlohmann::json> lines;
@@ -41,8 +46,8 @@ void MakeJobs(const std::string& csv, const std::string& extra_row = "") {
 class BatchCommand : public ::testing::Test {
  protected:
   void SetUp() override {
-    fs::remove_all(kDir);
-    fs::create_directories(kDir);
+    fs::remove_all(TestDir());
+    fs::create_directories(TestDir());
     const ToolRun sim = RunTool("simulate " + (DemoDir() / "coffee.png").string() + " -o " +
                                 P("blurred.png") + " " + DemoMotion() + " --noise 0.002 --seed 1");
     ASSERT_EQ(sim.status, 0) << sim.err;

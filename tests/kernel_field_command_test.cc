@@ -16,15 +16,19 @@ namespace fs = std::filesystem;
 
 class KernelFieldCommand : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
+  // One folder per test: ctest runs the tests of this file in parallel processes.
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("unshake_kernel_field_command_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::create_directories(dir_);
     const ToolRun sim =
         RunTool("simulate " + (DemoDir() / "coffee.png").string() + " -o " + Path("blurred.png") +
                 " " + DemoMotion() + " --noise 0.002 --seed 1");
     ASSERT_EQ(sim.status, 0) << sim.err;
   }
-  static std::string Path(const std::string& name) { return (dir_ / name).string(); }
-  static inline const fs::path dir_ = fs::temp_directory_path() / "unshake_kernel_field_command";
+  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
+  fs::path dir_;
 };
 
 TEST_F(KernelFieldCommand, FieldFileRestoresAsThePhotoPipeline) {

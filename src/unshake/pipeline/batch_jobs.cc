@@ -14,9 +14,9 @@ namespace fs = std::filesystem;
 
 const std::vector<std::string>& BatchColumns() {
   static const std::vector<std::string> columns = {
-      "input",          "output",   "imu",     "camera",      "report",   "imu_format",
-      "exposure_start", "exposure", "readout", "time_offset", "method",   "forward_model",
-      "noise",          "linear",   "refine",  "no_guard",    "calibrate"};
+      "input",          "output",    "imu",     "camera",      "report",   "imu_format",
+      "exposure_start", "exposure",  "readout", "time_offset", "method",   "forward_model",
+      "noise",          "gyro_bias", "linear",  "refine",      "no_guard", "calibrate"};
   return columns;
 }
 
