@@ -4,7 +4,7 @@ include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
 # Every stage, in link order (each uses only the ones after it).
-set(UNSHAKE_STAGES video pipeline sim guard calib restore kernel motion sensor image util)
+set(UNSHAKE_STAGES video pipeline sim faces guard calib restore kernel motion sensor image util)
 
 add_library(unshake_library INTERFACE)
 set_target_properties(unshake_library PROPERTIES EXPORT_NAME unshake)

@@ -33,6 +33,19 @@ struct PhotoArgs {
   bool fuse_gyro_bias = false;    // --fuse-gyro-bias
 };
 
+// A camera JSON without fx takes it from the photo's EXIF 35 mm equivalent focal length; the
+// warning says so (a calibrated fx is better: the 35 mm figure is rounded to whole mm).
+std::string FocalFromExif(Camera& camera, const PhotoMetadata& metadata) {
+  if (camera.fx > 0) return "";
+  Require(metadata.focal_length_35mm.has_value(),
+          "the camera has no fx and the photo's EXIF no 35 mm focal length (FocalLengthIn35mmFilm)");
+  camera.fx = camera.fy = FocalPxFrom35mm(*metadata.focal_length_35mm, camera.width, camera.height);
+  char text[160];
+  std::snprintf(text, sizeof text, "fx %.1f px from the photo's EXIF (%.0f mm, 35 mm equivalent)", camera.fx,
+                *metadata.focal_length_35mm);
+  return text;
+}
+
 void RunPhoto(PhotoArgs a) {
   const ExposureArgs& x = a.exposure;
   CheckOutput(a.output, {a.input, x.imu, x.camera, x.frame_times, a.translation.depth_grid});
@@ -44,10 +57,11 @@ void RunPhoto(PhotoArgs a) {
   options.deconv.noise_sigma = a.noise;
   options.deconv.forward_model = ParseForwardModel(a.forward_model);
   Camera camera = a.exposure.LoadCamera();
+  const PhotoMetadata metadata = ReadPhotoMetadata(a.input);
+  const std::string focal_warning = FocalFromExif(camera, metadata);
   const ImuLog log = ReadImuLog(a.exposure.imu, ParseImuFormat(a.exposure.imu_format));
   // The timing from the flags, the frame-times file, the photo's EXIF (exe/exposure_timing.cc).
-  const ExposureTiming timing =
-      a.exposure.Resolve(camera, log, ReadPhotoMetadata(a.input).exposure_s);
+  const ExposureTiming timing = a.exposure.Resolve(camera, log, metadata.exposure_s);
   options.exposure = timing.exposure;
   options.translation = a.translation.Make();
   const cv::Mat blurred = ReadImage(a.input, a.linear);
@@ -70,6 +84,10 @@ void RunPhoto(PhotoArgs a) {
   PhotoResult result = DeblurPhoto(blurred, log, options);
   EndProgress();
   if (!scaled.empty()) result.report["warnings"].push_back(scaled);
+  if (!focal_warning.empty()) {
+    result.warnings.push_back(focal_warning);
+    result.report["warnings"].push_back(focal_warning);
+  }
   // The deblurred photo keeps the input's EXIF, IPTC, XMP and ICC profile.
   // Metadata Exiv2 cannot write is not a reason to lose the photo: it is written without, and
   // the warning says so.

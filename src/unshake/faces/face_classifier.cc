@@ -15,9 +15,17 @@ double FaceClassifier::GentleProbability(const FaceFeatures& features) const {
 
 const FaceClassifier& FaceClassifier::Trained() {
   // Printed by `bench/face_bench --train` (docs/faces.md has the training set and its scores).
+  // What `bench/face_bench --train` gives on its 60 training faces (docs/faces.md): logistic
+  // regression on the seven features classified 42 of them right, fewer than the 44 of always
+  // choosing full, so no feature carries the choice and the model is its prior alone: gentle
+  // was better on 16 of 60 (p = 0.27), and full is chosen. The feature scales stay for a
+  // retrained model.
   static const FaceClassifier trained = [] {
     FaceClassifier c;
-    c.bias = -10;  // placeholder until trained: never gentle
+    c.mean = {1.4498, 0.14343, 0.40014, 0.3551, 0.24588, 5.4112, 0.012078};
+    c.scale = {0.94556, 0.037999, 0.1483, 0.1123, 0.14375, 9.9979, 0.0079784};
+    c.weights = {0, 0, 0, 0, 0, 0, 0};
+    c.bias = std::log(16.0 / 44.0);
     return c;
   }();
   return trained;

@@ -51,14 +51,14 @@ cv::Mat FeatheredMask(cv::Size size, const cv::Rect& box, double feather_px) {
   cv::Mat mask(size, CV_32F, cv::Scalar(0));
   mask(box & cv::Rect(0, 0, size.width, size.height)).setTo(1);
   if (feather_px < 0.5) return mask;
-  // A box filter of the feather's width, applied twice, falls smoothly from 1 to 0; the box is
-  // first grown by half the fall so the face itself stays at 1.
-  const int grow = static_cast<int>(std::ceil(feather_px / 2));
+  // A box filter of reach r applied twice falls smoothly from 1 to 0 over 4r; the box is first
+  // grown by 2r, so the face itself stays at 1 and the fall spans the feather outside it.
+  const int reach = static_cast<int>(std::ceil(feather_px / 4));
   cv::Mat grown;
-  cv::dilate(mask, grown, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * grow + 1, 2 * grow + 1)));
-  const int width = 2 * grow + 1;
-  cv::blur(grown, mask, cv::Size(width, width));
-  cv::blur(mask, mask, cv::Size(width, width));
+  cv::dilate(mask, grown, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(4 * reach + 1, 4 * reach + 1)));
+  const cv::Size window(2 * reach + 1, 2 * reach + 1);
+  cv::blur(grown, mask, window, {-1, -1}, cv::BORDER_CONSTANT);
+  cv::blur(mask, mask, window, {-1, -1}, cv::BORDER_CONSTANT);
   return mask;
 }
 
@@ -99,7 +99,8 @@ FaceAdaptiveResult AdaptFaces(const cv::Mat& blurred, const cv::Mat& deblurred,
     const cv::Mat mask = FeatheredMask(blurred.size(), o.face.box_px, options.feather_fraction * o.face.box_px.width);
     cv::Mat mask_n;
     cv::merge(std::vector<cv::Mat>(blurred.channels(), mask), mask_n);
-    blended = blended.mul(1.0 - mask_n) + gentle.mul(mask_n);
+    // Scalar::all: a bare 1.0 would be (1, 0, 0, 0) and leave the other channels unweighted.
+    blended = blended.mul(cv::Scalar::all(1.0) - mask_n) + gentle.mul(mask_n);
   }
   result.latent = blended;
   return result;

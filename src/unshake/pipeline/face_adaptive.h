@@ -42,7 +42,7 @@ struct FaceOutcome {
 cv::Mat GentleRestoration(const cv::Mat& blurred, const KernelField& field, double noise_sigma,
                           const FaceAdaptiveOptions& options);
 
-// A mask in [0, 1]: 1 over `box`, falling to 0 over `feather_px` outside it.
+// A mask in [0, 1]: 1 over `box`, falling smoothly to 0 over `feather_px` outside it.
 cv::Mat FeatheredMask(cv::Size size, const cv::Rect& box, double feather_px);
 
 struct FaceAdaptiveResult {

@@ -51,7 +51,8 @@ static void RequireLensCoversFrame(const Camera& c) {
 void Camera::Validate() const {
   Require(width > 0 && height > 0, "camera: width and height must be positive");
   Require(std::isfinite(fx) && std::isfinite(fy) && fx > 0 && fy > 0,
-          "camera: fx and fy must be positive");
+          "camera: fx and fy must be positive (a camera JSON without them needs a photo whose "
+          "EXIF has its 35 mm focal length)");
   Require(std::isfinite(cx) && std::isfinite(cy), "camera: cx and cy must be finite");
   Require(
       cam_from_imu.allFinite() &&
@@ -190,9 +191,11 @@ Camera CameraFromJson(const nlohmann::json& j, const std::string& file) {
   }
   c.width = static_cast<int>(width);
   c.height = static_cast<int>(height);
-  c.fx = number.Get("fx", true, 0);
+  // Without fx the focal length is left unknown (0): a photo's EXIF may give it (photo).
+  c.fx = number.Get("fx", false, 0);
   c.fy = number.Get("fy", false, c.fx);
-  if (c.fx <= 0 || c.fy <= 0) throw ParseError(file, 0, "\"fx\" and \"fy\" must be positive");
+  const bool no_focal = !j.contains("fx") && !j.contains("fy");
+  if (!no_focal && (c.fx <= 0 || c.fy <= 0)) throw ParseError(file, 0, "\"fx\" and \"fy\" must be positive");
   c.cx = number.Get("cx", false, (c.width - 1) / 2.0);
   c.cy = number.Get("cy", false, (c.height - 1) / 2.0);
   c.time_offset_ns = SecondsToNs(number.Get("time_offset_s", false, 0));
@@ -213,11 +216,24 @@ Camera ReadCameraJson(const std::filesystem::path& path) {
   Camera c =
       IsGyroflowLensProfile(j) ? CameraFromGyroflowProfile(j, file) : CameraFromJson(j, file);
   try {
-    c.Validate();
+    if (c.fx == 0 && c.fy == 0) {  // focal length unknown: the rest must still hold
+      Camera with_focal = c;
+      with_focal.fx = with_focal.fy = std::max(c.width, c.height);
+      with_focal.Validate();
+    } else {
+      c.Validate();
+    }
   } catch (const std::invalid_argument& e) {
     throw ParseError(file, 0, e.what());
   }
   return c;
+}
+
+double FocalPxFrom35mm(double focal_35mm, int width, int height) {
+  Require(std::isfinite(focal_35mm) && focal_35mm > 1 && focal_35mm < 5000,
+          "a 35 mm equivalent focal length must be in (1, 5000) mm");
+  // The 35 mm equivalent matches the diagonal field of view of a 36 × 24 mm frame.
+  return focal_35mm * std::hypot(width, height) / std::hypot(36.0, 24.0);
 }
 
 nlohmann::json CameraToJson(const Camera& c) {

@@ -33,7 +33,8 @@ struct Camera {
 
 // Reads a camera file: DESIGN.md's camera JSON (an unknown key is an error that names it) or a
 // Gyroflow lens profile (docs/formats.md), told apart by their keys. Throws IoError /
-// ParseError naming the file and the field.
+// ParseError naming the file and the field. A camera JSON without fx/fy leaves them 0
+// (unknown), for a photo's EXIF to give (FocalPxFrom35mm); Validate() refuses it otherwise.
 Camera ReadCameraJson(const std::filesystem::path& path);
 void WriteCameraJson(const std::filesystem::path& path, const Camera& camera);
 // The camera JSON object WriteCameraJson writes (for files that add fields to it).
@@ -54,6 +55,10 @@ struct Exposure {
 };
 
 // Seconds (as in files and on the command line) to nanoseconds, rounded.
+// fx in px of a width × height frame from a 35 mm equivalent focal length (EXIF
+// FocalLengthIn35mmFilm): the same diagonal field of view as on a 36 × 24 mm frame.
+double FocalPxFrom35mm(double focal_35mm, int width, int height);
+
 int64_t SecondsToNs(double seconds);
 
 }  // namespace unshake

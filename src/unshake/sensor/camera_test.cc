@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -60,12 +61,25 @@ TEST(CameraJson, Errors) {
   const std::string reflection = ParseErrorMessage(Write("refl.json", R"({"width": 100,
       "height": 50, "fx": 90, "imu_to_camera": [[1,0,0],[0,0,1],[0,1,0]]})"));
   EXPECT_NE(reflection.find("imu_to_camera"), std::string::npos) << reflection;
-  const std::string no_fx =
-      ParseErrorMessage(Write("nofx.json", R"({"width": 100, "height": 50})"));
-  EXPECT_NE(no_fx.find("\"fx\""), std::string::npos) << no_fx;
+  const std::string zero_fx =
+      ParseErrorMessage(Write("zerofx.json", R"({"width": 100, "height": 50, "fx": 0})"));
+  EXPECT_NE(zero_fx.find("\"fx\""), std::string::npos) << zero_fx;
   const std::string bad = ParseErrorMessage(Write("bad.json", R"({"width": 100, "height": )"));
   EXPECT_NE(bad.find("JSON"), std::string::npos) << bad;
   EXPECT_THROW(ReadCameraJson("/nonexistent/cam.json"), IoError);
+}
+
+// Without fx the focal length is unknown (0) for a photo's EXIF to give; nothing else may use it.
+TEST(CameraJson, NoFocalLengthIsLeftForExif) {
+  const Camera c = ReadCameraJson(Write("nofx.json", R"({"width": 4000, "height": 3000})"));
+  EXPECT_EQ(c.fx, 0);
+  EXPECT_EQ(c.fy, 0);
+  EXPECT_THROW(c.Validate(), std::invalid_argument);
+  // 26 mm (35 mm equivalent) on a 4:3 frame: the diagonal 5000 px over 43.27 mm.
+  EXPECT_NEAR(FocalPxFrom35mm(26, 4000, 3000), 26 * 5000 / std::hypot(36.0, 24.0), 1e-9);
+  EXPECT_NEAR(FocalPxFrom35mm(26, 4000, 3000), 3004.6, 0.1);
+  EXPECT_THROW(FocalPxFrom35mm(0, 4000, 3000), std::invalid_argument);
+  EXPECT_THROW(FocalPxFrom35mm(NAN, 4000, 3000), std::invalid_argument);
 }
 
 // A misspelt key would leave its default silently: it is an error that names the key.

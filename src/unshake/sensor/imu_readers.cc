@@ -7,6 +7,7 @@
 #include "unshake/sensor/csv_columns.h"
 #include "unshake/sensor/gcsv_reader.h"
 #include "unshake/sensor/gpmf_reader.h"
+#include "unshake/sensor/orientation_log.h"
 #include "unshake/sensor/text_table.h"
 #include "unshake/sensor/time_values.h"
 #include "unshake/util/errors.h"
@@ -167,6 +168,17 @@ std::optional<ImuFormat> BinaryFormat(const std::filesystem::path& path) {
   return std::nullopt;
 }
 
+// A header with a quaternion's four columns and nothing that names a rate.
+bool IsOrientationHeader(const std::vector<std::string>& fields) {
+  auto has = [&](const char* name) {
+    return std::any_of(fields.begin(), fields.end(), [&](const std::string& f) { return ToLower(f) == name; });
+  };
+  const bool quaternion = (has("qw") && has("qx") && has("qy") && has("qz")) ||
+                          (has("w") && has("x") && has("y") && has("z"));
+  const bool rates = has("gx") || has("wx") || has("gyro_x") || has("gyrox");
+  return quaternion && !rates;
+}
+
 }  // namespace
 
 ImuFormat DetectImuFormat(const std::filesystem::path& path) {
@@ -183,6 +195,7 @@ ImuFormat DetectImuFormat(const std::filesystem::path& path) {
     }
     const bool commas = line.find(',') != std::string::npos;
     const std::vector<std::string> f = SplitFields(line);
+    if (commas && IsOrientationHeader(f)) return ImuFormat::kOrientation;
     if (commas) return ImuFormat::kCsv;
     if (f.size() == 5) return ImuFormat::kAndroid;
     if (f.size() == 7) return ImuFormat::kLai;
@@ -204,8 +217,9 @@ ImuFormat ParseImuFormat(const std::string& name) {
   if (n == "lai") return ImuFormat::kLai;
   if (n == "gcsv") return ImuFormat::kGcsv;
   if (n == "gpmf") return ImuFormat::kGpmf;
+  if (n == "orientation") return ImuFormat::kOrientation;
   throw std::invalid_argument("unknown IMU format \"" + name +
-                              "\" (auto, csv, android, tsv, lai, gcsv, gpmf; " + kKnownFormats +
+                              "\" (auto, csv, android, tsv, lai, gcsv, gpmf, orientation; " + kKnownFormats +
                               ")");
 }
 
@@ -225,6 +239,8 @@ ImuLog ReadImuLog(const std::filesystem::path& path, ImuFormat format) {
       return ReadGcsv(path);
     case ImuFormat::kGpmf:
       return ReadGpmf(path);
+    case ImuFormat::kOrientation:
+      return RatesFromOrientations(ReadOrientationLog(path), path.string());
     case ImuFormat::kAuto:
       break;
   }

@@ -20,6 +20,8 @@ enum class ImuFormat {
   kLai,      // "ax ay az wx wy wz t_s", accelerations in g (Lai et al. 2016 gyro.txt)
   kGcsv,     // Gyroflow .gcsv
   kGpmf,     // GoPro GPMF: an .mp4 with a gpmd track or a raw payload (.raw/.bin)
+  kOrientation,  // a CSV of orientations (qw,qx,qy,qz or Android's x,y,z,w; no gyro
+                 // columns), read as the rates that integrate to them (orientation_log.h)
 };
 
 // Reads `path` in `format`.
@@ -29,7 +31,8 @@ ImuLog ReadImuLog(const std::filesystem::path& path, ImuFormat format = ImuForma
 // conversion to CSV) and for a binary file of no known format (listing the known ones).
 ImuFormat DetectImuFormat(const std::filesystem::path& path);
 
-// Parses a format name as the command line spells it: auto, csv, android, tsv, lai, gcsv, gpmf.
+// Parses a format name as the command line spells it: auto, csv, android, tsv, lai, gcsv, gpmf,
+// orientation.
 ImuFormat ParseImuFormat(const std::string& name);
 
 }  // namespace unshake

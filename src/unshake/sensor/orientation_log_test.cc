@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "unshake/sensor/imu_readers.h"
 #include "unshake/util/errors.h"
 
 namespace unshake {
@@ -47,11 +48,6 @@ TEST(OrientationLog, RefusesMalformedLogs) {
   EXPECT_THROW(ReadOrientationLog(Write("unshake_orient_e.csv", "t,qw,qx,qy,qz\n1e300,1,0,0,0\n2e300,1,0,0,0\n")), ParseError);
 }
 
-}  // namespace
-}  // namespace unshake
-
-namespace unshake {
-namespace {
 
 // The rates integrate back to the orientations (CameraMotion's closed-form integration is an
 // independent computation of the same rotation).
@@ -72,6 +68,21 @@ TEST(OrientationLog, RatesIntegrateBackToTheOrientations) {
     q = q * Eigen::Quaterniond(Eigen::AngleAxisd(w.norm(), w.normalized()));
     EXPECT_LT(q.angularDistance(log.world_from_device[i + 1]), 1e-9) << i;
   }
+}
+
+
+// --imu takes an orientation log by its header, as the rates between its orientations.
+TEST(OrientationLog, ReadImuLogFindsItByItsHeader) {
+  const double s = std::sin(0.05), c = std::cos(0.05);  // 0.1 rad about z in 0.1 s
+  const auto path = Write("unshake_orient_imu.csv", "timestamp,x,y,z,w\n1000000000,0,0,0,1\n1100000000,0,0," +
+                                                       std::to_string(s) + "," + std::to_string(c) + "\n");
+  EXPECT_EQ(DetectImuFormat(path), ImuFormat::kOrientation);
+  const ImuLog log = ReadImuLog(path);
+  ASSERT_EQ(log.gyro_rad_s().size(), 2u);
+  EXPECT_NEAR(log.gyro_rad_s().values[0].z(), 1.0, 1e-5);
+  EXPECT_NEAR(log.gyro_rad_s().values[0].head<2>().norm(), 0, 1e-9);
+  const auto gyro = Write("unshake_orient_gyro.csv", "t,gx,gy,gz\n0,0,0,0\n0.01,0,0,0\n");
+  EXPECT_EQ(DetectImuFormat(gyro), ImuFormat::kCsv);
 }
 
 }  // namespace
