@@ -13,6 +13,13 @@ double FaceClassifier::GentleProbability(const FaceFeatures& features) const {
   return 1.0 / (1.0 + std::exp(-z));
 }
 
+bool FaceClassifier::CanChooseGentle(double threshold) const {
+  for (double w : weights) {
+    if (w != 0) return true;
+  }
+  return 1.0 / (1.0 + std::exp(-bias)) > threshold;
+}
+
 const FaceClassifier& FaceClassifier::Trained() {
   // Printed by `bench/face_bench --train` (docs/faces.md has the training set and its scores).
   // What `bench/face_bench --train` gives on its 60 training faces (docs/faces.md): logistic

@@ -15,6 +15,9 @@ struct FaceClassifier {
 
   // P(gentle is better) in [0, 1].
   double GentleProbability(const FaceFeatures& features) const;
+  // Whether any face could get a probability above `threshold` (a model with no weights is
+  // its prior alone: then no face needs to be found at all).
+  bool CanChooseGentle(double threshold) const;
   // The model trained on the project's face cases.
   static const FaceClassifier& Trained();
 };

@@ -62,6 +62,10 @@ cv::Mat FeatheredMask(cv::Size size, const cv::Rect& box, double feather_px) {
   return mask;
 }
 
+bool FacesNeeded(const FaceAdaptiveOptions& options, const FaceClassifier& classifier) {
+  return options.enabled && classifier.CanChooseGentle(options.gentle_above_probability);
+}
+
 std::vector<Face> MergeFaces(std::vector<Face> faces, const std::vector<Face>& more) {
   for (const Face& f : more) {
     const bool known = std::any_of(faces.begin(), faces.end(), [&](const Face& g) {
@@ -79,7 +83,8 @@ FaceAdaptiveResult AdaptFaces(const cv::Mat& blurred, const cv::Mat& deblurred,
   options.Validate();
   FaceAdaptiveResult result;
   result.latent = deblurred;
-  if (!options.enabled) return result;
+  if (!FacesNeeded(options, classifier)) return result;
+  result.searched = true;
   for (const Face& face : MergeFaces(DetectFaces(deblurred, options.detection), faces_in_blurred)) {
     FaceOutcome o;
     o.face = face;
@@ -107,6 +112,11 @@ FaceAdaptiveResult AdaptFaces(const cv::Mat& blurred, const cv::Mat& deblurred,
 }
 
 nlohmann::json FaceAdaptiveResult::Report() const {
+  if (!searched) {
+    return {{"searched", false},
+            {"reason", "the face classifier chooses the full restoration for every face "
+                       "(docs/faces.md), so no face was looked for"}};
+  }
   nlohmann::json list = nlohmann::json::array();
   for (const FaceOutcome& o : faces) {
     const cv::Rect& b = o.face.box_px;
@@ -124,7 +134,7 @@ nlohmann::json FaceAdaptiveResult::Report() const {
                       {"blur_px", f.blur_px},
                       {"noise_sigma", f.noise_sigma}}}});
   }
-  return list;
+  return {{"searched", true}, {"faces", list}};
 }
 
 }  // namespace unshake

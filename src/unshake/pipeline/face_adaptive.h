@@ -45,8 +45,13 @@ cv::Mat GentleRestoration(const cv::Mat& blurred, const KernelField& field, doub
 // A mask in [0, 1]: 1 over `box`, falling smoothly to 0 over `feather_px` outside it.
 cv::Mat FeatheredMask(cv::Size size, const cv::Rect& box, double feather_px);
 
+// Whether the photo's faces need finding: only where the classifier could choose gentle.
+bool FacesNeeded(const FaceAdaptiveOptions& options,
+                 const FaceClassifier& classifier = FaceClassifier::Trained());
+
 struct FaceAdaptiveResult {
   cv::Mat latent;  // the deblurred photo with the faces that chose gentle blended in
+  bool searched = false;  // false: FacesNeeded said no (the report says why)
   std::vector<FaceOutcome> faces;
   nlohmann::json Report() const;
 };

@@ -22,7 +22,7 @@ TEST(FaceAdaptive, FeatheredMaskIsOneOnTheFaceAndFallsToZero) {
 }
 
 // With a classifier that always chooses gentle, the face takes the gentle restoration and the
-// rest of the photo keeps the full one; with the trained one (docs/faces.md), the full stays.
+// rest of the photo keeps the full one; the trained one (docs/faces.md) keeps the full.
 TEST(FaceAdaptive, GentleReplacesOnlyTheFace) {
   UNSHAKE_REQUIRE_DATA(path, "demo_images/astronaut.png");
   const cv::Mat sharp = ReadImage(path);
@@ -41,11 +41,13 @@ TEST(FaceAdaptive, GentleReplacesOnlyTheFace) {
   EXPECT_GT(cv::norm(gentle.latent(box), full(box), cv::NORM_INF), 0.01);
   const cv::Rect far_corner(sharp.cols - 60, sharp.rows - 60, 60, 60);
   EXPECT_EQ(cv::norm(gentle.latent(far_corner), full(far_corner), cv::NORM_INF), 0.0);
-  EXPECT_EQ(gentle.Report()[0]["restoration"], "gentle");
+  EXPECT_EQ(gentle.Report()["faces"][0]["restoration"], "gentle");
 
+  // The trained model is its prior alone: it never chooses gentle, so no face is looked for.
+  EXPECT_FALSE(FaceClassifier::Trained().CanChooseGentle(0.5));
   const FaceAdaptiveResult trained = AdaptFaces(blurred, full, {}, field, 0.003, {});
-  ASSERT_EQ(trained.faces.size(), 1u);
-  EXPECT_FALSE(trained.faces[0].gentle);
+  EXPECT_FALSE(trained.searched);
+  EXPECT_EQ(trained.Report()["searched"], false);
   EXPECT_EQ(cv::norm(trained.latent, full, cv::NORM_INF), 0.0);
 }
 

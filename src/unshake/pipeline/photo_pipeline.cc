@@ -272,7 +272,7 @@ PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOp
     DeconvOptions deconv = options.deconv;
     deconv.progress = options.progress;
     std::future<std::vector<Face>> blurred_faces = std::async(std::launch::async, [&] {
-      return options.faces.enabled ? DetectFaces(blurred, options.faces.detection) : std::vector<Face>{};
+      return FacesNeeded(options.faces) ? DetectFaces(blurred, options.faces.detection) : std::vector<Face>{};
     });
     DeconvResult restored = DeconvolveField(blurred, restore_field, deconv);
     result.deconv = restored.summary;
