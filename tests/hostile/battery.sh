@@ -1,0 +1,177 @@
+#!/usr/bin/env bash
+# Hostile-input battery for the unshake CLI (issue #16): every case must end in exit 0 or in
+# exit 2 with ONE printable error line, within 60 s and 4 GB, without touching an input and,
+# when it fails, without leaving any of its outputs.
+#   tests/hostile/battery.sh build/src/unshake/exe/unshake [-v]
+# Prints one line per case (OK/FAIL, class, case) and a summary; exits 1 if any case failed.
+set -u
+unshake=$(realpath "$1")
+verbose=${2:-}
+here=$(cd "$(dirname "$0")" && pwd)
+data=${UNSHAKE_DATA:-$here/../../../shared/data}
+t=$(mktemp -d /tmp/unshake_battery.XXXXXX)
+trap 'rm -rf "$t"' EXIT
+limit_kb=4500000   # address-space cap so the machine stays usable; RSS over 4 GB is a failure
+budget_kb=4194304
+pass=0
+fail=0
+
+# --- the valid set-up: a 64x48 photo, a 200 Hz log over 1 s, a camera -----------------------
+python3 "$here/make_inputs.py" "$t"
+{
+  echo "t,gx,gy,gz"
+  for i in $(seq 0 200); do printf '%.3f,0.1,0.2,0.05\n' "$(echo "10 + $i*0.005" | bc -l)"; done
+} >"$t/imu.csv"
+scaled_log() {  # scaled_log FACTOR FILE: the log with every rate times FACTOR
+  awk -F, -v f="$1" 'NR==1{print;next}{printf "%s,%.17g,%.17g,%.17g\n",$1,$2*f,$3*f,$4*f}' \
+    "$t/imu.csv" >"$2"
+}
+scaled_log 100 "$t/imu_x100.csv"
+scaled_log 1e6 "$t/imu_x1e6.csv"
+scaled_log 50 "$t/imu_x50.csv"
+scaled_log 1e200 "$t/imu_1e200.csv"
+scaled_log 1e308 "$t/imu_1e308.csv"
+printf 't,gx,gy,gz\n10.0,\001\033[2J\033]0;owned\007,0,0\n10.5,0,0,0\n' >"$t/imu_ctrl.csv"
+{ echo "t,gx,gy,gz"; head -c 5000000 /dev/zero | tr '\0' 'A'; echo; } >"$t/imu_longline.csv"
+echo '{"width": 64, "height": 48, "fx": 60}' >"$t/camera.json"
+cam() { echo "{\"width\": ${3:-64}, \"height\": ${4:-48}, \"fx\": $1 ${2:+, $2}}" >"$t/$5"; }
+cam 1e308 "" "" "" cam_fx1e308.json
+cam 1e12 "" "" "" cam_fx1e12.json
+cam 1e-3 "" "" "" cam_fx1e-3.json
+cam 60 '"cx": 1e308' "" "" cam_cx1e308.json
+cam 60 '"cx": 1e12' "" "" cam_cx1e12.json
+cam 60 "" 1000000 1000000 cam_huge.json
+{ printf 'P2 64 48 255\n'; for i in $(seq 0 3071); do printf '%d ' $((i * 37 % 256)); done; } >"$t/sharp.pgm"
+motion="--imu $t/imu.csv --camera $t/camera.json --exposure-start 10.2 --exposure 0.05"
+"$unshake" simulate "$t/sharp.pgm" -o "$t/photo.png" $motion >/dev/null 2>&1 ||
+  { echo "battery: the valid set-up failed"; exit 1; }
+"$unshake" simulate "$t/sharp.pgm" -o "$t/photo2.png" $motion --exposure-start 10.4 >/dev/null 2>&1
+printf '1,2,1\n2,4,2\n1,2,1\n' >"$t/kernel.csv"
+printf '1e-310,1e-310,1e-310\n1e-310,1e-310,1e-310\n1e-310,1e-310,1e-310\n' >"$t/kernel_denormal.csv"
+printf '0.5,0.5\n0.5,0.5\n' >"$t/depth.csv"
+mkdir -p "$t/adir" "$t/seqout"
+
+# --- one case ----------------------------------------------------------------------------------
+# run_case NAME "OUTPUTS" "INPUTS" ARGS...: OUTPUTS must all be absent after a refusal,
+# INPUTS must keep their bytes.
+run_case() {
+  local name=$1 outputs=$2 inputs=$3
+  shift 3
+  local sums_before sums_after rc rss err class=""
+  for o in $outputs; do [ -d "$o" ] || rm -f "$o"; done
+  sums_before=$(cd "$t" && md5sum $inputs 2>/dev/null)
+  (ulimit -v $limit_kb; timeout -s KILL 60 /usr/bin/time -v -o "$t/time.txt" "$unshake" "$@" \
+     >"$t/out.txt" 2>"$t/err.txt")
+  rc=$?
+  rss=$(awk -F: '/Maximum resident set size/{gsub(/ /,"",$2);print $2}' "$t/time.txt" 2>/dev/null)
+  sums_after=$(cd "$t" && md5sum $inputs 2>/dev/null)
+  err=$(cat "$t/err.txt")
+  if grep -q "terminated by signal" "$t/time.txt" 2>/dev/null; then class="SIGNAL($(grep -o 'signal [0-9]*' "$t/time.txt"))"
+  elif [ $rc -eq 137 ] || [ $rc -eq 124 ]; then class="HANG(60s)"
+  elif [ "${rss:-0}" -gt $budget_kb ]; then class="MEMORY(${rss}kB)"
+  elif [ "$sums_before" != "$sums_after" ]; then class="INPUT-CHANGED"
+  elif [ $rc -ne 0 ] && [ $rc -ne 2 ]; then class="EXIT($rc)"
+  elif [ $rc -eq 2 ]; then
+    if [ "$(grep -c '' "$t/err.txt")" -ne 1 ]; then class="MULTILINE"
+    elif LC_ALL=C grep -q '[^[:print:]]' "$t/err.txt"; then class="UNPRINTABLE"
+    elif [ ${#err} -gt 300 ]; then class="LONG(${#err})"
+    elif echo "$err" | grep -q 'bad_alloc\|std::'; then class="UNCHECKED-ALLOC"
+    else
+      for o in $outputs; do
+        if [ -f "$o" ]; then class="PARTIAL-OUTPUT($(basename "$o"))"; fi
+      done
+      if ls -a "$t" "$t/adir" "$t/seqout" | grep -q '\.tmp'; then class="TEMP-LEFT"; fi
+    fi
+  fi
+  rm -f "$t"/.*.tmp* "$t/seqout"/* 2>/dev/null
+  if [ -z "$class" ]; then
+    pass=$((pass + 1)); echo "OK    rc=$rc ${rss}kB $name"
+  else
+    fail=$((fail + 1)); echo "FAIL  $class $name: $(echo "$err" | head -c 160 | tr -c '[:print:]\n' '?' | head -1)"
+  fi
+  [ -n "$verbose" ] && echo "      $(head -c 300 "$t/err.txt" | tr -c '[:print:]' '?')"
+  for o in $outputs; do [ -d "$o" ] || rm -f "$o"; done
+}
+
+O=$t/out.png
+photo() { run_case "$1" "$O ${3:-}" "photo.png imu.csv camera.json ${4:-}" photo "$t/photo.png" -o "$O" $2; }
+m() { echo "--imu $t/${1:-imu.csv} --camera $t/${2:-camera.json} --exposure-start ${3:-10.2} --exposure ${4:-0.05}"; }
+
+# Images.
+run_case "photo: NaN float TIFF" "$O" "nan.tif" photo "$t/nan.tif" -o "$O" $(m)
+run_case "photo: Inf float TIFF" "$O" "inf.tif" photo "$t/inf.tif" -o "$O" $(m)
+run_case "deconvolve: NaN float TIFF" "$O" "nan.tif kernel.csv" deconvolve "$t/nan.tif" --kernel "$t/kernel.csv" -o "$O"
+run_case "photo: 1-bit TIFF bomb" "$O" "bomb1bit.tif" photo "$t/bomb1bit.tif" -o "$O" $(m)
+run_case "deconvolve: 1-bit TIFF bomb" "$O" "bomb1bit.tif" deconvolve "$t/bomb1bit.tif" --kernel "$t/kernel.csv" -o "$O"
+run_case "eval: 1-bit TIFF bomb" "" "bomb1bit.tif photo.png" eval "$t/photo.png" "$t/bomb1bit.tif"
+run_case "photo: 30k x 30k PNG header" "$O" "huge.png" photo "$t/huge.png" -o "$O" $(m)
+run_case "deconvolve: 30k x 30k PNG header" "$O" "huge.png" deconvolve "$t/huge.png" --kernel "$t/kernel.csv" -o "$O"
+run_case "photo: 30k x 30k JPEG header" "$O" "huge.jpg" photo "$t/huge.jpg" -o "$O" $(m)
+run_case "eval: 30k x 30k JPEG header" "" "huge.jpg" eval "$t/photo.png" "$t/huge.jpg"
+run_case "simulate: 1 x 2e9 PNG header" "$O" "huge_narrow.png" simulate "$t/huge_narrow.png" -o "$O" $(m)
+run_case "photo: truncated PNG" "$O" "truncated.png" photo "$t/truncated.png" -o "$O" $(m)
+# Logs.
+photo "photo: gyro rates 1e200" "$(m imu_1e200.csv)"
+photo "photo: gyro rates 1e308" "$(m imu_1e308.csv)"
+photo "photo: gyro x100" "$(m imu_x100.csv)"
+photo "photo: gyro x1e6" "$(m imu_x1e6.csv)"
+photo "photo: gyro x50" "$(m imu_x50.csv)"
+run_case "kernels: gyro x1e6" "$t/k.png" "imu_x1e6.csv" kernels $(m imu_x1e6.csv) -o "$t/k.png"
+run_case "simulate: gyro x1e6" "$O" "imu_x1e6.csv" simulate "$t/sharp.pgm" -o "$O" $(m imu_x1e6.csv)
+run_case "photo: /dev/zero as the log" "$O" "photo.png" photo "$t/photo.png" -o "$O" --imu /dev/zero --camera "$t/camera.json" --exposure-start 10.2 --exposure 0.05
+photo "photo: control characters in a log line" "$(m imu_ctrl.csv)"
+photo "photo: a 5 MB log line" "$(m imu_longline.csv)"
+run_case "photo: control characters in a path" "$O" "" photo "$t/no$(printf '\033[2J\n')such.png" -o "$O" $(m)
+# Camera.
+photo "photo: fx 1e308" "$(m imu.csv cam_fx1e308.json)"
+photo "photo: fx 1e12" "$(m imu.csv cam_fx1e12.json)"
+photo "photo: fx 1e-3" "$(m imu.csv cam_fx1e-3.json)"
+photo "photo: cx 1e308" "$(m imu.csv cam_cx1e308.json)"
+photo "photo: cx 1e12" "$(m imu.csv cam_cx1e12.json)"
+photo "photo: camera 1e6 x 1e6" "$(m imu.csv cam_huge.json)"
+run_case "kernels: camera 1e6 x 1e6" "$t/k.png" "cam_huge.json" kernels $(m imu.csv cam_huge.json) -o "$t/k.png"
+# Flags.
+photo "photo: --gyro-bias 1e308" "$(m) --gyro-bias 1e308,0,0"
+photo "photo: --gyro-bias 1e3" "$(m) --gyro-bias 1e3,0,0"
+photo "photo: --exposure-start 1e300" "$(m imu.csv camera.json 1e300)"
+photo "photo: --exposure-start -1e300" "$(m imu.csv camera.json -1e300)"
+photo "photo: --exposure-start 9.3e9" "$(m imu.csv camera.json 9.3e9)"
+run_case "kernels: --exposure-start 9.3e9" "$t/k.png" "imu.csv" kernels $(m imu.csv camera.json 9.3e9) -o "$t/k.png"
+photo "photo: --depth 1e-9" "$(m) --depth 1e-9 --rotation-centre 0,0.05,-0.25"
+photo "photo: --rotation-centre 1e6,0,0" "$(m) --depth 1 --rotation-centre 1e6,0,0"
+photo "photo: --exposure 1e-300" "$(m imu.csv camera.json 10.2 1e-300)"
+run_case "deconvolve: kernel of denormals" "$O" "photo.png kernel_denormal.csv" deconvolve "$t/photo.png" --kernel "$t/kernel_denormal.csv" -o "$O"
+run_case "deconvolve: --regularization inf" "$O" "photo.png kernel.csv" deconvolve "$t/photo.png" --kernel "$t/kernel.csv" -o "$O" --regularization inf
+run_case "deconvolve: --regularization nan" "$O" "photo.png kernel.csv" deconvolve "$t/photo.png" --kernel "$t/kernel.csv" -o "$O" --regularization nan
+run_case "deconvolve: --iterations 1e9" "$O" "photo.png kernel.csv" deconvolve "$t/photo.png" --kernel "$t/kernel.csv" -o "$O" --method rl --iterations 1000000000
+run_case "deconvolve: --polish 1e9" "$O" "photo.png kernel.csv" deconvolve "$t/photo.png" --kernel "$t/kernel.csv" -o "$O" --polish 1000000000
+run_case "simulate: --noise inf" "$O" "sharp.pgm" simulate "$t/sharp.pgm" -o "$O" $(m) --noise inf
+run_case "sequence: --exposure >> frame interval" "$t/seqout/photo.png $t/seqout/photo2.png" "photo.png photo2.png" sequence "$t/photo.png" "$t/photo2.png" -o "$t/seqout" --frame-interval 0.01 --exposure 100
+run_case "sequence: --exposure 1e4 x frame interval" "$t/seqout/photo.png $t/seqout/photo2.png" "photo.png photo2.png" sequence "$t/photo.png" "$t/photo2.png" -o "$t/seqout" --frame-interval 0.001 --exposure 10
+# Outputs.
+photo "photo: --report equal to the log" "$(m) --report $t/imu.csv"
+photo "photo: --report equal to the depth grid" "$(m) --depth-grid $t/depth.csv --rotation-centre 0,0.05,-0.25 --report $t/depth.csv" "" "depth.csv"
+photo "photo: -o equal to the log" "$(m) -o $t/imu.csv"
+photo "photo: --report equal to -o" "$(m) --report $O"
+photo "photo: --kernels equal to -o" "$(m) --kernels $O"
+photo "photo: --report into a missing folder" "$(m) --report $t/missing/r.json"
+photo "photo: --report onto a folder" "$(m) --report $t/adir"
+photo "photo: --kernels into a missing folder" "$(m) --kernels $t/missing/k.png"
+photo "photo: --kernels onto a folder" "$(m) --kernels $t/adir"
+photo "photo: --kernels x.bmp" "$(m) --kernels $t/k.bmp" "$t/k.bmp"
+photo "photo: --compare x.gif" "$(m) --compare $t/c.gif" "$t/c.gif"
+photo "photo: --compare into a missing folder" "$(m) --compare $t/missing/c.png"
+photo "photo: --compare onto a folder" "$(m) --compare $t/adir"
+run_case "photo: -o onto a folder" "" "photo.png" photo "$t/photo.png" -o "$t/adir" $(m)
+run_case "deconvolve: -o equal to the kernel" "" "photo.png kernel.csv" deconvolve "$t/photo.png" --kernel "$t/kernel.csv" -o "$t/kernel.csv"
+run_case "simulate: -o x.gif" "$t/x.gif" "sharp.pgm" simulate "$t/sharp.pgm" -o "$t/x.gif" $(m)
+run_case "kernels: -o equal to the camera" "" "camera.json" kernels $(m) -o "$t/camera.json"
+run_case "sequence: --report into a missing folder" "$t/seqout/photo.png $t/seqout/photo2.png" "photo.png photo2.png" sequence "$t/photo.png" "$t/photo2.png" -o "$t/seqout" --frame-interval 0.2 --exposure 0.05 --report "$t/missing/r.json"
+run_case "sequence: --report onto a folder" "$t/seqout/photo.png $t/seqout/photo2.png" "photo.png photo2.png" sequence "$t/photo.png" "$t/photo2.png" -o "$t/seqout" --frame-interval 0.2 --exposure 0.05 --report "$t/adir"
+run_case "sequence: -o holding an input" "" "photo.png photo2.png" sequence "$t/photo.png" "$t/photo2.png" -o "$t" --frame-interval 0.2 --exposure 0.05
+# Real data, when there.
+dg=$data/deepgyro/test_inputs
+if [ -d "$dg" ]; then :; fi
+
+echo "battery: $pass OK, $fail FAIL of $((pass + fail))"
+[ $fail -eq 0 ]
