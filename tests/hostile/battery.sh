@@ -41,6 +41,7 @@ cam 1e-3 "" "" "" cam_fx1e-3.json
 cam 60 '"cx": 1e308' "" "" cam_cx1e308.json
 cam 60 '"cx": 1e12' "" "" cam_cx1e12.json
 cam 60 "" 1000000 1000000 cam_huge.json
+cam 30000 "" 40000 30000 cam_40k.json
 { printf 'P2 64 48 255\n'; for i in $(seq 0 3071); do printf '%d ' $((i * 37 % 256)); done; } >"$t/sharp.pgm"
 motion="--imu $t/imu.csv --camera $t/camera.json --exposure-start 10.2 --exposure 0.05"
 "$unshake" simulate "$t/sharp.pgm" -o "$t/photo.png" $motion >/dev/null 2>&1 ||
@@ -71,6 +72,7 @@ run_case() {
   elif [ "${rss:-0}" -gt $budget_kb ]; then class="MEMORY(${rss}kB)"
   elif [ "$sums_before" != "$sums_after" ]; then class="INPUT-CHANGED"
   elif [ $rc -ne 0 ] && [ $rc -ne 2 ]; then class="EXIT($rc)"
+  elif [ $rc -eq 0 ] && [ -n "$must_refuse" ]; then class="ACCEPTED"
   elif [ $rc -eq 2 ]; then
     if [ "$(grep -c '' "$t/err.txt")" -ne 1 ]; then class="MULTILINE"
     elif LC_ALL=C grep -q '[^[:print:]]' "$t/err.txt"; then class="UNPRINTABLE"
@@ -91,7 +93,10 @@ run_case() {
   fi
   [ -n "$verbose" ] && echo "      $(head -c 300 "$t/err.txt" | tr -c '[:print:]' '?')"
   for o in $outputs; do [ -d "$o" ] || rm -f "$o"; done
+  must_refuse=""
 }
+must_refuse=""
+refuse() { must_refuse=1; "$@"; }  # the case must end in a refusal, exit 0 is a failure
 
 O=$t/out.png
 photo() { run_case "$1" "$O ${3:-}" "photo.png imu.csv camera.json ${4:-}" photo "$t/photo.png" -o "$O" $2; }
@@ -101,47 +106,48 @@ m() { echo "--imu $t/${1:-imu.csv} --camera $t/${2:-camera.json} --exposure-star
 run_case "photo: NaN float TIFF" "$O" "nan.tif" photo "$t/nan.tif" -o "$O" $(m)
 run_case "photo: Inf float TIFF" "$O" "inf.tif" photo "$t/inf.tif" -o "$O" $(m)
 run_case "deconvolve: NaN float TIFF" "$O" "nan.tif kernel.csv" deconvolve "$t/nan.tif" --kernel "$t/kernel.csv" -o "$O"
-run_case "photo: 1-bit TIFF bomb" "$O" "bomb1bit.tif" photo "$t/bomb1bit.tif" -o "$O" $(m)
-run_case "deconvolve: 1-bit TIFF bomb" "$O" "bomb1bit.tif" deconvolve "$t/bomb1bit.tif" --kernel "$t/kernel.csv" -o "$O"
-run_case "eval: 1-bit TIFF bomb" "" "bomb1bit.tif photo.png" eval "$t/photo.png" "$t/bomb1bit.tif"
-run_case "photo: 30k x 30k PNG header" "$O" "huge.png" photo "$t/huge.png" -o "$O" $(m)
-run_case "deconvolve: 30k x 30k PNG header" "$O" "huge.png" deconvolve "$t/huge.png" --kernel "$t/kernel.csv" -o "$O"
-run_case "photo: 30k x 30k JPEG header" "$O" "huge.jpg" photo "$t/huge.jpg" -o "$O" $(m)
-run_case "eval: 30k x 30k JPEG header" "" "huge.jpg" eval "$t/photo.png" "$t/huge.jpg"
+refuse run_case "photo: 1-bit TIFF bomb" "$O" "bomb1bit.tif" photo "$t/bomb1bit.tif" -o "$O" $(m)
+refuse run_case "deconvolve: 1-bit TIFF bomb" "$O" "bomb1bit.tif" deconvolve "$t/bomb1bit.tif" --kernel "$t/kernel.csv" -o "$O"
+refuse run_case "eval: 1-bit TIFF bomb" "" "bomb1bit.tif photo.png" eval "$t/photo.png" "$t/bomb1bit.tif"
+refuse run_case "photo: 30k x 30k PNG header" "$O" "huge.png" photo "$t/huge.png" -o "$O" $(m)
+refuse run_case "deconvolve: 30k x 30k PNG header" "$O" "huge.png" deconvolve "$t/huge.png" --kernel "$t/kernel.csv" -o "$O"
+refuse run_case "photo: 30k x 30k JPEG header" "$O" "huge.jpg" photo "$t/huge.jpg" -o "$O" $(m)
+refuse run_case "eval: 30k x 30k JPEG header" "" "huge.jpg" eval "$t/photo.png" "$t/huge.jpg"
 run_case "simulate: 1 x 2e9 PNG header" "$O" "huge_narrow.png" simulate "$t/huge_narrow.png" -o "$O" $(m)
 run_case "photo: truncated PNG" "$O" "truncated.png" photo "$t/truncated.png" -o "$O" $(m)
 # Logs.
-photo "photo: gyro rates 1e200" "$(m imu_1e200.csv)"
-photo "photo: gyro rates 1e308" "$(m imu_1e308.csv)"
+refuse photo "photo: gyro rates 1e200" "$(m imu_1e200.csv)"
+refuse photo "photo: gyro rates 1e308" "$(m imu_1e308.csv)"
 photo "photo: gyro x100" "$(m imu_x100.csv)"
-photo "photo: gyro x1e6" "$(m imu_x1e6.csv)"
+refuse photo "photo: gyro x1e6" "$(m imu_x1e6.csv)"
 photo "photo: gyro x50" "$(m imu_x50.csv)"
-run_case "kernels: gyro x1e6" "$t/k.png" "imu_x1e6.csv" kernels $(m imu_x1e6.csv) -o "$t/k.png"
+refuse run_case "kernels: gyro x1e6" "$t/k.png" "imu_x1e6.csv" kernels $(m imu_x1e6.csv) -o "$t/k.png"
 run_case "simulate: gyro x1e6" "$O" "imu_x1e6.csv" simulate "$t/sharp.pgm" -o "$O" $(m imu_x1e6.csv)
 run_case "photo: /dev/zero as the log" "$O" "photo.png" photo "$t/photo.png" -o "$O" --imu /dev/zero --camera "$t/camera.json" --exposure-start 10.2 --exposure 0.05
-photo "photo: control characters in a log line" "$(m imu_ctrl.csv)"
-photo "photo: a 5 MB log line" "$(m imu_longline.csv)"
+refuse photo "photo: control characters in a log line" "$(m imu_ctrl.csv)"
+refuse photo "photo: a 5 MB log line" "$(m imu_longline.csv)"
 run_case "photo: control characters in a path" "$O" "" photo "$t/no$(printf '\033[2J\n')such.png" -o "$O" $(m)
 # Camera.
-photo "photo: fx 1e308" "$(m imu.csv cam_fx1e308.json)"
+refuse photo "photo: fx 1e308" "$(m imu.csv cam_fx1e308.json)"
 photo "photo: fx 1e12" "$(m imu.csv cam_fx1e12.json)"
 photo "photo: fx 1e-3" "$(m imu.csv cam_fx1e-3.json)"
-photo "photo: cx 1e308" "$(m imu.csv cam_cx1e308.json)"
+refuse photo "photo: cx 1e308" "$(m imu.csv cam_cx1e308.json)"
 photo "photo: cx 1e12" "$(m imu.csv cam_cx1e12.json)"
 photo "photo: camera 1e6 x 1e6" "$(m imu.csv cam_huge.json)"
 run_case "kernels: camera 1e6 x 1e6" "$t/k.png" "cam_huge.json" kernels $(m imu.csv cam_huge.json) -o "$t/k.png"
+refuse run_case "kernels: camera 40000 x 30000, fx 30000" "$t/k.png" "cam_40k.json" kernels $(m imu.csv cam_40k.json) -o "$t/k.png"
 # Flags.
-photo "photo: --gyro-bias 1e308" "$(m) --gyro-bias 1e308,0,0"
+refuse photo "photo: --gyro-bias 1e308" "$(m) --gyro-bias 1e308,0,0"
 photo "photo: --gyro-bias 1e3" "$(m) --gyro-bias 1e3,0,0"
-photo "photo: --exposure-start 1e300" "$(m imu.csv camera.json 1e300)"
-photo "photo: --exposure-start -1e300" "$(m imu.csv camera.json -1e300)"
+refuse photo "photo: --exposure-start 1e300" "$(m imu.csv camera.json 1e300)"
+refuse photo "photo: --exposure-start -1e300" "$(m imu.csv camera.json -1e300)"
 photo "photo: --exposure-start 9.3e9" "$(m imu.csv camera.json 9.3e9)"
 run_case "kernels: --exposure-start 9.3e9" "$t/k.png" "imu.csv" kernels $(m imu.csv camera.json 9.3e9) -o "$t/k.png"
 photo "photo: --depth 1e-9" "$(m) --depth 1e-9 --rotation-centre 0,0.05,-0.25"
 photo "photo: --rotation-centre 1e6,0,0" "$(m) --depth 1 --rotation-centre 1e6,0,0"
 photo "photo: --exposure 1e-300" "$(m imu.csv camera.json 10.2 1e-300)"
 run_case "deconvolve: kernel of denormals" "$O" "photo.png kernel_denormal.csv" deconvolve "$t/photo.png" --kernel "$t/kernel_denormal.csv" -o "$O"
-run_case "deconvolve: --regularization inf" "$O" "photo.png kernel.csv" deconvolve "$t/photo.png" --kernel "$t/kernel.csv" -o "$O" --regularization inf
+refuse run_case "deconvolve: --regularization inf" "$O" "photo.png kernel.csv" deconvolve "$t/photo.png" --kernel "$t/kernel.csv" -o "$O" --regularization inf
 run_case "deconvolve: --regularization nan" "$O" "photo.png kernel.csv" deconvolve "$t/photo.png" --kernel "$t/kernel.csv" -o "$O" --regularization nan
 run_case "deconvolve: --iterations 1e9" "$O" "photo.png kernel.csv" deconvolve "$t/photo.png" --kernel "$t/kernel.csv" -o "$O" --method rl --iterations 1000000000
 run_case "deconvolve: --polish 1e9" "$O" "photo.png kernel.csv" deconvolve "$t/photo.png" --kernel "$t/kernel.csv" -o "$O" --polish 1000000000
@@ -149,26 +155,34 @@ run_case "simulate: --noise inf" "$O" "sharp.pgm" simulate "$t/sharp.pgm" -o "$O
 run_case "sequence: --exposure >> frame interval" "$t/seqout/photo.png $t/seqout/photo2.png" "photo.png photo2.png" sequence "$t/photo.png" "$t/photo2.png" -o "$t/seqout" --frame-interval 0.01 --exposure 100
 run_case "sequence: --exposure 1e4 x frame interval" "$t/seqout/photo.png $t/seqout/photo2.png" "photo.png photo2.png" sequence "$t/photo.png" "$t/photo2.png" -o "$t/seqout" --frame-interval 0.001 --exposure 10
 # Outputs.
-photo "photo: --report equal to the log" "$(m) --report $t/imu.csv"
-photo "photo: --report equal to the depth grid" "$(m) --depth-grid $t/depth.csv --rotation-centre 0,0.05,-0.25 --report $t/depth.csv" "" "depth.csv"
-photo "photo: -o equal to the log" "$(m) -o $t/imu.csv"
-photo "photo: --report equal to -o" "$(m) --report $O"
-photo "photo: --kernels equal to -o" "$(m) --kernels $O"
-photo "photo: --report into a missing folder" "$(m) --report $t/missing/r.json"
-photo "photo: --report onto a folder" "$(m) --report $t/adir"
-photo "photo: --kernels into a missing folder" "$(m) --kernels $t/missing/k.png"
-photo "photo: --kernels onto a folder" "$(m) --kernels $t/adir"
-photo "photo: --kernels x.bmp" "$(m) --kernels $t/k.bmp" "$t/k.bmp"
-photo "photo: --compare x.gif" "$(m) --compare $t/c.gif" "$t/c.gif"
-photo "photo: --compare into a missing folder" "$(m) --compare $t/missing/c.png"
-photo "photo: --compare onto a folder" "$(m) --compare $t/adir"
-run_case "photo: -o onto a folder" "" "photo.png" photo "$t/photo.png" -o "$t/adir" $(m)
-run_case "deconvolve: -o equal to the kernel" "" "photo.png kernel.csv" deconvolve "$t/photo.png" --kernel "$t/kernel.csv" -o "$t/kernel.csv"
-run_case "simulate: -o x.gif" "$t/x.gif" "sharp.pgm" simulate "$t/sharp.pgm" -o "$t/x.gif" $(m)
-run_case "kernels: -o equal to the camera" "" "camera.json" kernels $(m) -o "$t/camera.json"
-run_case "sequence: --report into a missing folder" "$t/seqout/photo.png $t/seqout/photo2.png" "photo.png photo2.png" sequence "$t/photo.png" "$t/photo2.png" -o "$t/seqout" --frame-interval 0.2 --exposure 0.05 --report "$t/missing/r.json"
-run_case "sequence: --report onto a folder" "$t/seqout/photo.png $t/seqout/photo2.png" "photo.png photo2.png" sequence "$t/photo.png" "$t/photo2.png" -o "$t/seqout" --frame-interval 0.2 --exposure 0.05 --report "$t/adir"
-run_case "sequence: -o holding an input" "" "photo.png photo2.png" sequence "$t/photo.png" "$t/photo2.png" -o "$t" --frame-interval 0.2 --exposure 0.05
+refuse photo "photo: --report equal to the log" "$(m) --report $t/imu.csv"
+refuse photo "photo: --report equal to the depth grid" "$(m) --depth-grid $t/depth.csv --rotation-centre 0,0.05,-0.25 --report $t/depth.csv" "" "depth.csv"
+refuse photo "photo: -o equal to the log" "$(m) -o $t/imu.csv"
+refuse photo "photo: --report equal to -o" "$(m) --report $O"
+refuse photo "photo: --kernels equal to -o" "$(m) --kernels $O"
+refuse photo "photo: --report into a missing folder" "$(m) --report $t/missing/r.json"
+refuse photo "photo: --report onto a folder" "$(m) --report $t/adir"
+refuse photo "photo: --kernels into a missing folder" "$(m) --kernels $t/missing/k.png"
+refuse photo "photo: --kernels onto a folder" "$(m) --kernels $t/adir"
+refuse photo "photo: --kernels x.bmp" "$(m) --kernels $t/k.bmp" "$t/k.bmp"
+refuse photo "photo: --compare x.gif" "$(m) --compare $t/c.gif" "$t/c.gif"
+refuse photo "photo: --compare into a missing folder" "$(m) --compare $t/missing/c.png"
+refuse photo "photo: --compare onto a folder" "$(m) --compare $t/adir"
+refuse run_case "photo: -o onto a folder" "" "photo.png" photo "$t/photo.png" -o "$t/adir" $(m)
+refuse run_case "deconvolve: -o equal to the kernel" "" "photo.png kernel.csv" deconvolve "$t/photo.png" --kernel "$t/kernel.csv" -o "$t/kernel.csv"
+refuse run_case "simulate: -o x.gif" "$t/x.gif" "sharp.pgm" simulate "$t/sharp.pgm" -o "$t/x.gif" $(m)
+refuse run_case "kernels: -o equal to the camera" "" "camera.json" kernels $(m) -o "$t/camera.json"
+refuse run_case "sequence: --report into a missing folder" "$t/seqout/photo.png $t/seqout/photo2.png" "photo.png photo2.png" sequence "$t/photo.png" "$t/photo2.png" -o "$t/seqout" --frame-interval 0.2 --exposure 0.05 --report "$t/missing/r.json"
+refuse run_case "sequence: --report onto a folder" "$t/seqout/photo.png $t/seqout/photo2.png" "photo.png photo2.png" sequence "$t/photo.png" "$t/photo2.png" -o "$t/seqout" --frame-interval 0.2 --exposure 0.05 --report "$t/adir"
+refuse run_case "sequence: -o holding an input" "" "photo.png photo2.png" sequence "$t/photo.png" "$t/photo2.png" -o "$t" --frame-interval 0.2 --exposure 0.05
+refuse run_case "kernels: --report equal to the log" "$t/k.png" "imu.csv" kernels $(m) -o "$t/k.png" --report "$t/imu.csv"
+refuse run_case "kernels: --report into a missing folder" "$t/k.png" "imu.csv" kernels $(m) -o "$t/k.png" --report "$t/missing/r.json"
+refuse run_case "kernels: --report onto a folder" "$t/k.png" "imu.csv" kernels $(m) -o "$t/k.png" --report "$t/adir"
+refuse run_case "kernels: --report equal to -o" "" "imu.csv" kernels $(m) -o "$t/k.png" --report "$t/k.png"
+refuse run_case "deconvolve: -o onto a folder" "" "photo.png kernel.csv" deconvolve "$t/photo.png" --kernel "$t/kernel.csv" -o "$t/adir"
+refuse run_case "simulate: -o equal to the log" "" "imu.csv sharp.pgm" simulate "$t/sharp.pgm" -o "$t/imu.csv" $(m)
+ln -sf "$t/imu.csv" "$t/link.png"
+refuse run_case "simulate: -o a symlink to the log" "" "imu.csv sharp.pgm" simulate "$t/sharp.pgm" -o "$t/link.png" $(m)
 # Real data, when there.
 dg=$data/deepgyro/test_inputs
 if [ -d "$dg" ]; then :; fi

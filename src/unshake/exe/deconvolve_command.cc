@@ -4,6 +4,7 @@
 
 #include "unshake/exe/commands.h"
 #include "unshake/exe/common.h"
+#include "unshake/exe/output_checks.h"
 #include "unshake/image/image_io.h"
 #include "unshake/kernel/kernel_io.h"
 #include "unshake/restore/deconvolve.h"
@@ -20,7 +21,7 @@ struct DeconvolveArgs {
 };
 
 void RunDeconvolve(const DeconvolveArgs& a) {
-  CheckOutput(a.output, {a.input, a.kernel});
+  CheckImageOutputPath(a.output, {a.input, a.kernel});
   DeconvOptions options;
   options.method = ParseDeconvMethod(a.method);
   options.noise_sigma = a.noise;

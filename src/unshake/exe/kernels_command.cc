@@ -3,10 +3,12 @@
 
 #include "unshake/exe/commands.h"
 #include "unshake/exe/common.h"
+#include "unshake/exe/output_checks.h"
 #include "unshake/image/image_io.h"
 #include "unshake/kernel/kernel_draw.h"
 #include "unshake/pipeline/photo_pipeline.h"
 #include "unshake/sensor/imu_readers.h"
+#include "unshake/util/staged_outputs.h"
 
 namespace unshake::cli {
 
@@ -18,7 +20,10 @@ struct KernelsArgs {
 };
 
 void RunKernels(const KernelsArgs& a) {
-  CheckOutput(a.output, {a.photo, a.exposure.imu, a.exposure.camera, a.translation.depth_grid});
+  const auto& x = a.exposure;
+  CheckImageOutputPath(a.output, {a.photo, x.imu, x.camera, a.translation.depth_grid});
+  if (!a.report.empty()) CheckOutputPath(a.report, {a.photo, x.imu, x.camera, a.translation.depth_grid});
+  RequireDistinctOutputs({a.output, a.report});
   PhotoOptions options;
   options.camera = a.exposure.LoadCamera();
   options.exposure = a.exposure.MakeExposure(options.camera);
@@ -30,8 +35,15 @@ void RunKernels(const KernelsArgs& a) {
     options.camera = CameraForImage(options.camera, background.cols, background.rows);
   }
   const KernelField field = PhotoKernelField(log, options);
-  WriteImage(a.output, DrawKernelField(field, background));
-  if (!a.report.empty()) WriteJson(a.report, DescribeKernelField(field));
+  StagedOutputs outputs;  // both or neither
+  outputs.Stage(a.output, [&](const std::filesystem::path& temp) {
+    WriteImage(temp, DrawKernelField(field, background));
+  });
+  if (!a.report.empty()) {
+    outputs.Stage(a.report,
+                  [&](const std::filesystem::path& temp) { WriteJson(temp, DescribeKernelField(field)); });
+  }
+  outputs.Commit();
 }
 }  // namespace
 

@@ -8,6 +8,7 @@
 
 #include "unshake/exe/commands.h"
 #include "unshake/exe/common.h"
+#include "unshake/exe/error_line.h"
 #include "unshake/image/mat_allocator.h"
 
 static bool IsCommand(const CLI::App& app, const std::string& name) {
@@ -15,6 +16,13 @@ static bool IsCommand(const CLI::App& app, const std::string& name) {
     if (sub->get_name() == name) return true;
   }
   return false;
+}
+
+// One line, whatever the message holds (paths and log text may hold control characters).
+static int PrintError(const char* what) {
+  unshake::cli::EndProgress();
+  std::fprintf(stderr, "unshake: error: %s\n", unshake::cli::PrintableErrorLine(what).c_str());
+  return 2;
 }
 
 int main(int argc, char** argv) {
@@ -36,7 +44,8 @@ int main(int argc, char** argv) {
   unshake::cli::AddVideoCommand(app);
   // CLI11 would report a missing subcommand; name the unknown word instead.
   if (argc > 1 && argv[1][0] != '-' && !IsCommand(app, argv[1])) {
-    std::fprintf(stderr, "unshake: error: unknown command \"%s\" (see unshake --help)\n", argv[1]);
+    std::fprintf(stderr, "unshake: error: unknown command \"%s\" (see unshake --help)\n",
+                 unshake::cli::PrintableErrorLine(argv[1]).c_str());
     return 2;
   }
   try {
@@ -46,13 +55,13 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    unshake::cli::EndProgress();
-    std::fprintf(stderr, "unshake: error: %s\n", e.what());
-    return 2;
+    return PrintError(e.what());
+  } catch (const std::bad_alloc&) {
+    return PrintError("out of memory (the input asks for more than this machine has)");
   } catch (const std::exception& e) {
-    unshake::cli::EndProgress();
-    std::fprintf(stderr, "unshake: error: %s\n", e.what());
-    return 2;
+    return PrintError(e.what());
+  } catch (...) {
+    return PrintError("unexpected failure");
   }
   return 0;
 }

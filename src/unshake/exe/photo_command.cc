@@ -5,6 +5,7 @@
 
 #include "unshake/exe/commands.h"
 #include "unshake/exe/common.h"
+#include "unshake/exe/output_checks.h"
 #include "unshake/image/image_io.h"
 #include "unshake/image/montage.h"
 #include "unshake/image/photo_metadata.h"
@@ -13,6 +14,7 @@
 #include "unshake/sensor/imu_readers.h"
 #include "unshake/util/atomic_file.h"
 #include "unshake/util/errors.h"
+#include "unshake/util/staged_outputs.h"
 
 namespace unshake::cli {
 
@@ -33,11 +35,19 @@ struct PhotoArgs {
   bool fuse_gyro_bias = false;    // --fuse-gyro-bias
 };
 
+// Every output against every input and every other output, before any work.
+void CheckPhotoOutputs(const PhotoArgs& a) {
+  const auto& x = a.exposure;
+  const std::string& grid = a.translation.depth_grid;
+  CheckImageOutputPath(a.output, {a.input, x.imu, x.camera, grid});
+  if (!a.report.empty()) CheckOutputPath(a.report, {a.input, x.imu, x.camera, grid});
+  if (!a.kernels.empty()) CheckImageOutputPath(a.kernels, {a.input, x.imu, x.camera, grid});
+  if (!a.compare.empty()) CheckImageOutputPath(a.compare, {a.input, x.imu, x.camera, grid});
+  RequireDistinctOutputs({a.output, a.report, a.kernels, a.compare});
+}
+
 void RunPhoto(PhotoArgs a) {
-  CheckOutput(a.output, {a.input, a.exposure.imu, a.exposure.camera, a.translation.depth_grid});
-  if (!a.report.empty()) CheckOutput(a.report, {a.input, a.exposure.imu, a.exposure.camera});
-  if (!a.kernels.empty()) CheckOutput(a.kernels, {a.input, a.exposure.imu, a.exposure.camera});
-  if (!a.compare.empty()) CheckOutput(a.compare, {a.input, a.exposure.imu, a.exposure.camera});
+  CheckPhotoOutputs(a);
   PhotoOptions options;
   options.deconv.method = ParseDeconvMethod(a.method);
   options.deconv.noise_sigma = a.noise;
@@ -80,7 +90,9 @@ void RunPhoto(PhotoArgs a) {
   // The deblurred photo keeps the input's EXIF, IPTC, XMP and ICC profile.
   // Metadata Exiv2 cannot write is not a reason to lose the photo: it is written without, and
   // the warning says so.
-  WriteAtomically(a.output, [&](const std::filesystem::path& temp) {
+  // All outputs or none: each is staged, and renamed into place once all are written.
+  StagedOutputs outputs;
+  outputs.Stage(a.output, [&](const std::filesystem::path& temp) {
     WriteImage(temp, result.latent, {.bit_depth = 8, .linear = a.linear});
     try {
       CopyPhotoMetadata(a.input, temp);
@@ -92,16 +104,24 @@ void RunPhoto(PhotoArgs a) {
   });
   if (!a.kernels.empty() || !a.compare.empty()) {
     const cv::Mat drawn = DrawKernelField(result.field, blurred);
-    if (!a.kernels.empty()) WriteImage(a.kernels, drawn);
-    if (!a.compare.empty()) WriteImage(a.compare, SideBySide({blurred, result.latent, drawn}));
+    if (!a.kernels.empty()) {
+      outputs.Stage(a.kernels, [&](const std::filesystem::path& temp) { WriteImage(temp, drawn); });
+    }
+    if (!a.compare.empty()) {
+      outputs.Stage(a.compare, [&](const std::filesystem::path& temp) {
+        WriteImage(temp, SideBySide({blurred, result.latent, drawn}));
+      });
+    }
   }
   if (!a.report.empty()) {
     result.report["input"] = a.input;
     result.report["timing"] = {{"exposure_s", options.exposure.duration_ns * 1e-9},
                                {"exposure_source", exposure_source}};
     result.report["output"] = a.output;
-    WriteJson(a.report, result.report);
+    outputs.Stage(a.report,
+                  [&](const std::filesystem::path& temp) { WriteJson(temp, result.report); });
   }
+  outputs.Commit();
   for (const auto& w : result.warnings) std::fprintf(stderr, "unshake: warning: %s\n", w.c_str());
 }
 }  // namespace

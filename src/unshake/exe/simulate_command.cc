@@ -3,6 +3,7 @@
 
 #include "unshake/exe/commands.h"
 #include "unshake/exe/common.h"
+#include "unshake/exe/output_checks.h"
 #include "unshake/image/image_io.h"
 #include "unshake/pipeline/photo_pipeline.h"
 #include "unshake/sensor/imu_readers.h"
@@ -21,7 +22,7 @@ struct SimulateArgs {
 };
 
 void RunSimulate(const SimulateArgs& a) {
-  CheckOutput(a.output, {a.input, a.exposure.imu, a.exposure.camera, a.translation.depth_grid});
+  CheckImageOutputPath(a.output, {a.input, a.exposure.imu, a.exposure.camera, a.translation.depth_grid});
   const Camera camera = a.exposure.LoadCamera();
   PhotoOptions photo;  // the motion is the photo pipeline's, so kernels match the simulation
   photo.exposure = a.exposure.MakeExposure(camera);

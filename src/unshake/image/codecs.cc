@@ -18,6 +18,22 @@ namespace unshake {
 
 namespace {
 
+// The largest image decoded, checked from the header before any pixel is allocated: restoring
+// takes ~40 bytes a pixel, so 64 MP is what fits the 4 GB a run may use (and above any phone
+// or camera photo that unshake restores). A forged header (a 30k x 30k PNG, a 1-bit TIFF bomb)
+// would otherwise take gigabytes before its data is found missing.
+constexpr uint64_t kMaxDecodedPixels = 64'000'000;
+
+// False if a w x h image may be decoded, else true with why in `why` (a plain buffer: the
+// decoders' setjmp functions may hold no C++ objects).
+bool Oversize(uint64_t w, uint64_t h, char* why, std::size_t why_size) {
+  if (w * h <= kMaxDecodedPixels && w <= (1u << 20) && h <= (1u << 20)) return false;
+  std::snprintf(why, why_size, "%llu x %llu px is over the limit of %llu MP",
+                static_cast<unsigned long long>(w), static_cast<unsigned long long>(h),
+                static_cast<unsigned long long>(kMaxDecodedPixels / 1'000'000));
+  return true;
+}
+
 // libpng and libjpeg report errors by longjmp. Every function that calls setjmp below keeps
 // its C++ objects in the caller and writes them only through pointers, so the jump skips no
 // destructor and leaves no stale register copy.
@@ -52,6 +68,11 @@ bool ReadPngInto(std::FILE* f, png_structp png, png_infop info, cv::Mat* out,
   if (setjmp(png_jmpbuf(png))) return false;
   png_init_io(png, f);
   png_read_info(png, info);
+  char oversize[128];
+  if (Oversize(png_get_image_width(png, info), png_get_image_height(png, info), oversize,
+               sizeof oversize)) {
+    png_error(png, oversize);  // (returns through setjmp)
+  }
   const int color = png_get_color_type(png, info), depth = png_get_bit_depth(png, info);
   if (color == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(png);
   if (color == PNG_COLOR_TYPE_GRAY && depth < 8) png_set_expand_gray_1_2_4_to_8(png);
@@ -182,6 +203,7 @@ bool ReadJpegInto(std::FILE* f, jpeg_decompress_struct* d, JpegError* err, cv::M
   jpeg_create_decompress(d);
   jpeg_stdio_src(d, f);
   jpeg_read_header(d, TRUE);
+  if (Oversize(d->image_width, d->image_height, err->text, sizeof err->text)) return false;
   const bool cmyk = d->jpeg_color_space == JCS_CMYK || d->jpeg_color_space == JCS_YCCK;
   d->out_color_space = d->num_components == 1 ? JCS_GRAYSCALE : cmyk ? JCS_CMYK : JCS_EXT_BGR;
   jpeg_start_decompress(d);
@@ -328,6 +350,8 @@ cv::Mat ReadTiff(const std::filesystem::path& path) {
   TIFFGetFieldDefaulted(t, TIFFTAG_PLANARCONFIG, &planar);
   TIFFGetField(t, TIFFTAG_PHOTOMETRIC, &photometric);
   if (width == 0 || height == 0) throw IoError(path.string(), "empty TIFF");
+  char oversize[128];
+  if (Oversize(width, height, oversize, sizeof oversize)) throw IoError(path.string(), oversize);
   const bool gray = photometric == PHOTOMETRIC_MINISBLACK && spp >= 1 && spp <= 2;
   const bool rgb = photometric == PHOTOMETRIC_RGB && spp >= 3;
   const bool plain = !TIFFIsTiled(t) && planar == PLANARCONFIG_CONTIG && (gray || rgb) &&

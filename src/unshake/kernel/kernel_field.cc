@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 
+#include "unshake/kernel/blur_limits.h"
 #include "unshake/kernel/psf.h"
 #include "unshake/util/errors.h"
 
@@ -87,6 +89,12 @@ cv::Size ChooseTileGrid(const CameraMotion& motion, const Camera& camera, const 
           PixelTrajectory(motion, camera, exposure, {i * sx, j * sy}, kSamples);
     }
   }
+  // The blur's size bounds every allocation below: check it before any kernel is made.
+  double extent_px = 0;
+  for (const Trajectory& probe : probes) {
+    RequireBlurWithinLimits(probe);
+    extent_px = std::max(extent_px, probe.MaxExtentPx());
+  }
   double gx = 0, gy = 0;  // px of trajectory difference per px of image
   for (int j = 0; j < kProbes; ++j) {
     for (int i = 0; i < kProbes; ++i) {
@@ -107,7 +115,37 @@ cv::Size ChooseTileGrid(const CameraMotion& motion, const Camera& camera, const 
     const int by_size = std::max(1, extent / options.min_tile_px);
     return std::clamp(needed, 1, std::min(options.max_tiles_per_axis, by_size));
   };
-  return {count(gx, camera.width, options.tiles_x), count(gy, camera.height, options.tiles_y)};
+  const cv::Size grid(count(gx, camera.width, options.tiles_x),
+                      count(gy, camera.height, options.tiles_y));
+  RequireKernelFieldWithinBudget(grid.area(), extent_px);
+  return grid;
+}
+
+// The kernels of tile row `ty`: tiles of one row share their exposure window, so they share the
+// warps of each sample time.
+static void BuildKernelRow(const CameraMotion& motion, const Camera& camera,
+                           const Exposure& exposure, const KernelFieldOptions& options,
+                           const KernelField& layout, int ty, int tiles_x,
+                           std::vector<cv::Mat>& kernels) {
+    constexpr int kProbe = 64;
+    const double y = layout.TileCentre(0, ty).y();
+    const std::vector<RowWarp> probe = RowWarps(motion, camera, exposure, y, kProbe);
+    // Each tile sees the scene at its own depth (translation only).
+    auto inverse_depth = [&](int tx) {
+      return WarpInverseDepth(motion, camera, layout.TileCentre(tx, ty));
+    };
+    double step = 0;
+    for (int tx = 0; tx < tiles_x; ++tx) {
+      step = std::max(
+          step, WarpTrajectory(probe, layout.TileCentre(tx, ty), inverse_depth(tx)).MaxStepPx());
+    }
+    const int samples = DenseSampleCount(kProbe, step, options.max_sample_step_px);
+    const std::vector<RowWarp> warps =
+        samples == kProbe ? probe : RowWarps(motion, camera, exposure, y, samples);
+    for (int tx = 0; tx < tiles_x; ++tx) {
+      kernels[ty * tiles_x + tx] =
+          RasterizePsf(WarpTrajectory(warps, layout.TileCentre(tx, ty), inverse_depth(tx)));
+    }
 }
 
 KernelField BuildKernelField(const CameraMotion& motion, const Camera& camera,
@@ -119,29 +157,19 @@ KernelField BuildKernelField(const CameraMotion& motion, const Camera& camera,
   // Only the geometry is needed to place tile centres.
   const KernelField layout(camera.width, camera.height, grid.width, grid.height,
                            std::vector<cv::Mat>(grid.area(), cv::Mat::ones(1, 1, CV_32F)));
-  // Tiles of one row share their exposure window, so they share the warps of each sample time.
+  // An exception must not leave an OpenMP region (it would abort): the first is kept and
+  // rethrown after the loop.
+  std::exception_ptr failure;
 #pragma omp parallel for schedule(dynamic)
   for (int ty = 0; ty < grid.height; ++ty) {
-    constexpr int kProbe = 64;
-    const double y = layout.TileCentre(0, ty).y();
-    const std::vector<RowWarp> probe = RowWarps(motion, camera, exposure, y, kProbe);
-    // Each tile sees the scene at its own depth (translation only).
-    auto inverse_depth = [&](int tx) {
-      return WarpInverseDepth(motion, camera, layout.TileCentre(tx, ty));
-    };
-    double step = 0;
-    for (int tx = 0; tx < grid.width; ++tx) {
-      step = std::max(
-          step, WarpTrajectory(probe, layout.TileCentre(tx, ty), inverse_depth(tx)).MaxStepPx());
-    }
-    const int samples = DenseSampleCount(kProbe, step, options.max_sample_step_px);
-    const std::vector<RowWarp> warps =
-        samples == kProbe ? probe : RowWarps(motion, camera, exposure, y, samples);
-    for (int tx = 0; tx < grid.width; ++tx) {
-      kernels[ty * grid.width + tx] =
-          RasterizePsf(WarpTrajectory(warps, layout.TileCentre(tx, ty), inverse_depth(tx)));
+    try {
+      BuildKernelRow(motion, camera, exposure, options, layout, ty, grid.width, kernels);
+    } catch (...) {
+#pragma omp critical(unshake_kernel_field_failure)
+      if (!failure) failure = std::current_exception();
     }
   }
+  if (failure) std::rethrow_exception(failure);
   return KernelField(camera.width, camera.height, grid.width, grid.height, std::move(kernels));
 }
 

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "unshake/kernel/blur_limits.h"
 #include "unshake/util/errors.h"
 
 namespace unshake {
@@ -10,6 +11,7 @@ cv::Mat RasterizePsf(const Trajectory& trajectory) {
   Require(!trajectory.displacement_px.empty() &&
               trajectory.weight.size() == trajectory.displacement_px.size(),
           "trajectory must have displacements and one weight each");
+  RequireBlurWithinLimits(trajectory);  // before the kernel's size follows from it
   const int radius = static_cast<int>(std::ceil(trajectory.MaxExtentPx())) + 1;
   const int size = 2 * radius + 1;
   cv::Mat k = cv::Mat::zeros(size, size, CV_64F);

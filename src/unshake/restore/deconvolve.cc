@@ -47,6 +47,8 @@ void DeconvOptions::Validate() const {
   Require(std::isnan(noise_sigma) == false, "deconvolution: noise sigma is NaN");
   Require(noise_sigma < 0.5, "deconvolution: noise sigma must be below 0.5 (images are in [0,1])");
   Require(!std::isnan(regularization), "deconvolution: regularization is NaN");
+  Require(regularization < 0 || regularization <= 1e6,
+          "deconvolution: regularization must be below 0 (automatic) or in [0, 1e6]");
   Require(iterations >= 0 && iterations <= 10000,
           "deconvolution: iterations must be in [0, 10000]");
   Require(hl_alpha > 0 && hl_alpha <= 1, "deconvolution: hyper-Laplacian alpha must be in (0, 1]");
@@ -181,6 +183,8 @@ DeconvResult DeconvolveField(const cv::Mat& blurred, const KernelField& field,
           "deconvolution needs a CV_32FC1 or CV_32FC3 image");
   Require(blurred.cols == field.width() && blurred.rows == field.height(),
           "kernel field size differs from the image size");
+  // NaN or infinity would spread through every FFT window (and past the windows' bounds).
+  Require(cv::checkRange(blurred), "deconvolution: the image holds NaN or infinite values");
   DeconvSummary summary;
   summary.noise_sigma =
       options.noise_sigma >= 0 ? options.noise_sigma : EstimateNoiseSigma(blurred);

@@ -1,0 +1,24 @@
+// Limits on the blur a motion may cause, checked before any kernel is rasterized: a gyro log in
+// the wrong units, an absurd focal length or bias would otherwise ask for kernels of gigabytes.
+#pragma once
+
+#include <cstddef>
+
+#include "unshake/kernel/trajectory.h"
+
+namespace unshake {
+
+// The longest blur (from the kernel's centre, px) unshake restores. DeepGyro's real captures
+// reach ~120 px; past this the deconvolution windows alone would take gigabytes per thread.
+constexpr double kMaxBlurExtentPx = 1000;
+// The memory all of a kernel field's kernels may take.
+constexpr std::size_t kKernelFieldBudgetBytes = std::size_t{1} << 30;
+
+// Throws std::invalid_argument, naming the extent and the limit, unless every displacement of
+// `trajectory` is finite and within kMaxBlurExtentPx.
+void RequireBlurWithinLimits(const Trajectory& trajectory);
+
+// Throws std::invalid_argument unless `tiles` kernels of `extent_px` fit kKernelFieldBudgetBytes.
+void RequireKernelFieldWithinBudget(int tiles, double extent_px);
+
+}  // namespace unshake
