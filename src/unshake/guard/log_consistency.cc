@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <stdexcept>
 
 #include "unshake/calib/blur_objective.h"
 
@@ -12,7 +14,15 @@ LogConsistency CheckLogConsistency(const cv::Mat& blurred, const ImuLog& log, co
                                    const Exposure& exposure, const Eigen::Vector3d& gyro_bias_rad_s,
                                    const LogConsistencyOptions& options) {
   LogConsistency r;
-  const BlurObjective objective(blurred, log, camera, exposure);
+  // A photo with no patch to score (a bright sky, a tiny photo) is not measured: the guard
+  // then does not keep the input, and the photo is restored.
+  std::unique_ptr<BlurObjective> made;
+  try {
+    made = std::make_unique<BlurObjective>(blurred, log, camera, exposure);
+  } catch (const std::invalid_argument&) {
+    return r;
+  }
+  const BlurObjective& objective = *made;
   if (objective.patches() == 0) return r;
   MotionParameters p;
   p.time_offset_ns = camera.time_offset_ns;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <future>
+#include <optional>
 #include <sstream>
 
 #include "unshake/calib/kernel_refinement.h"
@@ -157,6 +158,79 @@ nlohmann::json CalibrateRotationCentre(const cv::Mat& blurred, const ImuLog& log
           {"cost_rotation_only", e.cost_rotation_only},
           {"applied", apply}};
 }
+// Where calibration cannot run, the photo is restored with the given values and the report and
+// a warning say why: calibration never ends a job (issue 16).
+PhotoResult DeblurUncalibrated(const cv::Mat& blurred, const ImuLog& log,
+                               const PhotoOptions& options, const std::string& why) {
+  PhotoOptions given = options;
+  given.calibrate = false;
+  PhotoResult result = DeblurPhoto(blurred, log, given);
+  const std::string warning = "calibration skipped (" + why + "): restored with the given values";
+  result.warnings.push_back(warning);
+  result.report["warnings"].push_back(warning);
+  result.report["calibration"] = {{"applied", false},
+                                  {"skipped", why},
+                                  {"calibrated", options.calibration.targets.ToString()}};
+  return result;
+}
+
+// Calibrates from the photo, then deblurs with the calibrated values.
+PhotoResult DeblurCalibrated(const cv::Mat& blurred, const ImuLog& log,
+                             const PhotoOptions& options) {
+  ReportProgress(options.progress, "calibration", 0);
+  std::optional<OnlineCalibrationResult> calibration;
+  try {
+    calibration = CalibrateOnline(blurred, log, options.camera, options.exposure,
+                                  options.gyro_bias_rad_s, options.calibration);
+  } catch (const std::bad_alloc&) {
+    throw;
+  } catch (const std::exception& e) {  // (too small, no texture, a failed search)
+    return DeblurUncalibrated(blurred, log, options, e.what());
+  }
+  const OnlineCalibrationResult& c = *calibration;
+  ReportProgress(options.progress, "calibration", 1);
+  PhotoOptions calibrated = options;
+  calibrated.calibrate = false;
+  calibrated.camera = c.camera;
+  calibrated.exposure = c.exposure;
+  calibrated.gyro_bias_rad_s = c.gyro_bias_rad_s;
+  nlohmann::json centre;
+  if (options.calibration.targets.rotation_centre) {
+    try {
+      centre = CalibrateRotationCentre(blurred, log, calibrated);
+    } catch (const std::bad_alloc&) {
+      throw;
+    } catch (const std::exception& e) {  // the rotation centre stays as given
+      centre = {{"applied", false}, {"skipped", e.what()}};
+    }
+  }
+  PhotoResult result = DeblurPhoto(blurred, log, calibrated);
+  const Eigen::Vector3d& b = c.gyro_bias_rad_s;
+  const Eigen::Vector3d& eb = c.estimated_gyro_bias_rad_s;
+  const Eigen::Vector3d& lb = c.summary.log_bias;
+  result.report["calibration"] = {{"time_offset_s", c.camera.time_offset_ns * 1e-9},
+                                  {"gyro_bias_rad_s", {b.x(), b.y(), b.z()}},
+                                  {"readout_s", c.exposure.readout_ns * 1e-9},
+                                  {"confidence", c.confidence},
+                                  {"applied", c.applied},
+                                  {"decision", c.summary.decision},
+                                  {"calibrated", options.calibration.targets.ToString()},
+                                  {"estimate",
+                                   {{"time_offset_s", c.estimated_time_offset_ns * 1e-9},
+                                    {"gyro_bias_rad_s", {eb.x(), eb.y(), eb.z()}},
+                                    {"readout_s", c.estimated_readout_ns * 1e-9}}},
+                                  {"evaluations", c.summary.evaluations},
+                                  {"patches", c.summary.patches},
+                                  {"log_bias",
+                                   {{"rad_s", {lb.x(), lb.y(), lb.z()}},
+                                    {"searched", c.summary.log_bias_searched},
+                                    {"chosen", c.summary.log_bias_chosen}}},
+                                  {"valley_shift_s", c.summary.valley_shift_ms * 1e-3},
+                                  {"reblur_cost_change", c.summary.reblur_cost_change}};
+  result.report["seconds"]["calibration"] = c.summary.seconds;
+  if (!centre.is_null()) result.report["calibration"]["rotation_centre"] = centre;
+  return result;
+}
 }  // namespace
 
 PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOptions& options) {
@@ -176,48 +250,7 @@ PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOp
                                   {"magnetometer", !log.mag_ut().empty()}};
     return result;
   }
-  if (options.calibrate) {  // calibrate, then deblur with the calibrated values
-    ReportProgress(options.progress, "calibration", 0);
-    const OnlineCalibrationResult c =
-        CalibrateOnline(blurred, log, options.camera, options.exposure, options.gyro_bias_rad_s,
-                        options.calibration);
-    ReportProgress(options.progress, "calibration", 1);
-    PhotoOptions calibrated = options;
-    calibrated.calibrate = false;
-    calibrated.camera = c.camera;
-    calibrated.exposure = c.exposure;
-    calibrated.gyro_bias_rad_s = c.gyro_bias_rad_s;
-    nlohmann::json centre;
-    if (options.calibration.targets.rotation_centre) {
-      centre = CalibrateRotationCentre(blurred, log, calibrated);
-    }
-    PhotoResult result = DeblurPhoto(blurred, log, calibrated);
-    const Eigen::Vector3d& b = c.gyro_bias_rad_s;
-    const Eigen::Vector3d& eb = c.estimated_gyro_bias_rad_s;
-    const Eigen::Vector3d& lb = c.summary.log_bias;
-    result.report["calibration"] = {{"time_offset_s", c.camera.time_offset_ns * 1e-9},
-                                    {"gyro_bias_rad_s", {b.x(), b.y(), b.z()}},
-                                    {"readout_s", c.exposure.readout_ns * 1e-9},
-                                    {"confidence", c.confidence},
-                                    {"applied", c.applied},
-                                    {"decision", c.summary.decision},
-                                    {"calibrated", options.calibration.targets.ToString()},
-                                    {"estimate",
-                                     {{"time_offset_s", c.estimated_time_offset_ns * 1e-9},
-                                      {"gyro_bias_rad_s", {eb.x(), eb.y(), eb.z()}},
-                                      {"readout_s", c.estimated_readout_ns * 1e-9}}},
-                                    {"evaluations", c.summary.evaluations},
-                                    {"patches", c.summary.patches},
-                                    {"log_bias",
-                                     {{"rad_s", {lb.x(), lb.y(), lb.z()}},
-                                      {"searched", c.summary.log_bias_searched},
-                                      {"chosen", c.summary.log_bias_chosen}}},
-                                    {"valley_shift_s", c.summary.valley_shift_ms * 1e-3},
-                                    {"reblur_cost_change", c.summary.reblur_cost_change}};
-    result.report["seconds"]["calibration"] = c.summary.seconds;
-    if (!centre.is_null()) result.report["calibration"]["rotation_centre"] = centre;
-    return result;
-  }
+  if (options.calibrate) return DeblurCalibrated(blurred, log, options);
   StageTimer timer;
   PhotoResult result;
   timer.Start("kernels");
@@ -240,12 +273,20 @@ PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOp
   nlohmann::json refinement;
   if (options.refine) {  // the kernels restored with, refined from the photo (calib/kernel_refinement.h)
     timer.Start("refinement");
-    const KernelRefinementResult r = RefineKernelField(blurred, motion, options.camera, options.exposure,
-                                                       restore_field, options.refinement);
-    restore_field = r.field;
-    refinement = {{"tiles", r.summary.tiles}, {"refined", r.summary.refined},
-                  {"regions", r.summary.regions}, {"weight_change", r.summary.weight_change},
-                  {"mean_cost_change", r.summary.mean_cost_change}};
+    try {
+      const KernelRefinementResult r = RefineKernelField(
+          blurred, motion, options.camera, options.exposure, restore_field, options.refinement);
+      restore_field = r.field;
+      refinement = {{"tiles", r.summary.tiles}, {"refined", r.summary.refined},
+                    {"regions", r.summary.regions}, {"weight_change", r.summary.weight_change},
+                    {"mean_cost_change", r.summary.mean_cost_change}};
+    } catch (const std::bad_alloc&) {
+      throw;
+    } catch (const std::exception& e) {  // refinement never ends a job: the gyro's kernels stay
+      refinement = {{"applied", false}, {"skipped", e.what()}};
+      result.warnings.push_back(std::string("refinement skipped (") + e.what() +
+                                "): restored with the gyro's kernels");
+    }
   }
   // The guard decides before restoring (guard/guard.h): a blur too small to restore, or a log
   // that does not explain the photo, leaves the input as it is.
