@@ -146,6 +146,16 @@ TEST_F(HostileInputs, AbsurdMotionIsRefusedBeforeAnyKernel) {
                 "over the limit", {kernels});
 }
 
+// A nanosecond time typed as seconds (DeepGyro's 767767659000) overflowed the clock arithmetic
+// and walked past the log's end (segfault).
+TEST_F(HostileInputs, ExposureTimeOutOfTheClocksRangeIsRefused) {
+  const std::string camera =
+      Write("offset.json", R"({"width": 64, "height": 48, "fx": 60, "time_offset_s": 0.02})");
+  ExpectRefused("photo " + photo_ + " -o " + Out() + " --imu " + imu_ + " --camera " + camera +
+                    " --exposure-start 767767659000 --exposure 0.05",
+                "out of range", {Out()});
+}
+
 // A forged header must be refused before its pixels are allocated (a 1-bit TIFF bomb took 6 GB).
 TEST_F(HostileInputs, ForgedImageSizeIsRefusedBeforeDecoding) {
   const std::string bomb = Write("bomb.tif", Tiff(200000, 200000, 1, 1, std::string(64, '\0')));

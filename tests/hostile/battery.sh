@@ -183,9 +183,24 @@ refuse run_case "deconvolve: -o onto a folder" "" "photo.png kernel.csv" deconvo
 refuse run_case "simulate: -o equal to the log" "" "imu.csv sharp.pgm" simulate "$t/sharp.pgm" -o "$t/imu.csv" $(m)
 ln -sf "$t/imu.csv" "$t/link.png"
 refuse run_case "simulate: -o a symlink to the log" "" "imu.csv sharp.pgm" simulate "$t/sharp.pgm" -o "$t/link.png" $(m)
-# Real data, when there.
-dg=$data/deepgyro/test_inputs
-if [ -d "$dg" ]; then :; fi
+# Gyroflow .gcsv with an absurd gyro scale.
+{
+  printf 'GYROFLOW IMU LOG\ntscale,1\ngscale,1e300\nt,gx,gy,gz\n'
+  for i in $(seq 0 200); do printf '%.3f,1,2,1\n' "$(echo "10 + $i*0.005" | bc -l)"; done
+} >"$t/huge_gscale.gcsv"
+refuse photo "photo: .gcsv gscale 1e300" "$(m huge_gscale.gcsv)"
+# Real data, when there: DeepGyro's Shield tablet with a nanosecond time typed as seconds.
+dg=$data/deepgyro/raw_shield_tablet
+if [ -f "$dg/images/0003.jpg" ]; then
+  echo '{"width": 1920, "height": 1080, "fx": 1500, "readout_s": 0.03, "time_offset_s": 0.0176}' \
+    >"$t/shield.json"
+  refuse run_case "photo: DeepGyro, --exposure-start 767767659000 (ns as s)" "$O" "shield.json" \
+    photo "$dg/images/0003.jpg" -o "$O" --imu "$dg/imu/imu.txt" --camera "$t/shield.json" \
+    --exposure-start 767767659000 --exposure 0.02
+  refuse run_case "photo: DeepGyro, --report equal to the log" "$O" "shield.json" \
+    photo "$dg/images/0003.jpg" -o "$O" --imu "$dg/imu/imu.txt" --camera "$t/shield.json" \
+    --exposure-start 767.767659 --exposure 0.02 --report "$dg/imu/imu.txt"
+fi
 
 echo "battery: $pass OK, $fail FAIL of $((pass + fail))"
 [ $fail -eq 0 ]

@@ -45,12 +45,18 @@ CameraMotion CameraMotion::FromGyro(const ImuLog& log, int64_t begin_ns, int64_t
                                     const GyroIntegrationOptions& options) {
   Require(begin_ns <= end_ns, "motion window must not be empty");
   const int64_t offset = options.time_offset_ns;
-  log.RequireCoverage(begin_ns - offset, end_ns - offset);
+  // Times past +-292 years (a nanosecond time typed as seconds) would wrap around and pass the
+  // coverage check with begin after end, then walk past the log's end.
+  int64_t imu_begin_ns = 0, imu_end_ns = 0;
+  Require(!__builtin_sub_overflow(begin_ns, offset, &imu_begin_ns) &&
+              !__builtin_sub_overflow(end_ns, offset, &imu_end_ns) && imu_begin_ns <= imu_end_ns,
+          "the exposure's time minus the time offset is out of range (a time in ns given as s?)");
+  log.RequireCoverage(imu_begin_ns, imu_end_ns);
   const auto& t = log.gyro_rad_s().t_ns;
   const auto& w = log.gyro_rad_s().values;
-  auto lo = std::upper_bound(t.begin(), t.end(), begin_ns - offset);
+  auto lo = std::upper_bound(t.begin(), t.end(), imu_begin_ns);
   if (lo != t.begin()) --lo;
-  auto hi = std::lower_bound(t.begin(), t.end(), end_ns - offset);
+  auto hi = std::lower_bound(t.begin(), t.end(), imu_end_ns);
   if (hi != t.end()) ++hi;
   std::vector<int64_t> times;
   std::vector<Eigen::Vector3d> rates;
