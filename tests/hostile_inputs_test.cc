@@ -207,6 +207,33 @@ TEST_F(HostileInputs, OutputsAreAllOrNone) {
                 "overwrite the input", {kernels}, {imu_});
 }
 
+// `sequence` wrote its frames before its report failed.
+TEST_F(HostileInputs, SequenceWritesAllOrNone) {
+  std::string pgm = "P2 256 192 255\n";
+  unsigned state = 3;
+  for (int i = 0; i < 256 * 192; ++i) {
+    state = state * 1103515245u + 12345u;  // texture for the frames' template matching
+    pgm += std::to_string((state >> 16) % 256) + " ";
+  }
+  const std::string sharp = Write("seq.pgm", pgm);
+  const std::string camera = Write("seq.json", R"({"width": 256, "height": 192, "fx": 240})");
+  std::string frames;
+  for (const char* start : {"10.2", "10.4"}) {
+    const std::string frame = (dir_ / ("q" + std::string(start) + ".png")).string();
+    ASSERT_EQ(RunTool("simulate " + sharp + " -o " + frame + " --imu " + imu_ + " --camera " +
+                      camera + " --exposure-start " + start + " --exposure 0.05")
+                  .status,
+              0);
+    frames += " " + frame;
+  }
+  fs::create_directories(dir_ / "folder");
+  const fs::path out = dir_ / "seqout";
+  ExpectRefused("sequence" + frames + " -o " + out.string() +
+                    " --frame-interval 0.2 --exposure 0.05 --report " + (dir_ / "folder").string(),
+                "folder", {out / "q10.2.png", out / "q10.4.png"});
+  EXPECT_FALSE(fs::exists(out));
+}
+
 // Calibration never ends a job: a photo with nothing to calibrate from (one bright value
 // everywhere) is restored with the given values and says why.
 TEST_F(HostileInputs, CalibrationThatCannotRunKeepsTheGivenValues) {

@@ -46,7 +46,16 @@ cam 30000 "" 40000 30000 cam_40k.json
 motion="--imu $t/imu.csv --camera $t/camera.json --exposure-start 10.2 --exposure 0.05"
 "$unshake" simulate "$t/sharp.pgm" -o "$t/photo.png" $motion >/dev/null 2>&1 ||
   { echo "battery: the valid set-up failed"; exit 1; }
-"$unshake" simulate "$t/sharp.pgm" -o "$t/photo2.png" $motion --exposure-start 10.4 >/dev/null 2>&1
+"$unshake" simulate "$t/sharp.pgm" -o "$t/photo2.png" --imu "$t/imu.csv" --camera "$t/camera.json" \
+  --exposure-start 10.4 --exposure 0.05 >/dev/null 2>&1 || { echo "battery: the set-up failed"; exit 1; }
+# Frames large and textured enough for `sequence`'s template matching.
+{ printf 'P2 256 192 255\n'; awk 'BEGIN{srand(3); for(i=0;i<256*192;i++) printf "%d ", int(rand()*256)}'; } >"$t/s2.pgm"
+echo '{"width": 256, "height": 192, "fx": 240}' >"$t/c2.json"
+for f in 0 1; do
+  "$unshake" simulate "$t/s2.pgm" -o "$t/q$f.png" --imu "$t/imu.csv" --camera "$t/c2.json" \
+    --exposure-start 10.$((2 + 2 * f)) --exposure 0.05 >/dev/null 2>&1
+done
+printf 'frame,exposure_start_s,exposure_s\n0,10.2,0.05\n1,10.4,0.05\n' >"$t/frames.csv"
 printf '1,2,1\n2,4,2\n1,2,1\n' >"$t/kernel.csv"
 printf '1e-310,1e-310,1e-310\n1e-310,1e-310,1e-310\n1e-310,1e-310,1e-310\n' >"$t/kernel_denormal.csv"
 printf '0.5,0.5\n0.5,0.5\n' >"$t/depth.csv"
@@ -152,8 +161,8 @@ run_case "deconvolve: --regularization nan" "$O" "photo.png kernel.csv" deconvol
 run_case "deconvolve: --iterations 1e9" "$O" "photo.png kernel.csv" deconvolve "$t/photo.png" --kernel "$t/kernel.csv" -o "$O" --method rl --iterations 1000000000
 run_case "deconvolve: --polish 1e9" "$O" "photo.png kernel.csv" deconvolve "$t/photo.png" --kernel "$t/kernel.csv" -o "$O" --polish 1000000000
 run_case "simulate: --noise inf" "$O" "sharp.pgm" simulate "$t/sharp.pgm" -o "$O" $(m) --noise inf
-run_case "sequence: --exposure >> frame interval" "$t/seqout/photo.png $t/seqout/photo2.png" "photo.png photo2.png" sequence "$t/photo.png" "$t/photo2.png" -o "$t/seqout" --frame-interval 0.01 --exposure 100
-run_case "sequence: --exposure 1e4 x frame interval" "$t/seqout/photo.png $t/seqout/photo2.png" "photo.png photo2.png" sequence "$t/photo.png" "$t/photo2.png" -o "$t/seqout" --frame-interval 0.001 --exposure 10
+run_case "sequence: --exposure >> frame interval" "$t/seqout/q0.png $t/seqout/q1.png" "q0.png q1.png" sequence "$t/q0.png" "$t/q1.png" -o "$t/seqout" --frame-interval 0.01 --exposure 100
+run_case "sequence: --exposure 1e4 x frame interval" "$t/seqout/q0.png $t/seqout/q1.png" "q0.png q1.png" sequence "$t/q0.png" "$t/q1.png" -o "$t/seqout" --frame-interval 0.001 --exposure 10
 # Outputs.
 refuse photo "photo: --report equal to the log" "$(m) --report $t/imu.csv"
 refuse photo "photo: --report equal to the depth grid" "$(m) --depth-grid $t/depth.csv --rotation-centre 0,0.05,-0.25 --report $t/depth.csv" "" "depth.csv"
@@ -172,9 +181,11 @@ refuse run_case "photo: -o onto a folder" "" "photo.png" photo "$t/photo.png" -o
 refuse run_case "deconvolve: -o equal to the kernel" "" "photo.png kernel.csv" deconvolve "$t/photo.png" --kernel "$t/kernel.csv" -o "$t/kernel.csv"
 refuse run_case "simulate: -o x.gif" "$t/x.gif" "sharp.pgm" simulate "$t/sharp.pgm" -o "$t/x.gif" $(m)
 refuse run_case "kernels: -o equal to the camera" "" "camera.json" kernels $(m) -o "$t/camera.json"
-refuse run_case "sequence: --report into a missing folder" "$t/seqout/photo.png $t/seqout/photo2.png" "photo.png photo2.png" sequence "$t/photo.png" "$t/photo2.png" -o "$t/seqout" --frame-interval 0.2 --exposure 0.05 --report "$t/missing/r.json"
-refuse run_case "sequence: --report onto a folder" "$t/seqout/photo.png $t/seqout/photo2.png" "photo.png photo2.png" sequence "$t/photo.png" "$t/photo2.png" -o "$t/seqout" --frame-interval 0.2 --exposure 0.05 --report "$t/adir"
-refuse run_case "sequence: -o holding an input" "" "photo.png photo2.png" sequence "$t/photo.png" "$t/photo2.png" -o "$t" --frame-interval 0.2 --exposure 0.05
+refuse run_case "sequence: --report into a missing folder" "$t/seqout/q0.png $t/seqout/q1.png" "q0.png q1.png" sequence "$t/q0.png" "$t/q1.png" -o "$t/seqout" --frame-interval 0.2 --exposure 0.05 --report "$t/missing/r.json"
+refuse run_case "sequence: --report onto a folder" "$t/seqout/q0.png $t/seqout/q1.png" "q0.png q1.png" sequence "$t/q0.png" "$t/q1.png" -o "$t/seqout" --frame-interval 0.2 --exposure 0.05 --report "$t/adir"
+refuse run_case "sequence: --report equal to a frame" "$t/seqout/q0.png $t/seqout/q1.png" "q0.png q1.png" sequence "$t/q0.png" "$t/q1.png" -o "$t/seqout" --frame-interval 0.2 --exposure 0.05 --report "$t/q0.png"
+refuse run_case "sequence: --report equal to an output frame" "$t/seqout/q1.png" "q0.png q1.png" sequence "$t/q0.png" "$t/q1.png" -o "$t/seqout" --frame-interval 0.2 --exposure 0.05 --report "$t/seqout/q0.png"
+refuse run_case "sequence: -o holding an input" "" "q0.png q1.png" sequence "$t/q0.png" "$t/q1.png" -o "$t" --frame-interval 0.2 --exposure 0.05
 refuse run_case "kernels: --report equal to the log" "$t/k.png" "imu.csv" kernels $(m) -o "$t/k.png" --report "$t/imu.csv"
 refuse run_case "kernels: --report into a missing folder" "$t/k.png" "imu.csv" kernels $(m) -o "$t/k.png" --report "$t/missing/r.json"
 refuse run_case "kernels: --report onto a folder" "$t/k.png" "imu.csv" kernels $(m) -o "$t/k.png" --report "$t/adir"
@@ -183,6 +194,20 @@ refuse run_case "deconvolve: -o onto a folder" "" "photo.png kernel.csv" deconvo
 refuse run_case "simulate: -o equal to the log" "" "imu.csv sharp.pgm" simulate "$t/sharp.pgm" -o "$t/imu.csv" $(m)
 ln -sf "$t/imu.csv" "$t/link.png"
 refuse run_case "simulate: -o a symlink to the log" "" "imu.csv sharp.pgm" simulate "$t/sharp.pgm" -o "$t/link.png" $(m)
+# Other commands.
+run_case "eval: NaN float TIFF" "" "nan.tif photo.png" eval "$t/photo.png" "$t/nan.tif"
+run_case "eval: truncated PNG" "" "truncated.png photo.png" eval "$t/photo.png" "$t/truncated.png"
+run_case "deconvolve: 30k x 30k JPEG kernel" "$O" "huge.jpg photo.png" deconvolve "$t/photo.png" --kernel "$t/huge.jpg" -o "$O"
+run_case "deconvolve: 1-bit TIFF bomb kernel" "$O" "bomb1bit.tif photo.png" deconvolve "$t/photo.png" --kernel "$t/bomb1bit.tif" -o "$O"
+cp "$t/photo.png" "$t/f000.png"; cp "$t/photo2.png" "$t/f001.png"
+refuse run_case "video: gyro rates 1e308" "$t/v000.png $t/v001.png" "imu_1e308.csv f000.png" video "$t/f%03d.png" -o "$t/v%03d.png" --imu "$t/imu_1e308.csv" --camera "$t/camera.json" --frame-times "$t/frames.csv"
+refuse run_case "video: --report equal to the log" "$t/v000.png $t/v001.png" "imu.csv f000.png" video "$t/f%03d.png" -o "$t/v%03d.png" --imu "$t/imu.csv" --camera "$t/camera.json" --frame-times "$t/frames.csv" --report "$t/imu.csv"
+refuse run_case "video: --report into a missing folder" "$t/v000.png $t/v001.png" "imu.csv f000.png" video "$t/f%03d.png" -o "$t/v%03d.png" --imu "$t/imu.csv" --camera "$t/camera.json" --frame-times "$t/frames.csv" --report "$t/missing/r.json"
+refuse run_case "calibrate: /dev/zero as timestamps" "$t/cal.json" "imu.csv photo.png" calibrate "$t/photo.png" "$t/photo2.png" --imu "$t/imu.csv" --timestamps /dev/zero -o "$t/cal.json"
+refuse run_case "calibrate: -o equal to the log" "" "imu.csv photo.png" calibrate "$t/photo.png" "$t/photo2.png" --imu "$t/imu.csv" --timestamps "$t/imu.csv" -o "$t/imu.csv"
+refuse run_case "sequence: --frame-interval 1e-300" "$t/seqout/q0.png $t/seqout/q1.png" "q0.png q1.png" sequence "$t/q0.png" "$t/q1.png" -o "$t/seqout" --frame-interval 1e-300 --exposure 0.05
+refuse run_case "sequence: --frame-interval inf" "$t/seqout/q0.png $t/seqout/q1.png" "q0.png q1.png" sequence "$t/q0.png" "$t/q1.png" -o "$t/seqout" --frame-interval inf --exposure 0.05
+run_case "sequence: --code of 10^5 chops" "$t/seqout/q0.png $t/seqout/q1.png" "q0.png q1.png" sequence "$t/q0.png" "$t/q1.png" -o "$t/seqout" --frame-interval 0.2 --code "$(head -c 100000 /dev/zero | tr '\0' '1')" --chop 1e-6
 # Gyroflow .gcsv with an absurd gyro scale.
 {
   printf 'GYROFLOW IMU LOG\ntscale,1\ngscale,1e300\nt,gx,gy,gz\n'

@@ -8,11 +8,13 @@
 
 #include "unshake/exe/commands.h"
 #include "unshake/exe/common.h"
+#include "unshake/image/codecs.h"
 #include "unshake/image/image_io.h"
 #include "unshake/kernel/flutter_code.h"
 #include "unshake/pipeline/sequence_pipeline.h"
 #include "unshake/util/atomic_file.h"
 #include "unshake/util/errors.h"
+#include "unshake/util/staged_outputs.h"
 
 namespace unshake::cli {
 
@@ -76,8 +78,11 @@ void RunSequence(const SequenceArgs& a) {
     Require(names.insert(fs::path(f).filename().string()).second,
             "two frames have the same file name: " + fs::path(f).filename().string());
     for (const auto& g : a.frames) RequireDistinct(g, out);
+    if (fs::is_directory(out)) throw IoError(out.string(), "is a folder, not a file");
+    FormatFromExtension(out);  // an extension the frames can be written with, before the work
     outputs.push_back(out);
   }
+  if (fs::is_directory(report)) throw IoError(report.string(), "is a folder, not a file");
   for (const auto& g : a.frames) RequireDistinct(g, report);
   for (const auto& out : outputs) {
     if (fs::exists(report) && fs::exists(out) && fs::equivalent(report, out)) {
@@ -102,18 +107,28 @@ void RunSequence(const SequenceArgs& a) {
   }
   SequenceResult result = DeblurSequence(frames, options);
 
-  // Everything is computed: only now create the folder and write (each file atomically).
-  fs::create_directories(dir);
-  for (std::size_t i = 0; i < outputs.size(); ++i) {
-    WriteImage(outputs[i], result.deblurred[i], {.bit_depth = 8, .linear = a.linear});
+  // Everything is computed: only now create the folder and write, all files or none.
+  const bool made_dir = fs::create_directories(dir);
+  try {
+    StagedOutputs staged;
+    for (std::size_t i = 0; i < outputs.size(); ++i) {
+      staged.Stage(outputs[i], [&](const fs::path& temp) {
+        WriteImage(temp, result.deblurred[i], {.bit_depth = 8, .linear = a.linear});
+      });
+    }
+    nlohmann::json j = result.report;
+    nlohmann::json files = nlohmann::json::array();
+    for (std::size_t i = 0; i < outputs.size(); ++i) {
+      files.push_back({{"input", a.frames[i]}, {"output", outputs[i].string()}});
+    }
+    j["files"] = files;
+    staged.Stage(report, [&](const fs::path& temp) { WriteJson(temp, j); });
+    staged.Commit();
+  } catch (...) {
+    std::error_code ignored;
+    if (made_dir) fs::remove(dir, ignored);  // (only if still empty)
+    throw;
   }
-  nlohmann::json j = result.report;
-  nlohmann::json files = nlohmann::json::array();
-  for (std::size_t i = 0; i < outputs.size(); ++i) {
-    files.push_back({{"input", a.frames[i]}, {"output", outputs[i].string()}});
-  }
-  j["files"] = files;
-  WriteJson(report, j);
   std::printf("%s\n", result.summary.c_str());
 }
 }  // namespace
