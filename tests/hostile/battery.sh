@@ -13,6 +13,7 @@ t=$(mktemp -d /tmp/unshake_battery.XXXXXX)
 trap 'rm -rf "$t"' EXIT
 limit_kb=4500000   # address-space cap so the machine stays usable; RSS over 4 GB is a failure
 budget_kb=4194304
+refusal_budget_kb=1048576  # a refusal needs no image-sized work: over 1 GB means unbounded reading
 pass=0
 fail=0
 
@@ -84,6 +85,7 @@ run_case() {
   elif [ $rc -eq 0 ] && [ -n "$must_refuse" ]; then class="ACCEPTED"
   elif [ $rc -eq 2 ]; then
     if [ "$(grep -c '' "$t/err.txt")" -ne 1 ]; then class="MULTILINE"
+    elif [ "${rss:-0}" -gt $refusal_budget_kb ]; then class="MEMORY-BEFORE-REFUSAL(${rss}kB)"
     elif LC_ALL=C grep -q '[^[:print:]]' "$t/err.txt"; then class="UNPRINTABLE"
     elif [ ${#err} -gt 300 ]; then class="LONG(${#err})"
     elif echo "$err" | grep -q 'bad_alloc\|std::'; then class="UNCHECKED-ALLOC"
@@ -194,6 +196,10 @@ refuse run_case "deconvolve: -o onto a folder" "" "photo.png kernel.csv" deconvo
 refuse run_case "simulate: -o equal to the log" "" "imu.csv sharp.pgm" simulate "$t/sharp.pgm" -o "$t/imu.csv" $(m)
 ln -sf "$t/imu.csv" "$t/link.png"
 refuse run_case "simulate: -o a symlink to the log" "" "imu.csv sharp.pgm" simulate "$t/sharp.pgm" -o "$t/link.png" $(m)
+run_case "deconvolve: /dev/zero as the kernel" "$O" "photo.png" deconvolve "$t/photo.png" --kernel /dev/zero -o "$O"
+head -c 3000000 /dev/zero | tr '\0' '1' >"$t/kernel_longline.csv"
+run_case "deconvolve: a 3 MB kernel line" "$O" "photo.png kernel_longline.csv" deconvolve "$t/photo.png" --kernel "$t/kernel_longline.csv" -o "$O"
+photo "photo: /dev/zero as the depth grid" "$(m) --depth-grid /dev/zero --rotation-centre 0,0.05,-0.25"
 # Other commands.
 run_case "eval: NaN float TIFF" "" "nan.tif photo.png" eval "$t/photo.png" "$t/nan.tif"
 run_case "eval: truncated PNG" "" "truncated.png photo.png" eval "$t/photo.png" "$t/truncated.png"

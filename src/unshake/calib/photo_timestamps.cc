@@ -6,6 +6,7 @@
 #include <string>
 
 #include "unshake/sensor/camera.h"
+#include "unshake/util/bounded_line.h"
 #include "unshake/util/errors.h"
 
 namespace unshake {
@@ -57,7 +58,7 @@ std::vector<int64_t> ReadPhotoTimestamps(const std::filesystem::path& path,
   std::string line, name, time;
   int number = 0, rows = 0;
   bool first = true, named = false;
-  while (std::getline(in, line)) {
+  while (ReadBoundedLine(in, line, file, number + 1)) {
     ++number;
     const std::string t = Trim(line);
     if (t.empty() || t[0] == '#') continue;
