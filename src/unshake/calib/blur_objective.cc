@@ -11,6 +11,7 @@
 #include "unshake/calib/edge_patches.h"
 #include "unshake/image/convolve.h"
 #include "unshake/image/fft.h"
+#include "unshake/kernel/blur_limits.h"
 #include "unshake/kernel/psf.h"
 #include "unshake/kernel/trajectory.h"
 #include "unshake/motion/camera_motion.h"
@@ -373,6 +374,9 @@ std::vector<double> BlurObjective::PatchCostsAndLevels(const MotionParameters& p
         DenseTrajectory(*motion, m.camera, exposure, m.patches[i].centre, 0.25);
     // None of the measures sees a shift, so the kernel is centred to keep it small.
     trajectory.ShiftBy(trajectory.MeanPx());
+    // Checked before rasterizing: an exception must not leave this OpenMP loop, and a
+    // candidate's kernel of thousands of px would only be thrown away below.
+    if (!BlurWithinLimits(trajectory) || trajectory.MaxExtentPx() > m.n) continue;
     const cv::Mat kernel = RasterizePsf(trajectory);
     if (kernel.rows > m.n || kernel.cols > m.n) continue;  // infinite: blur beyond the patch
     costs[i] = m.PatchCost(m.patches[i], kernel, levels ? &(*levels)[i] : nullptr);

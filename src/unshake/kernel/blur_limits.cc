@@ -9,6 +9,13 @@ namespace unshake {
 
 static std::string Px(double v) { return std::to_string(static_cast<long long>(std::ceil(v))); }
 
+bool BlurWithinLimits(const Trajectory& trajectory) {
+  for (const auto& d : trajectory.displacement_px) {
+    if (!std::isfinite(d.x()) || !std::isfinite(d.y())) return false;
+  }
+  return trajectory.MaxExtentPx() <= kMaxBlurExtentPx;
+}
+
 void RequireBlurWithinLimits(const Trajectory& trajectory) {
   for (const auto& d : trajectory.displacement_px) {
     Require(std::isfinite(d.x()) && std::isfinite(d.y()),

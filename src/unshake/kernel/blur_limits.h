@@ -14,6 +14,9 @@ constexpr double kMaxBlurExtentPx = 1000;
 // The memory all of a kernel field's kernels may take.
 constexpr std::size_t kKernelFieldBudgetBytes = std::size_t{1} << 30;
 
+// Whether every displacement of `trajectory` is finite and within kMaxBlurExtentPx.
+bool BlurWithinLimits(const Trajectory& trajectory);
+
 // Throws std::invalid_argument, naming the extent and the limit, unless every displacement of
 // `trajectory` is finite and within kMaxBlurExtentPx.
 void RequireBlurWithinLimits(const Trajectory& trajectory);

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "unshake/kernel/blur_limits.h"
 #include "unshake/kernel/psf.h"
 #include "unshake/util/errors.h"
 
@@ -90,6 +91,12 @@ cv::Mat LinearKernel(const Eigen::Vector2d& velocity_px_s, const ShutterTimeline
   options.Validate();
   Require(velocity_px_s.allFinite(), "linear kernel: velocity must be finite");
   const double speed = velocity_px_s.norm();
+  // The blur's length bounds the samples and the kernel: check it before making either.
+  const double length_px = LinearBlurLengthPx(velocity_px_s, shutter);
+  Require(std::isfinite(length_px) && length_px <= kMaxBlurExtentPx,
+          "linear kernel: a blur of " + std::to_string(length_px) + " px is over the limit of " +
+              std::to_string(static_cast<int>(kMaxBlurExtentPx)) +
+              " px (check the frame interval and the exposure)");
   Trajectory trajectory;
   for (const auto& [begin_ns, end_ns] : shutter.OpenIntervalsNs()) {
     const double duration_s = (end_ns - begin_ns) * 1e-9;

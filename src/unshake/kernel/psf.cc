@@ -2,7 +2,6 @@
 
 #include <cmath>
 
-#include "unshake/kernel/blur_limits.h"
 #include "unshake/util/errors.h"
 
 namespace unshake {
@@ -11,7 +10,12 @@ cv::Mat RasterizePsf(const Trajectory& trajectory) {
   Require(!trajectory.displacement_px.empty() &&
               trajectory.weight.size() == trajectory.displacement_px.size(),
           "trajectory must have displacements and one weight each");
-  RequireBlurWithinLimits(trajectory);  // before the kernel's size follows from it
+  // A kernel size from a NaN would be garbage: refuse. (Callers in OpenMP loops check first,
+  // with BlurWithinLimits; the kernel field checks its probes before its loop.)
+  for (const auto& d : trajectory.displacement_px) {
+    Require(std::isfinite(d.x()) && std::isfinite(d.y()),
+            "the motion moves the image by a non-finite number of px");
+  }
   const int radius = static_cast<int>(std::ceil(trajectory.MaxExtentPx())) + 1;
   const int size = 2 * radius + 1;
   cv::Mat k = cv::Mat::zeros(size, size, CV_64F);
