@@ -7,6 +7,7 @@
 
 #include "unshake/sensor/camera.h"
 #include "unshake/sensor/time_values.h"
+#include "unshake/util/bounded_line.h"
 #include "unshake/util/errors.h"
 
 namespace unshake {
@@ -58,7 +59,7 @@ std::vector<int64_t> ReadPhotoTimestamps(const std::filesystem::path& path,
   std::string line, name, time;
   int number = 0, rows = 0;
   bool first = true, named = false;
-  while (std::getline(in, line)) {
+  while (ReadBoundedLine(in, line, file, number + 1)) {
     ++number;
     const std::string t = Trim(line);
     if (t.empty() || t[0] == '#') continue;

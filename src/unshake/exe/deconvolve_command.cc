@@ -4,6 +4,7 @@
 
 #include "unshake/exe/commands.h"
 #include "unshake/exe/common.h"
+#include "unshake/exe/output_checks.h"
 #include "unshake/image/image_io.h"
 #include "unshake/kernel/kernel_field_io.h"
 #include "unshake/kernel/kernel_io.h"
@@ -36,7 +37,7 @@ KernelField FieldFor(const DeconvolveArgs& a, const cv::Mat& blurred) {
 
 void RunDeconvolve(const DeconvolveArgs& a) {
   Require(a.kernel.empty() != a.kernel_field.empty(), "give --kernel or --kernel-field (one)");
-  CheckOutput(a.output, {a.input, a.kernel, a.kernel_field});
+  CheckImageOutputPath(a.output, {a.input, a.kernel, a.kernel_field});
   DeconvOptions options;
   options.method = ParseDeconvMethod(a.method);
   options.noise_sigma = a.noise;

@@ -3,6 +3,7 @@
 
 #include "unshake/exe/commands.h"
 #include "unshake/exe/common.h"
+#include "unshake/exe/output_checks.h"
 #include "unshake/image/image_io.h"
 #include "unshake/image/photo_metadata.h"
 #include "unshake/kernel/kernel_draw.h"
@@ -10,6 +11,7 @@
 #include "unshake/pipeline/photo_pipeline.h"
 #include "unshake/sensor/imu_readers.h"
 #include "unshake/util/errors.h"
+#include "unshake/util/staged_outputs.h"
 
 namespace unshake::cli {
 
@@ -23,12 +25,11 @@ struct KernelsArgs {
 void RunKernels(const KernelsArgs& a) {
   const ExposureArgs& x = a.exposure;
   Require(!a.output.empty() || !a.field.empty(), "give -o PICTURE.png, --field FILE or both");
-  for (const std::string& out : {a.output, a.field, a.report}) {
-    if (!out.empty()) CheckOutput(out, {a.photo, x.imu, x.camera, x.frame_times, a.translation.depth_grid});
+  if (!a.output.empty()) CheckImageOutputPath(a.output, {a.photo, x.imu, x.camera, x.frame_times, a.translation.depth_grid});
+  for (const std::string& out : {a.field, a.report}) {
+    if (!out.empty()) CheckOutputPath(out, {a.photo, x.imu, x.camera, x.frame_times, a.translation.depth_grid});
   }
-  Require(a.output.empty() || a.output != a.field, "-o and --field must be different files");
-  Require(a.report.empty() || (a.report != a.output && a.report != a.field),
-          "--report must differ from -o and --field");
+  RequireDistinctOutputs({a.output, a.field, a.report});
   PhotoOptions options;
   options.camera = a.exposure.LoadCamera();
   const ImuLog log = ReadImuLog(a.exposure.imu, ParseImuFormat(a.exposure.imu_format));
@@ -50,13 +51,21 @@ void RunKernels(const KernelsArgs& a) {
   // that `deconvolve --kernel-field` repeats the photo pipeline's restore.
   const KernelField saved =
       a.field_grid == "restore" ? PhotoRestorationField(motion, field, options) : field;
-  if (!a.field.empty()) WriteKernelField(a.field, saved);
-  if (!a.output.empty()) WriteImage(a.output, DrawKernelField(field, background));
+  StagedOutputs outputs;  // all or none
+  if (!a.field.empty()) {
+    outputs.Stage(a.field, [&](const std::filesystem::path& temp) { WriteKernelField(temp, saved); });
+  }
+  if (!a.output.empty()) {
+    outputs.Stage(a.output, [&](const std::filesystem::path& temp) {
+      WriteImage(temp, DrawKernelField(field, background));
+    });
+  }
   if (!a.report.empty()) {
     nlohmann::json report = DescribeKernelField(field);
     report["timing"] = timing.report;
-    WriteJson(a.report, report);
+    outputs.Stage(a.report, [&](const std::filesystem::path& temp) { WriteJson(temp, report); });
   }
+  outputs.Commit();
 }
 }  // namespace
 

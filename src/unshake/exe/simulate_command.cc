@@ -3,6 +3,7 @@
 
 #include "unshake/exe/commands.h"
 #include "unshake/exe/common.h"
+#include "unshake/exe/output_checks.h"
 #include "unshake/image/image_io.h"
 #include "unshake/pipeline/photo_pipeline.h"
 #include "unshake/sensor/imu_readers.h"
@@ -22,7 +23,7 @@ struct SimulateArgs {
 
 void RunSimulate(const SimulateArgs& a) {
   const ExposureArgs& x = a.exposure;
-  CheckOutput(a.output, {a.input, x.imu, x.camera, x.frame_times, a.translation.depth_grid});
+  CheckImageOutputPath(a.output, {a.input, x.imu, x.camera, x.frame_times, a.translation.depth_grid});
   Camera camera = a.exposure.LoadCamera();
   const ImuLog log = ReadImuLog(a.exposure.imu, ParseImuFormat(a.exposure.imu_format));
   PhotoOptions photo;  // the motion is the photo pipeline's, so kernels match the simulation
