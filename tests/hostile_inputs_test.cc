@@ -147,13 +147,14 @@ TEST_F(HostileInputs, AbsurdMotionIsRefusedBeforeAnyKernel) {
 }
 
 // A nanosecond time typed as seconds (DeepGyro's 767767659000) overflowed the clock arithmetic
-// and walked past the log's end (segfault).
+// and walked past the log's end (segfault). The timing check refuses it first (the log's span
+// and the nanosecond guess); CameraMotion::FromGyro's own range check stays behind it.
 TEST_F(HostileInputs, ExposureTimeOutOfTheClocksRangeIsRefused) {
   const std::string camera =
       Write("offset.json", R"({"width": 64, "height": 48, "fx": 60, "time_offset_s": 0.02})");
   ExpectRefused("photo " + photo_ + " -o " + Out() + " --imu " + imu_ + " --camera " + camera +
                     " --exposure-start 767767659000 --exposure 0.05",
-                "out of range", {Out()});
+                "outside the log", {Out()});
 }
 
 // A forged header must be refused before its pixels are allocated (a 1-bit TIFF bomb took 6 GB).

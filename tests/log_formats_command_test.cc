@@ -134,7 +134,7 @@ TEST_F(LogFormats, TimesOutsideTheLogAreOneErrorLine) {
                                " --exposure-start 10300000000 --exposure 0.05");
   EXPECT_EQ(typo.status, 2) << typo.err;
   EXPECT_EQ(std::count(typo.err.begin(), typo.err.end(), '\n'), 1) << typo.err;
-  EXPECT_NE(typo.err.find("the log covers 10.000–11.000 s"), std::string::npos) << typo.err;
+  EXPECT_NE(typo.err.find("the log covers 10.000-11.000 s"), std::string::npos) << typo.err;
   EXPECT_NE(typo.err.find("did you mean 10.3 (nanoseconds?)"), std::string::npos) << typo.err;
   EXPECT_FALSE(fs::exists(out));
   for (const char* bad :

@@ -11,8 +11,10 @@ namespace unshake {
 // The longest blur (from the kernel's centre, px) unshake restores. DeepGyro's real captures
 // reach ~120 px; past this the deconvolution windows alone would take gigabytes per thread.
 constexpr double kMaxBlurExtentPx = 1000;
-// The memory all of a kernel field's kernels may take.
-constexpr std::size_t kKernelFieldBudgetBytes = std::size_t{1} << 30;
+// The memory all of a kernel field's kernels may take, estimated with every kernel at the
+// largest one's size. The real Shield tablet capture at 1920×1080 (64×64 tiles, 161 px) is
+// estimated at 1.65 GB and takes less; 2 GB keeps a run under the 4 GB bar.
+constexpr std::size_t kKernelFieldBudgetBytes = std::size_t{2} << 30;
 
 // Whether every displacement of `trajectory` is finite and within kMaxBlurExtentPx.
 bool BlurWithinLimits(const Trajectory& trajectory);

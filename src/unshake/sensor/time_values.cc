@@ -72,8 +72,8 @@ void RequireExposureInLog(const ImuLog& log, double start_s, double end_s, doubl
                               : "";
   throw std::invalid_argument(
       what + " " + Format(start_s, "%.15g") + " s is outside the log: the log covers " +
-      Format(begin_s, "%.3f") + "–" + Format(log_end_s, "%.3f") + " s on the camera clock" + end +
-      " (" + log.source() + ")" + UnitSuggestion(start_s, begin_s, log_end_s));
+      Format(begin_s, "%.3f") + "-" + Format(log_end_s, "%.3f") + " s on the camera clock" + end +
+      UnitSuggestion(start_s, begin_s, log_end_s) + " (" + log.source() + ")");
 }
 
 }  // namespace unshake

@@ -27,7 +27,7 @@ double ParseDurationText(const std::string& text);
 // Throws std::invalid_argument unless the exposure [start_s, end_s] on the camera clock lies
 // inside `log` (IMU clock + time_offset_s). The message says what the log covers and, when the
 // start divided by 1e9, 1e6 or 1e3 falls inside it, which value was probably meant:
-//   "--exposure-start 767767659000 s is outside the log: the log covers 767.723–767.943 s on the
+//   "--exposure-start 767767659000 s is outside the log: the log covers 767.723-767.943 s on the
 //    camera clock; did you mean 767.767659 (nanoseconds?)"
 void RequireExposureInLog(const ImuLog& log, double start_s, double end_s, double time_offset_s,
                           const std::string& what);

@@ -57,7 +57,7 @@ TEST(TimeValues, ExposureOutsideTheLogSuggestsTheUnit) {
   // The camera clock is the IMU clock + the offset: 0.1 s later here.
   EXPECT_EQ(Message(log, 768.05, 768.07, 0.1), "");
   const std::string ns = Message(log, 767767659000.0, 767767659000.02, 0);
-  EXPECT_NE(ns.find("the log covers 767.700–768.000 s"), std::string::npos) << ns;
+  EXPECT_NE(ns.find("the log covers 767.700-768.000 s"), std::string::npos) << ns;
   EXPECT_NE(ns.find("did you mean 767.767659 (nanoseconds?)"), std::string::npos) << ns;
   const std::string ms = Message(log, 767767.659, 767767.679, 0);
   EXPECT_NE(ms.find("did you mean 767.767659 (milliseconds?)"), std::string::npos) << ms;
