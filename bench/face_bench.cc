@@ -116,14 +116,16 @@ std::vector<FaceRow> RunCase(const cv::Mat& sharp_full, const ImuLog& log, doubl
   PhotoOptions o;
   o.camera = camera;
   o.exposure = e;
-  o.exposure.start_ns += SecondsToNs(c.offset_ms * 1e-3);  // a log slightly off: kernels a bit wrong
+  o.exposure.start_ns +=
+      SecondsToNs(c.offset_ms * 1e-3);  // a log slightly off: kernels a bit wrong
   o.guard.check_log = false;
   o.faces.enabled = false;
   const PhotoResult full = DeblurPhoto(blurred, log, o);
   const FaceAdaptiveResult adapted =
       AdaptFaces(blurred, full.latent, DetectFaces(blurred, face_options.detection), full.field,
                  full.deconv.noise_sigma, face_options);
-  const cv::Mat gentle = GentleRestoration(blurred, full.field, full.deconv.noise_sigma, face_options);
+  const cv::Mat gentle =
+      GentleRestoration(blurred, full.field, full.deconv.noise_sigma, face_options);
   std::vector<FaceRow> rows;
   for (const Face& truth : DetectFaces(sharp)) {
     const cv::Rect& b = truth.box_px;
@@ -133,8 +135,8 @@ std::vector<FaceRow> RunCase(const cv::Mat& sharp_full, const ImuLog& log, doubl
     }
     const cv::Mat s = SrgbRegion(sharp, b);
     FaceRow r;
-    r.features = found ? found->features
-                       : MeasureFace(blurred, full.latent, b, 0, full.deconv.noise_sigma);
+    r.features =
+        found ? found->features : MeasureFace(blurred, full.latent, b, 0, full.deconv.noise_sigma);
     r.input_db = Psnr(s, SrgbRegion(blurred, b));
     r.full_db = Psnr(s, SrgbRegion(full.latent, b));
     r.gentle_db = Psnr(s, SrgbRegion(gentle, b));
@@ -143,11 +145,13 @@ std::vector<FaceRow> RunCase(const cv::Mat& sharp_full, const ImuLog& log, doubl
     r.full_ssim = Ssim(s, SrgbRegion(full.latent, b));
     r.chosen_ssim = Ssim(s, SrgbRegion(adapted.latent, b));
     r.gentle_better = r.gentle_db > r.full_db;
-    std::printf("%5.2f %4.0fms %5.3f %3.0fms %s %6.1fpx | %6.2f %+6.2f %+6.2f %+6.2f | ssim %.3f %.3f %.3f | p %.2f%s\n",
-                c.scale, c.exposure_s * 1e3, c.noise, c.offset_ms, found ? "found" : "MISS ",
-                r.features.blur_px, r.input_db, r.full_db - r.input_db, r.gentle_db - r.input_db,
-                r.chosen_db - r.input_db, r.input_ssim, r.full_ssim, r.chosen_ssim,
-                found ? found->gentle_probability : -1.0, found && found->gentle ? " gentle" : "");
+    std::printf(
+        "%5.2f %4.0fms %5.3f %3.0fms %s %6.1fpx | %6.2f %+6.2f %+6.2f %+6.2f | ssim %.3f %.3f %.3f "
+        "| p %.2f%s\n",
+        c.scale, c.exposure_s * 1e3, c.noise, c.offset_ms, found ? "found" : "MISS ",
+        r.features.blur_px, r.input_db, r.full_db - r.input_db, r.gentle_db - r.input_db,
+        r.chosen_db - r.input_db, r.input_ssim, r.full_ssim, r.chosen_ssim,
+        found ? found->gentle_probability : -1.0, found && found->gentle ? " gentle" : "");
     rows.push_back(r);
   }
   return rows;
@@ -161,7 +165,10 @@ std::vector<FaceRow> RunPhotos(const std::vector<std::string>& photos, const Fla
   int seed = 0;
   for (const std::string& p : photos) {
     const cv::Mat sharp = ReadImage(data + "/" + p);
-    std::printf("%s\nscale  exp  noise  off  face    blur  |  input   full gentle chosen | ssim in full chosen\n", p.c_str());
+    std::printf(
+        "%s\nscale  exp  noise  off  face    blur  |  input   full gentle chosen | ssim in full "
+        "chosen\n",
+        p.c_str());
     for (double scale : f.scales) {
       for (double noise : f.noises) {
         for (double offset : f.offsets_ms) {
@@ -181,17 +188,21 @@ void Summarize(const char* name, const std::vector<FaceRow>& rows) {
   double full = 0, gentle = 0, chosen = 0, best = 0, ssim_loss = 0;
   int gentle_wins = 0;
   for (const FaceRow& r : rows) {
-    full += r.full_db - r.input_db, gentle += r.gentle_db - r.input_db, chosen += r.chosen_db - r.input_db;
+    full += r.full_db - r.input_db, gentle += r.gentle_db - r.input_db,
+        chosen += r.chosen_db - r.input_db;
     best += std::max(r.full_db, r.gentle_db) - r.input_db;
     ssim_loss += std::min(0.0, r.chosen_ssim - r.full_ssim);
     gentle_wins += r.gentle_better;
   }
   const double n = std::max<std::size_t>(rows.size(), 1);
-  std::printf("%s: %zu faces, mean gain full %+.2f, gentle %+.2f, chosen %+.2f, oracle %+.2f dB; gentle better on %d; SSIM lost by choosing %.4f\n",
-              name, rows.size(), full / n, gentle / n, chosen / n, best / n, gentle_wins, ssim_loss / n);
+  std::printf(
+      "%s: %zu faces, mean gain full %+.2f, gentle %+.2f, chosen %+.2f, oracle %+.2f dB; gentle "
+      "better on %d; SSIM lost by choosing %.4f\n",
+      name, rows.size(), full / n, gentle / n, chosen / n, best / n, gentle_wins, ssim_loss / n);
 }
 
-// Logistic regression on standardized features; prints the weights as face_classifier.cc holds them.
+// Logistic regression on standardized features; prints the weights as face_classifier.cc holds
+// them.
 void Train(const std::vector<FaceRow>& rows) {
   const int n = static_cast<int>(rows.size()), d = FaceFeatures::kCount;
   cv::Mat x(n, d, CV_32F), y(n, 1, CV_32F);
@@ -236,7 +247,8 @@ void Train(const std::vector<FaceRow>& rows) {
 
 int Main(int argc, char** argv) {
   const Flags f = Parse(argc, argv);
-  const std::string data = std::getenv("UNSHAKE_DATA") ? std::getenv("UNSHAKE_DATA") : UNSHAKE_DATA_DIR;
+  const std::string data =
+      std::getenv("UNSHAKE_DATA") ? std::getenv("UNSHAKE_DATA") : UNSHAKE_DATA_DIR;
   if (f.train) {
     const std::vector<FaceRow> rows = RunPhotos(f.train_photos, f, data);
     Summarize("train", rows);

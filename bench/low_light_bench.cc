@@ -60,7 +60,8 @@ Flags Parse(int argc, char** argv) {
 
 int Main(int argc, char** argv) {
   const Flags f = Parse(argc, argv);
-  const std::string data = std::getenv("UNSHAKE_DATA") ? std::getenv("UNSHAKE_DATA") : UNSHAKE_DATA_DIR;
+  const std::string data =
+      std::getenv("UNSHAKE_DATA") ? std::getenv("UNSHAKE_DATA") : UNSHAKE_DATA_DIR;
   const ImuLog log = ReadImuLog(data + "/phone_gyro/gyro_train.txt");
   const double t0 = log.gyro_rad_s().t_ns.front() * 1e-9;
   std::printf("%-8s %6s %7s %7s %7s", "photo", "noise", "input", "plain", "σ_out");
@@ -84,7 +85,7 @@ int Main(int argc, char** argv) {
       PhotoOptions o;
       o.camera = camera;
       o.exposure = e;
-      
+
       const PhotoResult r = DeblurPhoto(blurred, log, o);
       const cv::Mat out8 = EncodeForWriting(r.latent, {});
       const double input = Psnr(sharp_srgb, LinearToSrgb(blurred));
@@ -93,7 +94,8 @@ int Main(int argc, char** argv) {
       const double plain = Psnr(sharp_srgb, outf) - input;
       const double sigma_out = EstimateNoiseSigma(outf) * 255;
       plain_sum[n] += plain;
-      std::printf("kodim%-3s %6.3f %7.2f %+7.2f %7.2f", f.photos[k].c_str(), f.noises[n], input, plain, sigma_out);
+      std::printf("kodim%-3s %6.3f %7.2f %+7.2f %7.2f", f.photos[k].c_str(), f.noises[n], input,
+                  plain, sigma_out);
       for (std::size_t h = 0; h < f.h_scales.size(); ++h) {
         cv::Mat denoised8, denoised;
         const float strength = static_cast<float>(f.h_scales[h] * sigma_out);
@@ -109,7 +111,8 @@ int Main(int argc, char** argv) {
   for (std::size_t n = 0; n < f.noises.size(); ++n) {
     std::printf("mean σ %.3f: plain %+.2f", f.noises[n], plain_sum[n] / f.photos.size());
     for (std::size_t h = 0; h < f.h_scales.size(); ++h) {
-      std::printf("  nlm×%g %+.2f", f.h_scales[h], nlm_sum[n * f.h_scales.size() + h] / f.photos.size());
+      std::printf("  nlm×%g %+.2f", f.h_scales[h],
+                  nlm_sum[n * f.h_scales.size() + h] / f.photos.size());
     }
     std::printf("\n");
   }

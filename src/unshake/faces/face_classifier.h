@@ -1,6 +1,7 @@
 // Full deblurring or the gentle alternative, per face: a logistic model of the probability that
 // the gentle restoration is the better one, over standardized FaceFeatures. Its weights were
-// trained by `bench/face_bench --train` on faces blurred by real phone-gyro windows (docs/faces.md).
+// trained by `bench/face_bench --train` on faces blurred by real phone-gyro windows
+// (docs/faces.md).
 #pragma once
 
 #include <array>

@@ -28,7 +28,8 @@ cv::Mat GrayCodeValues(const cv::Mat& linear_image, double scale) {
     gray = linear_image;
   }
   cv::Mat srgb = LinearToSrgb(gray), resized, bytes;
-  cv::resize(srgb, resized, cv::Size(), scale, scale, scale < 1 ? cv::INTER_AREA : cv::INTER_LINEAR);
+  cv::resize(srgb, resized, cv::Size(), scale, scale,
+             scale < 1 ? cv::INTER_AREA : cv::INTER_LINEAR);
   resized.convertTo(bytes, CV_8U, 255.0);
   return bytes;
 }
@@ -36,13 +37,15 @@ cv::Mat GrayCodeValues(const cv::Mat& linear_image, double scale) {
 }  // namespace
 
 void FaceDetectionOptions::Validate() const {
-  Require(min_face_px >= 8 && min_face_px <= 4096, "face detection: min_face_px must be in [8, 4096]");
+  Require(min_face_px >= 8 && min_face_px <= 4096,
+          "face detection: min_face_px must be in [8, 4096]");
   Require(std::isfinite(min_score), "face detection: min_score must be finite");
 }
 
 std::vector<Face> DetectFaces(const cv::Mat& linear_image, const FaceDetectionOptions& options) {
   options.Validate();
-  Require(linear_image.depth() == CV_32F && (linear_image.channels() == 1 || linear_image.channels() == 3),
+  Require(linear_image.depth() == CV_32F &&
+              (linear_image.channels() == 1 || linear_image.channels() == 3),
           "face detection needs a float image of 1 or 3 channels");
   const double pixels = static_cast<double>(linear_image.cols) * linear_image.rows;
   const double scale = std::min(static_cast<double>(kDetectorWindowPx) / options.min_face_px,
@@ -62,7 +65,8 @@ std::vector<Face> DetectFaces(const cv::Mat& linear_image, const FaceDetectionOp
     box &= bounds;
     if (box.area() > 0) faces.push_back({box, d.detection_confidence});
   }
-  std::sort(faces.begin(), faces.end(), [](const Face& a, const Face& b) { return a.box_px.area() > b.box_px.area(); });
+  std::sort(faces.begin(), faces.end(),
+            [](const Face& a, const Face& b) { return a.box_px.area() > b.box_px.area(); });
   return faces;
 }
 

@@ -23,6 +23,7 @@ struct Face {
 };
 
 // The faces in `linear_image` (linear light, 1 or 3 channels), largest first.
-std::vector<Face> DetectFaces(const cv::Mat& linear_image, const FaceDetectionOptions& options = {});
+std::vector<Face> DetectFaces(const cv::Mat& linear_image,
+                              const FaceDetectionOptions& options = {});
 
 }  // namespace unshake

@@ -39,14 +39,16 @@ double Percentile(const cv::Mat& gray, double fraction) {
 }  // namespace
 
 std::vector<double> FaceFeatures::AsVector() const {
-  return {sharpness_gain, contrast, brightness, brightness_spread, relative_size, blur_px, noise_sigma};
+  return {sharpness_gain, contrast, brightness, brightness_spread,
+          relative_size,  blur_px,  noise_sigma};
 }
 
 FaceFeatures MeasureFace(const cv::Mat& blurred_linear, const cv::Mat& deblurred_linear,
                          const cv::Rect& box, double blur_px, double noise_sigma) {
   const cv::Rect bounds(0, 0, blurred_linear.cols, blurred_linear.rows);
-  Require(box.area() >= 4 && (box & bounds) == box && blurred_linear.size() == deblurred_linear.size(),
-          "face features: the box must lie inside both images");
+  Require(
+      box.area() >= 4 && (box & bounds) == box && blurred_linear.size() == deblurred_linear.size(),
+      "face features: the box must lie inside both images");
   const cv::Mat before = SrgbLuminance(blurred_linear, box);
   const cv::Mat after = SrgbLuminance(deblurred_linear, box);
   FaceFeatures f;

@@ -28,7 +28,8 @@ Eigen::Quaterniond LevelOrientation(const Eigen::Vector3d& accel_imu) {
 
 // The correction rate (IMU axes) that turns the estimate's predicted reference direction
 // towards the measured one: their cross product, Mahony's error term.
-Eigen::Vector3d DirectionError(const Eigen::Quaterniond& world_from_imu, const Eigen::Vector3d& world_dir,
+Eigen::Vector3d DirectionError(const Eigen::Quaterniond& world_from_imu,
+                               const Eigen::Vector3d& world_dir,
                                const Eigen::Vector3d& measured_imu) {
   const Eigen::Vector3d predicted_imu = world_from_imu.conjugate() * world_dir;
   return measured_imu.normalized().cross(predicted_imu);
@@ -43,8 +44,10 @@ void OrientationFilterOptions::Validate() const {
           "orientation filter: heading_time_constant_s must be in (0.01, 1e4)");
   Require(bias_time_constant_s > 0.01 && bias_time_constant_s < 1e4,
           "orientation filter: bias_time_constant_s must be in (0.01, 1e4)");
-  Require(gravity_tolerance > 0 && gravity_tolerance < 1, "orientation filter: gravity_tolerance must be in (0, 1)");
-  Require(max_bias_rad_s > 0 && max_bias_rad_s <= 10, "orientation filter: max_bias_rad_s must be in (0, 10]");
+  Require(gravity_tolerance > 0 && gravity_tolerance < 1,
+          "orientation filter: gravity_tolerance must be in (0, 1)");
+  Require(max_bias_rad_s > 0 && max_bias_rad_s <= 10,
+          "orientation filter: max_bias_rad_s must be in (0, 10]");
 }
 
 Eigen::Vector3d OrientationTrack::BiasAt(int64_t t) const {
@@ -62,7 +65,8 @@ OrientationTrack FuseOrientation(const ImuLog& log, const OrientationFilterOptio
   const SensorSeries& gyro = log.gyro_rad_s();
   const SensorSeries& accel = log.accel_m_s2();
   const SensorSeries& mag = log.mag_ut();
-  if (accel.empty()) throw std::invalid_argument(log.source() + ": sensor fusion needs the accelerometer");
+  if (accel.empty())
+    throw std::invalid_argument(log.source() + ": sensor fusion needs the accelerometer");
   std::size_t accel_cursor = 0, mag_cursor = 0;
   // Proportional gains pull with the time constants; the integral gains give the bias its own
   // (k_i = k_p / τ_bias, a loop that settles in about τ_bias without ringing for τ_bias ≫ τ).
@@ -76,7 +80,8 @@ OrientationTrack FuseOrientation(const ImuLog& log, const OrientationFilterOptio
   Eigen::Vector3d north_world = Eigen::Vector3d::UnitX();
   if (!mag.empty()) {
     const Eigen::Vector3d m = q * Sample(mag, mag_cursor, gyro.t_ns.front());
-    if (std::hypot(m.x(), m.y()) > 1e-9) north_world = Eigen::Vector3d(m.x(), m.y(), 0).normalized();
+    if (std::hypot(m.x(), m.y()) > 1e-9)
+      north_world = Eigen::Vector3d(m.x(), m.y(), 0).normalized();
   }
   Eigen::Vector3d bias = Eigen::Vector3d::Zero();
   for (std::size_t i = 0; i < gyro.size(); ++i) {
@@ -96,12 +101,15 @@ OrientationTrack FuseOrientation(const ImuLog& log, const OrientationFilterOptio
         Eigen::Vector3d m_world = q * Sample(mag, mag_cursor, t);
         m_world.z() = 0;
         if (m_world.norm() > 1e-9) {
-          const Eigen::Vector3d e = DirectionError(q, north_world, q.conjugate() * m_world.normalized());
+          const Eigen::Vector3d e =
+              DirectionError(q, north_world, q.conjugate() * m_world.normalized());
           correction += kp_heading * e;
           bias_rate -= ki_heading * e;
         }
       }
-      bias = (bias + bias_rate * dt).cwiseMax(-options.max_bias_rad_s).cwiseMin(options.max_bias_rad_s);
+      bias = (bias + bias_rate * dt)
+                 .cwiseMax(-options.max_bias_rad_s)
+                 .cwiseMin(options.max_bias_rad_s);
       const Eigen::Vector3d rate = gyro.values[i - 1] - bias + correction;
       q = (q * ExpMap(rate * dt)).normalized();
     }

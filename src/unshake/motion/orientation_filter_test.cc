@@ -23,7 +23,8 @@ ImuLog DriftingLog(const Eigen::Vector3d& bias, double seconds, bool with_mag,
   const int n = static_cast<int>(seconds * 200);
   for (int i = 0; i < n; ++i) {
     const double t = i / 200.0;
-    const Eigen::Vector3d rate(0.4 * std::sin(1.3 * t), 0.3 * std::sin(0.7 * t + 1), 0.5 * std::cos(0.9 * t));
+    const Eigen::Vector3d rate(0.4 * std::sin(1.3 * t), 0.3 * std::sin(0.7 * t + 1),
+                               0.5 * std::cos(0.9 * t));
     const int64_t t_ns = static_cast<int64_t>(std::llround(t * 1e9));
     gyro.t_ns.push_back(t_ns);
     gyro.values.push_back(rate + bias);
@@ -64,7 +65,8 @@ TEST(OrientationFilter, KeepsTiltWhereTheGyroAloneDrifts) {
   // The gyro alone: 120 s × 0.027 rad/s is about 185° of drift.
   Eigen::Quaterniond gyro_only = truth.front();
   const SensorSeries& g = log.gyro_rad_s();
-  for (std::size_t i = 1; i < g.size(); ++i) gyro_only = (gyro_only * ExpMap(g.values[i - 1] / 200.0)).normalized();
+  for (std::size_t i = 1; i < g.size(); ++i)
+    gyro_only = (gyro_only * ExpMap(g.values[i - 1] / 200.0)).normalized();
   EXPECT_GT(TiltErrorDeg(gyro_only, truth.back()), 20);
   double worst_late_deg = 0;
   for (std::size_t i = g.size() / 2; i < g.size(); ++i) {
@@ -93,7 +95,8 @@ TEST(OrientationFilter, FollowsGravityOnTheRealAndroidLog) {
   int n = 0;
   for (std::size_t i = a.size() / 2; i < a.size(); ++i) {
     if (std::fabs(a.values[i].norm() / kG - 1) > 0.05) continue;
-    const Eigen::Vector3d up = track.OrientationAt(a.t_ns[i]).conjugate() * Eigen::Vector3d::UnitZ();
+    const Eigen::Vector3d up =
+        track.OrientationAt(a.t_ns[i]).conjugate() * Eigen::Vector3d::UnitZ();
     sum_deg += std::acos(std::clamp(up.dot(a.values[i].normalized()), -1.0, 1.0)) * 180 / M_PI;
     ++n;
   }

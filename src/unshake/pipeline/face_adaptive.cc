@@ -30,12 +30,15 @@ cv::Mat UnsharpMask(const cv::Mat& image, double amount, double sigma_px) {
 
 void FaceAdaptiveOptions::Validate() const {
   detection.Validate();
-  Require(gentle_noise_scale >= 1 && gentle_noise_scale <= 100, "faces: gentle_noise_scale must be in [1, 100]");
+  Require(gentle_noise_scale >= 1 && gentle_noise_scale <= 100,
+          "faces: gentle_noise_scale must be in [1, 100]");
   Require(sharpen_amount >= 0 && sharpen_amount <= 4, "faces: sharpen_amount must be in [0, 4]");
-  Require(sharpen_sigma_px > 0 && sharpen_sigma_px <= 10, "faces: sharpen_sigma_px must be in (0, 10]");
+  Require(sharpen_sigma_px > 0 && sharpen_sigma_px <= 10,
+          "faces: sharpen_sigma_px must be in (0, 10]");
   Require(gentle_above_probability >= 0 && gentle_above_probability <= 1,
           "faces: gentle_above_probability must be in [0, 1]");
-  Require(feather_fraction >= 0 && feather_fraction <= 1, "faces: feather_fraction must be in [0, 1]");
+  Require(feather_fraction >= 0 && feather_fraction <= 1,
+          "faces: feather_fraction must be in [0, 1]");
 }
 
 cv::Mat GentleRestoration(const cv::Mat& blurred, const KernelField& field, double noise_sigma,
@@ -55,7 +58,8 @@ cv::Mat FeatheredMask(cv::Size size, const cv::Rect& box, double feather_px) {
   // grown by 2r, so the face itself stays at 1 and the fall spans the feather outside it.
   const int reach = static_cast<int>(std::ceil(feather_px / 4));
   cv::Mat grown;
-  cv::dilate(mask, grown, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(4 * reach + 1, 4 * reach + 1)));
+  cv::dilate(mask, grown,
+             cv::getStructuringElement(cv::MORPH_RECT, cv::Size(4 * reach + 1, 4 * reach + 1)));
   const cv::Size window(2 * reach + 1, 2 * reach + 1);
   cv::blur(grown, mask, window, {-1, -1}, cv::BORDER_CONSTANT);
   cv::blur(mask, mask, window, {-1, -1}, cv::BORDER_CONSTANT);
@@ -89,19 +93,21 @@ FaceAdaptiveResult AdaptFaces(const cv::Mat& blurred, const cv::Mat& deblurred,
     FaceOutcome o;
     o.face = face;
     const cv::Point centre = (face.box_px.tl() + face.box_px.br()) / 2;
-    o.features = MeasureFace(blurred, deblurred, face.box_px, KernelBlurPx(KernelAt(field, centre)), noise_sigma);
+    o.features = MeasureFace(blurred, deblurred, face.box_px, KernelBlurPx(KernelAt(field, centre)),
+                             noise_sigma);
     o.gentle_probability = classifier.GentleProbability(o.features);
     o.gentle = o.gentle_probability > options.gentle_above_probability;
     result.faces.push_back(o);
   }
-  const bool any_gentle =
-      std::any_of(result.faces.begin(), result.faces.end(), [](const FaceOutcome& o) { return o.gentle; });
+  const bool any_gentle = std::any_of(result.faces.begin(), result.faces.end(),
+                                      [](const FaceOutcome& o) { return o.gentle; });
   if (!any_gentle) return result;
   const cv::Mat gentle = GentleRestoration(blurred, field, noise_sigma, options);
   cv::Mat blended = deblurred.clone();
   for (const FaceOutcome& o : result.faces) {
     if (!o.gentle) continue;
-    const cv::Mat mask = FeatheredMask(blurred.size(), o.face.box_px, options.feather_fraction * o.face.box_px.width);
+    const cv::Mat mask = FeatheredMask(blurred.size(), o.face.box_px,
+                                       options.feather_fraction * o.face.box_px.width);
     cv::Mat mask_n;
     cv::merge(std::vector<cv::Mat>(blurred.channels(), mask), mask_n);
     // Scalar::all: a bare 1.0 would be (1, 0, 0, 0) and leave the other channels unweighted.
@@ -114,8 +120,9 @@ FaceAdaptiveResult AdaptFaces(const cv::Mat& blurred, const cv::Mat& deblurred,
 nlohmann::json FaceAdaptiveResult::Report() const {
   if (!searched) {
     return {{"searched", false},
-            {"reason", "the face classifier chooses the full restoration for every face "
-                       "(docs/faces.md), so no face was looked for"}};
+            {"reason",
+             "the face classifier chooses the full restoration for every face "
+             "(docs/faces.md), so no face was looked for"}};
   }
   nlohmann::json list = nlohmann::json::array();
   for (const FaceOutcome& o : faces) {

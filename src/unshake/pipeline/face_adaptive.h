@@ -50,7 +50,7 @@ bool FacesNeeded(const FaceAdaptiveOptions& options,
                  const FaceClassifier& classifier = FaceClassifier::Trained());
 
 struct FaceAdaptiveResult {
-  cv::Mat latent;  // the deblurred photo with the faces that chose gentle blended in
+  cv::Mat latent;         // the deblurred photo with the faces that chose gentle blended in
   bool searched = false;  // false: FacesNeeded said no (the report says why)
   std::vector<FaceOutcome> faces;
   nlohmann::json Report() const;

@@ -16,7 +16,7 @@ TEST(FaceAdaptive, FeatheredMaskIsOneOnTheFaceAndFallsToZero) {
   const cv::Mat mask = FeatheredMask({200, 150}, box, 12);
   EXPECT_FLOAT_EQ(mask.at<float>(30, 40), 1.0f);  // the box's corner stays whole
   EXPECT_FLOAT_EQ(mask.at<float>(89, 89), 1.0f);
-  EXPECT_FLOAT_EQ(mask.at<float>(60, 89 + 13), 0.0f);  // past the feather
+  EXPECT_FLOAT_EQ(mask.at<float>(60, 89 + 13), 0.0f);    // past the feather
   EXPECT_NEAR(mask.at<float>(60, 89 + 6), 0.5f, 0.15f);  // half-way down
   for (int x = 89; x < 89 + 13; ++x) EXPECT_GE(mask.at<float>(60, x), mask.at<float>(60, x + 1));
 }

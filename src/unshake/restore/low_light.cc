@@ -11,13 +11,15 @@
 namespace unshake {
 
 void LowLightOptions::Validate() const {
-  Require(std::isfinite(min_input_noise_sigma) && min_input_noise_sigma >= 0 && min_input_noise_sigma < 0.5,
+  Require(std::isfinite(min_input_noise_sigma) && min_input_noise_sigma >= 0 &&
+              min_input_noise_sigma < 0.5,
           "low light: min_input_noise_sigma must be in [0, 0.5)");
   Require(std::isfinite(strength_scale) && strength_scale > 0 && strength_scale <= 10,
           "low light: strength_scale must be in (0, 10]");
 }
 
-LowLightResult DenoiseResidual(const cv::Mat& latent, double input_noise_sigma, const LowLightOptions& options) {
+LowLightResult DenoiseResidual(const cv::Mat& latent, double input_noise_sigma,
+                               const LowLightOptions& options) {
   options.Validate();
   Require(latent.depth() == CV_32F && (latent.channels() == 1 || latent.channels() == 3),
           "low light: a float image of 1 or 3 channels is needed");

@@ -19,13 +19,14 @@ struct LowLightOptions {
 };
 
 struct LowLightResult {
-  cv::Mat latent;             // linear, as given, or denoised
+  cv::Mat latent;  // linear, as given, or denoised
   bool applied = false;
   double residual_noise = 0;  // the result's noise before denoising, sRGB code values
   double strength = 0;        // the filter's h
 };
 
 // Denoises `latent` (linear, 1 or 3 channels) where `input_noise_sigma` calls for it.
-LowLightResult DenoiseResidual(const cv::Mat& latent, double input_noise_sigma, const LowLightOptions& options);
+LowLightResult DenoiseResidual(const cv::Mat& latent, double input_noise_sigma,
+                               const LowLightOptions& options);
 
 }  // namespace unshake

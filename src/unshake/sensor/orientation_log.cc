@@ -35,10 +35,11 @@ Layout FindColumns(const std::filesystem::path& path, const std::vector<std::str
   } else if (auto t = Column(header, {"timestamp", "t_ns", "timestamp [ns]", "timestamp_ns"})) {
     l.time = *t, l.seconds_per_unit = 1e-9;
   } else {
-    throw ParseError(path.string(), 1, "no time column (t, time, t_s in seconds; timestamp, t_ns in ns)");
+    throw ParseError(path.string(), 1,
+                     "no time column (t, time, t_s in seconds; timestamp, t_ns in ns)");
   }
-  auto w = Column(header, {"qw", "w"}), x = Column(header, {"qx", "x"}), y = Column(header, {"qy", "y"}),
-       z = Column(header, {"qz", "z"});
+  auto w = Column(header, {"qw", "w"}), x = Column(header, {"qx", "x"}),
+       y = Column(header, {"qy", "y"}), z = Column(header, {"qz", "z"});
   if (!w || !x || !y || !z) {
     throw ParseError(path.string(), 1, "no quaternion columns (qw,qx,qy,qz or Android's x,y,z,w)");
   }
@@ -50,11 +51,13 @@ Layout FindColumns(const std::filesystem::path& path, const std::vector<std::str
 
 Eigen::Quaterniond OrientationLog::At(int64_t t) const {
   Require(!t_ns.empty() && t >= t_ns.front() && t <= t_ns.back(),
-          "the orientation log covers " + std::to_string(t_ns.empty() ? 0 : t_ns.front() * 1e-9) + "–" +
-              std::to_string(t_ns.empty() ? 0 : t_ns.back() * 1e-9) + " s, not " + std::to_string(t * 1e-9) + " s");
+          "the orientation log covers " + std::to_string(t_ns.empty() ? 0 : t_ns.front() * 1e-9) +
+              "–" + std::to_string(t_ns.empty() ? 0 : t_ns.back() * 1e-9) + " s, not " +
+              std::to_string(t * 1e-9) + " s");
   const std::size_t i = std::upper_bound(t_ns.begin(), t_ns.end(), t) - t_ns.begin();
   if (i >= t_ns.size()) return world_from_device.back();
-  const double a = static_cast<double>(t - t_ns[i - 1]) / static_cast<double>(t_ns[i] - t_ns[i - 1]);
+  const double a =
+      static_cast<double>(t - t_ns[i - 1]) / static_cast<double>(t_ns[i] - t_ns[i - 1]);
   return world_from_device[i - 1].slerp(a, world_from_device[i]).normalized();
 }
 
@@ -73,14 +76,16 @@ OrientationLog ReadOrientationLog(const std::filesystem::path& path) {
     }
     Eigen::Quaterniond q(row.values[l.w], row.values[l.x], row.values[l.y], row.values[l.z]);
     if (std::fabs(q.norm() - 1) > 0.1) {
-      throw ParseError(path.string(), row.line, "not a unit quaternion (norm " + std::to_string(q.norm()) + ")");
+      throw ParseError(path.string(), row.line,
+                       "not a unit quaternion (norm " + std::to_string(q.norm()) + ")");
     }
     // q and −q are one rotation: keep neighbours in one hemisphere so slerp takes the short way.
     if (!log.world_from_device.empty() && q.dot(log.world_from_device.back()) < 0) q.coeffs() *= -1;
     log.t_ns.push_back(t);
     log.world_from_device.push_back(q.normalized());
   }
-  if (log.t_ns.size() < 2) throw ParseError(path.string(), 0, "an orientation log needs two rows or more");
+  if (log.t_ns.size() < 2)
+    throw ParseError(path.string(), 0, "an orientation log needs two rows or more");
   return log;
 }
 
@@ -91,7 +96,8 @@ ImuLog RatesFromOrientations(const OrientationLog& log, const std::string& sourc
   for (std::size_t i = 0; i + 1 < log.t_ns.size(); ++i) {
     const int64_t dt_ns = log.t_ns[i + 1] - log.t_ns[i];
     Require(dt_ns >= 2, source + ": orientation samples closer than 2 ns");
-    const Eigen::AngleAxisd turn(log.world_from_device[i].conjugate() * log.world_from_device[i + 1]);
+    const Eigen::AngleAxisd turn(log.world_from_device[i].conjugate() *
+                                 log.world_from_device[i + 1]);
     Require(turn.angle() < M_PI - 1e-6, source + ": a half-turn or more between two samples");
     const Eigen::Vector3d rate = turn.axis() * turn.angle() / (dt_ns * 1e-9);
     gyro.t_ns.push_back(log.t_ns[i]);

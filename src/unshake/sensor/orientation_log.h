@@ -34,6 +34,7 @@ OrientationLog ReadOrientationLog(const std::filesystem::path& path);
 // The gyro log that integrates to `log`: between samples i and i+1 the constant body rate
 // log(q_iᵀ·q_{i+1}) / Δt, held over the interval (a sample at its start and one 1 ns before
 // its end). Intervals under 2 ns or turns beyond π between samples are refused.
-ImuLog RatesFromOrientations(const OrientationLog& log, const std::string& source = "orientation log");
+ImuLog RatesFromOrientations(const OrientationLog& log,
+                             const std::string& source = "orientation log");
 
 }  // namespace unshake

@@ -20,9 +20,9 @@ std::filesystem::path Write(const std::string& name, const std::string& text) {
 // Android's rotation vector (x, y, z, w) with times in ns; slerp in between.
 TEST(OrientationLog, ReadsAndroidRotationVectorsAndInterpolates) {
   const double s = std::sin(0.05), c = std::cos(0.05);  // 0.1 rad about z
-  const auto path = Write("unshake_orient_android.csv",
-                          "timestamp,x,y,z,w\n1000000000,0,0,0,1\n1100000000,0,0," + std::to_string(s) + "," +
-                              std::to_string(c) + "\n");
+  const auto path =
+      Write("unshake_orient_android.csv", "timestamp,x,y,z,w\n1000000000,0,0,0,1\n1100000000,0,0," +
+                                              std::to_string(s) + "," + std::to_string(c) + "\n");
   const OrientationLog log = ReadOrientationLog(path);
   ASSERT_EQ(log.t_ns.size(), 2u);
   const Eigen::Quaterniond mid = log.At(1050000000);
@@ -32,7 +32,8 @@ TEST(OrientationLog, ReadsAndroidRotationVectorsAndInterpolates) {
 }
 
 TEST(OrientationLog, ReadsSecondsAndScalarFirst) {
-  const auto path = Write("unshake_orient_s.csv", "t,qw,qx,qy,qz\n0.5,1,0,0,0\n0.6,-1,0,0,0\n0.7,1,0,0,0\n");
+  const auto path =
+      Write("unshake_orient_s.csv", "t,qw,qx,qy,qz\n0.5,1,0,0,0\n0.6,-1,0,0,0\n0.7,1,0,0,0\n");
   const OrientationLog log = ReadOrientationLog(path);
   ASSERT_EQ(log.t_ns.size(), 3u);
   EXPECT_EQ(log.t_ns[0], 500000000);
@@ -41,13 +42,21 @@ TEST(OrientationLog, ReadsSecondsAndScalarFirst) {
 }
 
 TEST(OrientationLog, RefusesMalformedLogs) {
-  EXPECT_THROW(ReadOrientationLog(Write("unshake_orient_a.csv", "t,qw,qx,qy\n0,1,0,0\n1,1,0,0\n")), ParseError);
-  EXPECT_THROW(ReadOrientationLog(Write("unshake_orient_b.csv", "t,qw,qx,qy,qz\n0,2,0,0,0\n1,1,0,0,0\n")), ParseError);
-  EXPECT_THROW(ReadOrientationLog(Write("unshake_orient_c.csv", "t,qw,qx,qy,qz\n1,1,0,0,0\n0,1,0,0,0\n")), ParseError);
-  EXPECT_THROW(ReadOrientationLog(Write("unshake_orient_d.csv", "a,qw,qx,qy,qz\n1,1,0,0,0\n2,1,0,0,0\n")), ParseError);
-  EXPECT_THROW(ReadOrientationLog(Write("unshake_orient_e.csv", "t,qw,qx,qy,qz\n1e300,1,0,0,0\n2e300,1,0,0,0\n")), ParseError);
+  EXPECT_THROW(ReadOrientationLog(Write("unshake_orient_a.csv", "t,qw,qx,qy\n0,1,0,0\n1,1,0,0\n")),
+               ParseError);
+  EXPECT_THROW(
+      ReadOrientationLog(Write("unshake_orient_b.csv", "t,qw,qx,qy,qz\n0,2,0,0,0\n1,1,0,0,0\n")),
+      ParseError);
+  EXPECT_THROW(
+      ReadOrientationLog(Write("unshake_orient_c.csv", "t,qw,qx,qy,qz\n1,1,0,0,0\n0,1,0,0,0\n")),
+      ParseError);
+  EXPECT_THROW(
+      ReadOrientationLog(Write("unshake_orient_d.csv", "a,qw,qx,qy,qz\n1,1,0,0,0\n2,1,0,0,0\n")),
+      ParseError);
+  EXPECT_THROW(ReadOrientationLog(
+                   Write("unshake_orient_e.csv", "t,qw,qx,qy,qz\n1e300,1,0,0,0\n2e300,1,0,0,0\n")),
+               ParseError);
 }
-
 
 // The rates integrate back to the orientations (CameraMotion's closed-form integration is an
 // independent computation of the same rotation).
@@ -55,8 +64,9 @@ TEST(OrientationLog, RatesIntegrateBackToTheOrientations) {
   OrientationLog log;
   for (int i = 0; i < 6; ++i) {
     log.t_ns.push_back(1000000000LL + i * 20000000LL);
-    log.world_from_device.push_back(Eigen::Quaterniond(Eigen::AngleAxisd(0.01 * i * i, Eigen::Vector3d(1, 2, 3).normalized())) *
-                                    Eigen::Quaterniond(Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitX())));
+    log.world_from_device.push_back(
+        Eigen::Quaterniond(Eigen::AngleAxisd(0.01 * i * i, Eigen::Vector3d(1, 2, 3).normalized())) *
+        Eigen::Quaterniond(Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitX())));
   }
   const ImuLog imu = RatesFromOrientations(log);
   const SensorSeries& g = imu.gyro_rad_s();
@@ -70,12 +80,12 @@ TEST(OrientationLog, RatesIntegrateBackToTheOrientations) {
   }
 }
 
-
 // --imu takes an orientation log by its header, as the rates between its orientations.
 TEST(OrientationLog, ReadImuLogFindsItByItsHeader) {
   const double s = std::sin(0.05), c = std::cos(0.05);  // 0.1 rad about z in 0.1 s
-  const auto path = Write("unshake_orient_imu.csv", "timestamp,x,y,z,w\n1000000000,0,0,0,1\n1100000000,0,0," +
-                                                       std::to_string(s) + "," + std::to_string(c) + "\n");
+  const auto path =
+      Write("unshake_orient_imu.csv", "timestamp,x,y,z,w\n1000000000,0,0,0,1\n1100000000,0,0," +
+                                          std::to_string(s) + "," + std::to_string(c) + "\n");
   EXPECT_EQ(DetectImuFormat(path), ImuFormat::kOrientation);
   const ImuLog log = ReadImuLog(path);
   ASSERT_EQ(log.gyro_rad_s().size(), 2u);
