@@ -157,6 +157,16 @@ TEST_F(HostileInputs, ExposureTimeOutOfTheClocksRangeIsRefused) {
                 "outside the log", {Out()});
 }
 
+// /dev/zero as a log or a depth grid never ends: it took 2.1 GB before being refused. A device
+// is not a regular file, and a line over 1 MB is refused before more of it is read.
+TEST_F(HostileInputs, EndlessLogsAreRefusedAtOnce) {
+  const std::string photo = "photo " + photo_ + " -o " + Out();
+  ExpectRefused(photo + Motion("/dev/zero"), "not a regular file", {Out()});
+  ExpectRefused(photo + Motion() + " --depth-grid /dev/zero", "not a regular file", {Out()});
+  const std::string long_line = Write("long.csv", "t,gx,gy,gz\n" + std::string(2 << 20, '1') + "\n");
+  ExpectRefused(photo + Motion(long_line), "longer than", {Out()});
+}
+
 // A forged header must be refused before its pixels are allocated (a 1-bit TIFF bomb took 6 GB).
 TEST_F(HostileInputs, ForgedImageSizeIsRefusedBeforeDecoding) {
   const std::string bomb = Write("bomb.tif", Tiff(200000, 200000, 1, 1, std::string(64, '\0')));
@@ -184,7 +194,7 @@ TEST_F(HostileInputs, ErrorLinesArePrintableAndShort) {
   const std::string ctrl = Write("ctrl.csv", "t,gx,gy,gz\n10.0,\x01\x1b[2J\x07,0,0\n10.5,0,0,0\n");
   ExpectRefused("photo " + photo_ + " -o " + Out() + Motion(ctrl), "\\x1b", {Out()}, {ctrl});
   const std::string long_line =
-      Write("long.csv", "t,gx,gy,gz\n" + std::string(5'000'000, 'A') + "\n");
+      Write("long.csv", "t,gx,gy,gz\n" + std::string(500'000, 'A') + "\n");  // under 1 MB
   ExpectRefused("photo " + photo_ + " -o " + Out() + Motion(long_line), "...", {Out()});
 }
 

@@ -7,6 +7,7 @@
 
 #include "unshake/sensor/text_table.h"
 #include "unshake/sensor/time_values.h"
+#include "unshake/util/bounded_line.h"
 #include "unshake/util/errors.h"
 
 namespace unshake {
@@ -190,7 +191,7 @@ std::vector<std::string> ReadCsvHeaderLine(const std::filesystem::path& path) {
   std::ifstream in(path);
   if (!in) throw IoError(path.string(), "cannot open IMU log");
   std::string line;
-  while (std::getline(in, line)) {
+  for (int number = 1; ReadBoundedLine(in, line, path.string(), number); ++number) {
     if (Trim(line).empty()) continue;
     if (line.find(',') == std::string::npos) return {};
     std::vector<std::string> fields = SplitAtCommas(line);
@@ -277,7 +278,7 @@ ImuLog ReadNamedCsv(const std::filesystem::path& path, const CsvLayout& layout) 
   SensorSeries gyro, accel, mag;
   std::string raw;
   bool header_seen = false;
-  for (int line = 1; std::getline(in, raw); ++line) {
+  for (int line = 1; ReadBoundedLine(in, raw, file, line); ++line) {
     const std::string s = Trim(raw);
     if (s.empty()) continue;
     if (!header_seen) {

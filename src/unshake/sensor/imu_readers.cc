@@ -10,6 +10,7 @@
 #include "unshake/sensor/orientation_log.h"
 #include "unshake/sensor/text_table.h"
 #include "unshake/sensor/time_values.h"
+#include "unshake/util/bounded_line.h"
 #include "unshake/util/errors.h"
 
 namespace unshake {
@@ -186,7 +187,7 @@ ImuFormat DetectImuFormat(const std::filesystem::path& path) {
   std::ifstream in(path);
   if (!in) throw IoError(path.string(), "cannot open IMU log");
   std::string line;
-  while (std::getline(in, line)) {
+  for (int number = 1; ReadBoundedLine(in, line, path.string(), number); ++number) {
     const auto start = line.find_first_not_of(" \t\r");
     if (start == std::string::npos || line[start] == '#') continue;
     // Gyroflow's spec allows either magic line.
@@ -225,6 +226,7 @@ ImuFormat ParseImuFormat(const std::string& name) {
 
 ImuLog ReadImuLog(const std::filesystem::path& path, ImuFormat format) {
   if (!std::filesystem::exists(path)) throw IoError(path.string(), "no such file");
+  RequireRegularFile(path);
   if (format == ImuFormat::kAuto) format = DetectImuFormat(path);
   switch (format) {
     case ImuFormat::kCsv:

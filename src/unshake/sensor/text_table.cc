@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 
+#include "unshake/util/bounded_line.h"
 #include "unshake/util/errors.h"
 
 namespace unshake {
@@ -48,13 +49,14 @@ static bool ParseNumber(const std::string& s, double& v) {
 }
 
 Table ReadTable(const std::filesystem::path& path) {
+  RequireRegularFile(path);
   std::ifstream in(path);
   if (!in) throw IoError(path.string(), "cannot open IMU log");
   Table table;
   std::string line;
   int number = 0;
   bool first = true;
-  while (std::getline(in, line)) {
+  while (ReadBoundedLine(in, line, path.string(), number + 1)) {
     ++number;
     const auto start = line.find_first_not_of(" \t\r");
     if (start == std::string::npos || line[start] == '#') continue;
@@ -90,6 +92,14 @@ Table ReadTable(const std::filesystem::path& path) {
 std::string ToLower(std::string s) {
   for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return s;
+}
+
+void RequireRegularFile(const std::filesystem::path& path) {
+  std::error_code error;
+  if (std::filesystem::exists(path, error) && !std::filesystem::is_regular_file(path, error)) {
+    // A device (/dev/zero), a FIFO or a folder never ends or never holds a log.
+    throw IoError(path.string(), "not a regular file");
+  }
 }
 
 }  // namespace unshake

@@ -19,8 +19,12 @@ struct Table {
 
 // Reads rows of numbers separated by commas, tabs or spaces. Skips blank lines and lines
 // starting with '#'. A first non-comment line that is not numeric is the header. A non-numeric
-// or non-finite field elsewhere is a ParseError with its line.
+// or non-finite field elsewhere, or a line over 1 MB, is a ParseError with its line.
 Table ReadTable(const std::filesystem::path& path);
+
+// Throws IoError unless `path`, where it exists, is a regular file (not /dev/zero, a FIFO or a
+// folder, which a reader would wait on or read without end).
+void RequireRegularFile(const std::filesystem::path& path);
 
 // ASCII lower case (headers, keys and format names are matched case-blind).
 std::string ToLower(std::string s);
