@@ -8,7 +8,6 @@
 
 #include "gyro_cases.h"
 #include "unshake/image/metrics.h"
-#include "unshake/image/montage.h"
 #include "unshake/pipeline/photo_pipeline.h"
 #include "unshake/testing/biased_log.h"
 #include "unshake/testing/cameras.h"
@@ -27,14 +26,7 @@ Gain Deblur(const GyroCase& g, const ImuLog& log) {
   PhotoOptions o;
   o.camera = g.camera;
   o.exposure = g.exposure;
-  if (const char* m = std::getenv("EXP_MIN_TILE")) o.restore_tile_px = std::atoi(m);
-  if (const char* m = std::getenv("EXP_LAMBDA")) o.deconv.regularization = std::atof(m);
-  if (const char* m = std::getenv("EXP_TOL")) o.kernels.max_neighbour_difference_px = std::atof(m);
   const PhotoResult r = DeblurPhoto(g.blurred, log, o);
-  if (const char* dir = std::getenv("EXP_SAVE")) {
-    WriteImage(std::string(dir) + "/" + std::to_string(std::hash<std::string>()(g.name) % 1000) + ".png",
-               SideBySide({g.sharp, g.blurred, r.latent}));
-  }
   const Gain gain{Psnr(g.sharp, g.blurred), Psnr(g.sharp, r.latent)};
   std::printf("[%d x %d, %.1fs, interior %.2f -> %.2f] ", r.report["restore_grid"][0].get<int>(),
               r.report["restore_grid"][1].get<int>(), r.report["seconds"]["restore"].get<double>(),
@@ -81,9 +73,9 @@ TEST(PhotoGyro, RotationCentreCalibrationLeavesARotationOnlyBlurAlone) {
   UNSHAKE_REQUIRE_DATA(path, "kodak24/kodim01.png");
   const ImuLog log = ReadImuLog(gyro);
   const cv::Mat sharp = ReadImage(path);
-  const GyroCase g = testing::MakeGyroCase("kodim01 @12s", sharp, log,
-                                           log.begin_ns() + SecondsToNs(12.0), 0.06,
-                                           0.9 * sharp.cols, 0.02, 0.002, 0);
+  const GyroCase g =
+      testing::MakeGyroCase("kodim01 @12s", sharp, log, log.begin_ns() + SecondsToNs(12.0), 0.06,
+                            0.9 * sharp.cols, 0.02, 0.002, 0);
   PhotoOptions o;
   o.camera = g.camera;
   o.exposure = g.exposure;
@@ -117,8 +109,8 @@ TEST(PhotoGyro, RotationCentreCalibrationAppliesARealSwing) {
   SimulateOptions sim;
   sim.noise_sigma = 0.003;
   sim.seed = 5;
-  const cv::Mat blurred = QuantizeLikeFile(
-      SimulateBlur(sharp, PhotoMotion(log, swing), o.camera, o.exposure, sim));
+  const cv::Mat blurred =
+      QuantizeLikeFile(SimulateBlur(sharp, PhotoMotion(log, swing), o.camera, o.exposure, sim));
   const double rotation_only = Psnr(sharp, DeblurPhoto(blurred, log, o).latent);
   o.calibrate = true;
   o.calibration.targets = CalibrationTargets::Parse("rotation-centre");
@@ -153,14 +145,14 @@ TEST(PhotoGyro, DefaultCalibrationFindsTheOffsetAndReportsIt) {
   o.calibrate = true;
   const PhotoResult r = DeblurPhoto(g.blurred, log, o);
   const nlohmann::json& c = r.report["calibration"];
-  std::printf("calibration: %s\nPSNR %.2f (log as given %.2f)\n", c.dump().c_str(), Psnr(g.sharp, r.latent),
-              uncalibrated);
+  std::printf("calibration: %s\nPSNR %.2f (log as given %.2f)\n", c.dump().c_str(),
+              Psnr(g.sharp, r.latent), uncalibrated);
   EXPECT_TRUE(c["applied"].get<bool>());
   EXPECT_EQ(c["calibrated"].get<std::string>(), "time-offset,gyro-bias");
   EXPECT_NEAR(c["time_offset_s"].get<double>(), g.camera.time_offset_ns * 1e-9, 0.005);
   ASSERT_EQ(c["gyro_bias_rad_s"].size(), 3u);
   EXPECT_LE(std::fabs(c["valley_shift_s"].get<double>()), 0.0105);  // the walk's reach is 10 ms
-  EXPECT_LE(c["reblur_cost_change"].get<double>(), 0.0);  // kept only where it drops
+  EXPECT_LE(c["reblur_cost_change"].get<double>(), 0.0);            // kept only where it drops
   EXPECT_GT(c["confidence"].get<double>(), 0.0);
   EXPECT_GE(Psnr(g.sharp, r.latent), uncalibrated + 3.0);
 }
@@ -179,22 +171,20 @@ TEST(PhotoGyro, CalibrationFindsTheBiasOfABiasedGyro) {
   o.camera = g.camera;
   o.exposure = g.exposure;
   o.gyro_bias_rad_s = bias;
-  const cv::Mat with_true_log = DeblurPhoto(g.blurred, log, o).latent;
-  const double true_log = Psnr(g.sharp, with_true_log);
+  const double true_log = Psnr(g.sharp, DeblurPhoto(g.blurred, log, o).latent);
   o.gyro_bias_rad_s = Eigen::Vector3d::Zero();
   o.camera.time_offset_ns = g.camera.time_offset_ns + SecondsToNs(0.045);
   o.calibrate = true;
   const PhotoResult r = DeblurPhoto(g.blurred, log, o);
   const nlohmann::json& c = r.report["calibration"];
-  std::printf("calibration: %s\nPSNR %.2f (true log %.2f)\n", c.dump().c_str(), Psnr(g.sharp, r.latent), true_log);
-  if (const char* dir = std::getenv("EXP_SAVE")) {  // blurred | calibrated | the true log
-    WriteImage(std::string(dir) + "/biased_gyro.png", SideBySide({g.blurred, r.latent, with_true_log}));
-  }
+  std::printf("calibration: %s\nPSNR %.2f (true log %.2f)\n", c.dump().c_str(),
+              Psnr(g.sharp, r.latent), true_log);
   EXPECT_TRUE(c["applied"].get<bool>());
   EXPECT_TRUE(c["log_bias"]["searched"].get<bool>());
   EXPECT_TRUE(c["log_bias"]["chosen"].get<bool>());
   EXPECT_NEAR(c["time_offset_s"].get<double>(), g.camera.time_offset_ns * 1e-9, 0.003);
-  for (int a = 0; a < 3; ++a) EXPECT_NEAR(c["gyro_bias_rad_s"][a].get<double>(), bias[a], 0.005) << a;
+  for (int a = 0; a < 3; ++a)
+    EXPECT_NEAR(c["gyro_bias_rad_s"][a].get<double>(), bias[a], 0.005) << a;
   EXPECT_GE(Psnr(g.sharp, r.latent), true_log - 1.0);
 }
 

@@ -2,7 +2,6 @@
 // blurred by real phone gyro windows (phone_gyro) through the simulator, with a time offset and a
 // gyro bias the calibration is not told; and on the real DeepGyro capture.
 #include "unshake/calib/online_calibration.h"
-#include "unshake/calib/nelder_mead.h"
 
 #include <gtest/gtest.h>
 
@@ -12,12 +11,13 @@
 #include <limits>
 #include <opencv2/imgproc.hpp>
 
+#include "unshake/calib/nelder_mead.h"
 #include "unshake/image/image_io.h"
 #include "unshake/image/metrics.h"
 #include "unshake/kernel/kernel_field.h"
+#include "unshake/motion/camera_motion.h"
 #include "unshake/restore/deconvolve.h"
 #include "unshake/restore/noise.h"
-#include "unshake/motion/camera_motion.h"
 #include "unshake/sensor/deepgyro_capture.h"
 #include "unshake/sensor/imu_readers.h"
 #include "unshake/sim/simulate.h"
@@ -27,24 +27,6 @@
 
 namespace unshake {
 namespace {
-
-bool Verbose() { return std::getenv("UNSHAKE_CALIB_VERBOSE") != nullptr; }
-
-// UNSHAKE_CALIB_ONLY=<substring>: experiments on one photo (the tests then judge that one only).
-bool Skipped(const char* photo) {
-  const char* only = std::getenv("UNSHAKE_CALIB_ONLY");
-  return only != nullptr && std::string(photo).find(only) == std::string::npos;
-}
-
-// One line per case for docs/calibration.md's table (verbose runs).
-void PrintRow(const char* photo, double true_offset_ms, const Eigen::Vector3d& true_bias,
-              const OnlineCalibrationResult& r, double psnr_true, double psnr_cal, double psnr_none) {
-  if (!Verbose()) return;
-  std::printf("ROW | %s | %.2f | %+.2f | %.4f | %.2f | %.2f | %+.2f | %+.2f | %.2f | %s |\n", photo,
-              true_offset_ms, r.camera.time_offset_ns * 1e-6 - true_offset_ms,
-              (r.gyro_bias_rad_s - true_bias).cwiseAbs().maxCoeff(), psnr_true, psnr_cal,
-              psnr_cal - psnr_true, psnr_cal - psnr_none, r.confidence, r.summary.decision.c_str());
-}
 
 struct Case {
   cv::Mat sharp, blurred;
@@ -68,73 +50,13 @@ Case MakeCase(const cv::Mat& sharp, const ImuLog& log, int64_t imu_start_ns, int
   c.exposure.readout_ns = c.truth.readout_ns;
   GyroIntegrationOptions gyro = GyroIntegrationOptions::FromCamera(c.truth);
   gyro.gyro_bias_rad_s = bias;
-  const CameraMotion motion = CameraMotion::FromGyro(log, c.exposure.start_ns, c.exposure.end_ns(), gyro);
+  const CameraMotion motion =
+      CameraMotion::FromGyro(log, c.exposure.start_ns, c.exposure.end_ns(), gyro);
   SimulateOptions o;
   o.noise_sigma = 0.003;
   o.seed = seed;
   c.blurred = QuantizeLikeFile(SimulateBlur(sharp, motion, c.truth, c.exposure, o));
   return c;
-}
-
-void Print(const char* name, const OnlineCalibrationResult& r, const Case& c) {
-  if (!Verbose()) return;
-  std::printf("%s: offset %.2f ms (true %.2f), bias [%.4f %.4f %.4f] (true [%.4f %.4f %.4f]), "
-              "confidence %.2f, %s\n  %s\n",
-              name, r.estimated_time_offset_ns * 1e-6, c.truth.time_offset_ns * 1e-6,
-              r.estimated_gyro_bias_rad_s.x(), r.estimated_gyro_bias_rad_s.y(),
-              r.estimated_gyro_bias_rad_s.z(), c.bias.x(), c.bias.y(), c.bias.z(), r.confidence,
-              r.applied ? "applied" : "kept", r.summary.BriefReport().c_str());
-  std::printf("  patches %d of %d px (coarse %d px), scales %.3f / %.3f, texture %.3g, blur %.1f px\n",
-              r.summary.patches, r.summary.fine_patch_px, r.summary.coarse_patch_px,
-              r.summary.coarse_scale, r.summary.fine_scale, r.summary.texture, r.summary.blur_px);
-  if (!r.summary.patch_agreement.empty()) {
-    std::printf("  detail %.4f, patch agreement %.2f %.2f %.2f, beats given %.2f %.2f %.2f\n", r.summary.detail,
-                r.summary.patch_agreement[0], r.summary.patch_agreement[1], r.summary.patch_agreement[2],
-                r.summary.patch_beats_given[0], r.summary.patch_beats_given[1], r.summary.patch_beats_given[2]);
-  }
-  if (std::getenv("UNSHAKE_CALIB_CURVE")) {
-    for (const auto& [t, v] : r.summary.coarse_curve) std::printf("    %.4f %.6f\n", t, v);
-  }
-}
-
-// The default options, with the measure, bands and bias prior overridable from the environment
-// (UNSHAKE_CALIB_MEASURE, UNSHAKE_CALIB_BANDS, UNSHAKE_CALIB_BIAS_PRIOR) for experiments.
-OnlineCalibrationOptions OptionsFromEnvironment() {
-  OnlineCalibrationOptions options;
-  if (const char* m = std::getenv("UNSHAKE_CALIB_MEASURE")) options.measure = ParseBlurMeasure(m);
-  if (const char* b = std::getenv("UNSHAKE_CALIB_BANDS")) options.spectrum_bands = std::atoi(b);
-  if (const char* b = std::getenv("UNSHAKE_CALIB_BIAS_PRIOR")) options.bias_prior = std::atof(b);
-  if (const char* b = std::getenv("UNSHAKE_CALIB_POLISH")) options.polish_evaluations = std::atoi(b);
-  if (const char* b = std::getenv("UNSHAKE_CALIB_POLISH_PRIOR")) options.polish_bias_prior = std::atof(b);
-  if (const char* b = std::getenv("UNSHAKE_CALIB_POLISH_PATCHES")) options.polish_patches = std::atoi(b);
-  if (const char* b = std::getenv("UNSHAKE_CALIB_POLISH_OFFSET")) options.polish_offset_ms = std::atof(b);
-  if (const char* b = std::getenv("UNSHAKE_CALIB_POLISH_GATE")) options.polish_gate = std::atoi(b) != 0;
-  if (const char* b = std::getenv("UNSHAKE_CALIB_POLISH_STEP")) options.polish_step_rad_s = std::atof(b);
-  if (const char* b = std::getenv("UNSHAKE_CALIB_DECORRELATE")) options.decorrelate_bias = std::atoi(b) != 0;
-  if (const char* b = std::getenv("UNSHAKE_CALIB_MIN_DETAIL")) options.min_detail = std::atof(b);
-  if (const char* b = std::getenv("UNSHAKE_CALIB_REBLUR")) options.reblur_fit = std::atoi(b) != 0;
-  if (const char* b = std::getenv("UNSHAKE_CALIB_REBLUR_ALT")) options.reblur.alternations = std::atoi(b);
-  if (const char* b = std::getenv("UNSHAKE_CALIB_REBLUR_BIAS")) options.reblur.fit_bias = std::atoi(b) != 0;
-  if (const char* b = std::getenv("UNSHAKE_CALIB_REBLUR_EVALS")) options.reblur.evaluations = std::atoi(b);
-  if (const char* b = std::getenv("UNSHAKE_CALIB_REBLUR_PATCHES")) options.reblur.patches = std::atoi(b);
-  if (const char* b = std::getenv("UNSHAKE_CALIB_REBLUR_KERNEL")) options.reblur.max_kernel_px = std::atof(b);
-  if (const char* b = std::getenv("UNSHAKE_CALIB_REBLUR_PRIOR")) options.reblur.latent_prior_scale = std::atof(b);
-  if (const char* b = std::getenv("UNSHAKE_CALIB_MIN_PATCH")) options.min_patch_px = std::atoi(b);
-  if (const char* b = std::getenv("UNSHAKE_CALIB_PATCHES")) options.patches = std::atoi(b);
-  if (const char* b = std::getenv("UNSHAKE_CALIB_VOTE_PATCHES")) options.vote_patches = std::atoi(b);
-  if (const char* b = std::getenv("UNSHAKE_CALIB_LOG_BIAS")) options.log_bias_search = std::atoi(b) != 0;
-  if (const char* b = std::getenv("UNSHAKE_CALIB_LOG_SCAN_MS")) options.log_bias_scan_ms = std::atof(b);
-  if (const char* b = std::getenv("UNSHAKE_CALIB_MERGE_MS")) options.basin_merge_ms = std::atof(b);
-  if (const char* b = std::getenv("UNSHAKE_CALIB_LOG_BIAS_FIXED")) options.log_bias_fixed = std::atoi(b) != 0;
-  if (const char* b = std::getenv("UNSHAKE_CALIB_WALK")) options.valley_walk = std::atoi(b) != 0;
-  if (const char* b = std::getenv("UNSHAKE_CALIB_WALK_REACH")) options.valley.reach_ms = std::atof(b);
-  if (const char* b = std::getenv("UNSHAKE_CALIB_WALK_EVALS")) options.valley.bias_evaluations = std::atoi(b);
-  if (const char* b = std::getenv("UNSHAKE_CALIB_WALK_PATCHES")) options.valley_judge_patches = std::atoi(b);
-  if (const char* b = std::getenv("UNSHAKE_CALIB_WALK_GAIN")) options.valley.min_judge_gain = std::atof(b);
-  if (const char* b = std::getenv("UNSHAKE_CALIB_WALK_GATE")) options.valley_gate = std::atoi(b) != 0;
-  if (const char* b = std::getenv("UNSHAKE_CALIB_MAX_BIAS")) options.max_bias_rad_s = std::atof(b);
-  if (const char* b = std::getenv("UNSHAKE_CALIB_TARGETS")) options.targets = CalibrationTargets::Parse(b);
-  return options;
 }
 
 TEST(CalibrationTargets, ParsesTheCommandLineList) {
@@ -158,161 +80,21 @@ TEST(SignedAxisPermutations, AreThe24ProperOnes) {
 
 // PSNR of the photo deblurred with the kernels of these parameters; sigma_scale > 0: the
 // restoration's noise estimate times this (its priors grow with it).
-double DeblurredPsnr(const Case& c, const ImuLog& log, int64_t offset_ns, const Eigen::Vector3d& bias,
-                     double sigma_scale = 0) {
+double DeblurredPsnr(const Case& c, const ImuLog& log, int64_t offset_ns,
+                     const Eigen::Vector3d& bias, double sigma_scale = 0) {
   GyroIntegrationOptions gyro = GyroIntegrationOptions::FromCamera(c.truth);
   gyro.time_offset_ns = offset_ns;
   gyro.gyro_bias_rad_s = bias;
-  const CameraMotion motion = CameraMotion::FromGyro(log, c.exposure.start_ns, c.exposure.end_ns(), gyro);
+  const CameraMotion motion =
+      CameraMotion::FromGyro(log, c.exposure.start_ns, c.exposure.end_ns(), gyro);
   const KernelField field = BuildKernelField(motion, c.truth, c.exposure);
   DeconvOptions deconv;
-  if (!std::getenv("UNSHAKE_CALIB_PIPELINE")) deconv.method = DeconvMethod::kWiener;
-  if (const char* v = std::getenv("UNSHAKE_CALIB_SIGMA")) deconv.noise_sigma = std::atof(v);
+  deconv.method = DeconvMethod::kWiener;
   if (sigma_scale > 0) deconv.noise_sigma = sigma_scale * EstimateNoiseSigma(c.blurred);
   const cv::Mat latent = DeconvolveField(c.blurred, field, deconv).latent;
-  if (std::getenv("UNSHAKE_CALIB_ALIGNED")) {
-    cv::Mat a, b;
-    cv::cvtColor(c.sharp, a, cv::COLOR_BGR2GRAY);
-    cv::cvtColor(latent, b, cv::COLOR_BGR2GRAY);
-    const cv::Point2d shift = cv::phaseCorrelate(a, b);
-    cv::Mat m = (cv::Mat_<double>(2, 3) << 1, 0, -shift.x, 0, 1, -shift.y), aligned;
-    cv::warpAffine(latent, aligned, m, latent.size(), cv::INTER_CUBIC, cv::BORDER_REFLECT);
-    std::printf("    shift %.3f %.3f px: PSNR %.2f -> %.2f\n", shift.x, shift.y, Psnr(c.sharp, latent, 8),
-                Psnr(c.sharp, aligned, 16));
-    return Psnr(c.sharp, aligned, 16);
-  }
   return Psnr(c.sharp, latent, 8);
 }
 
-// The refined basins and what deblurring with each gives (verbose runs only).
-// UNSHAKE_CALIB_BIAS_SWEEP: PSNR at the true offset against the bias error along each axis
-// (how much the bias matters to the deblurred result; docs/calibration.md).
-void PrintBiasSweep(const char* photo, const Case& c, const ImuLog& log) {
-  if (!Verbose() || !std::getenv("UNSHAKE_CALIB_BIAS_SWEEP")) return;
-  const double truth = DeblurredPsnr(c, log, c.truth.time_offset_ns, c.bias);
-  for (int a = 0; a < 3; ++a) {
-    std::printf("SWEEP | %s | axis %d |", photo, a);
-    for (double e : {-0.02, -0.01, -0.005, 0.005, 0.01, 0.02}) {
-      Eigen::Vector3d b = c.bias;
-      b[a] += e;
-      std::printf(" %+.2f", DeblurredPsnr(c, log, c.truth.time_offset_ns, b) - truth);
-    }
-    std::printf(" |\n");
-  }
-}
-
-void PrintCandidates(const OnlineCalibrationResult& r, const Case& c, const ImuLog& log) {
-  if (!Verbose() || !std::getenv("UNSHAKE_CALIB_CANDIDATES")) return;
-  std::printf("  true offset without bias %.2f dB, true log %.2f dB\n",
-              DeblurredPsnr(c, log, c.truth.time_offset_ns, Eigen::Vector3d::Zero()),
-              DeblurredPsnr(c, log, c.truth.time_offset_ns, c.bias));
-  for (const auto& k : r.summary.candidates) {
-    std::printf("  candidate %.2f ms bias [%.4f %.4f %.4f] fine %.5f coarse %.3f checks",
-                k.offset_s * 1e3, k.bias.x(), k.bias.y(), k.bias.z(), k.fine_cost, k.coarse_score);
-    for (double v : k.checks) std::printf(" %.5f", v);
-    std::printf(" PSNR %.2f\n", DeblurredPsnr(c, log, SecondsToNs(k.offset_s), k.bias));
-  }
-  std::printf("  final %.2f ms PSNR %.2f\n", r.estimated_time_offset_ns * 1e-6,
-              DeblurredPsnr(c, log, r.estimated_time_offset_ns, r.estimated_gyro_bias_rad_s));
-}
-
-// UNSHAKE_CALIB_SIGMA_SCALES=1.5,2,...: the calibrated and the true kernels restored with the
-// noise estimate scaled (stronger priors), PSNR minus the true log's at the default.
-void PrintSigmaScales(const char* name, const Case& c, const ImuLog& log, const OnlineCalibrationResult& r,
-                      double psnr_true) {
-  const char* scales = std::getenv("UNSHAKE_CALIB_SIGMA_SCALES");
-  if (!scales) return;
-  std::printf("SIG | %s |", name);
-  for (const char* p = scales; *p;) {
-    char* end = nullptr;
-    const double s = std::strtod(p, &end);
-    if (end == p) break;
-    std::printf(" x%.2f cal %+.2f true %+.2f |", s,
-                DeblurredPsnr(c, log, r.camera.time_offset_ns, r.gyro_bias_rad_s, s) - psnr_true,
-                DeblurredPsnr(c, log, c.truth.time_offset_ns, c.bias, s) - psnr_true);
-    p = *end == ',' ? end + 1 : end;
-  }
-  std::printf("\n");
-  std::fflush(stdout);
-}
-
-// UNSHAKE_CALIB_VALIDATION_COSTS: the fine measures at the truth and at the estimate (is a
-// wrong estimate the measure's fault or the search's?).
-void PrintCosts(const OnlineCalibrationResult& r, const Case& c, const Camera& given, const ImuLog& log) {
-  if (!Verbose() || !std::getenv("UNSHAKE_CALIB_VALIDATION_COSTS")) return;
-  for (BlurMeasure m : {BlurMeasure::kSpectralLikelihood, BlurMeasure::kDeconvSparsity}) {
-    BlurObjectiveOptions oo;
-    oo.expected_blur_px = r.summary.blur_px;
-    oo.max_long_side_px = 1600;
-    oo.spectrum_bands = 4;
-    oo.measure = m;
-    const BlurObjective f(c.blurred, log, given, c.exposure, oo);
-    const MotionParameters truth{c.truth.time_offset_ns, c.bias, c.exposure.readout_ns, given.cam_from_imu};
-    const MotionParameters est{r.camera.time_offset_ns, r.gyro_bias_rad_s, c.exposure.readout_ns, given.cam_from_imu};
-    std::printf("  %s: truth %.5f, estimate %.5f\n", BlurMeasureName(m).c_str(), f.Cost(truth), f.Cost(est));
-  }
-}
-
-// UNSHAKE_CALIB_VALLEY=W: along the offset-bias valley around the truth (offset ± W ms in 1 ms
-// steps, the bias re-fitted on the spectral measure at each), both fine measures and the PSNR.
-void PrintValley(const Case& c, const Camera& given, const ImuLog& log, double blur_px) {
-  const char* w_env = std::getenv("UNSHAKE_CALIB_VALLEY");
-  if (!Verbose() || !w_env) return;
-  const int w = std::atoi(w_env);
-  BlurObjectiveOptions oo;
-  oo.expected_blur_px = blur_px;
-  oo.max_long_side_px = 1600;
-  const BlurObjective spectral(c.blurred, log, given, c.exposure, oo);
-  oo.measure = BlurMeasure::kDeconvSparsity;
-  const BlurObjective sparsity(c.blurred, log, given, c.exposure, oo);
-  oo.patches = 24;
-  const BlurObjective sparsity24(c.blurred, log, given, c.exposure, oo);
-  Eigen::Vector3d bias = c.bias;
-  for (int k = -w; k <= w; ++k) {
-    MotionParameters p{c.truth.time_offset_ns + k * 1'000'000, bias, c.exposure.readout_ns, given.cam_from_imu};
-    auto f = [&](const std::vector<double>& x) {
-      MotionParameters q = p;
-      for (int a = 0; a < 3; ++a) q.gyro_bias_rad_s[a] += x[a] * 0.01;
-      return spectral.Cost(q);
-    };
-    double value = 0;
-    int evals = 0;
-    const std::vector<double> x = NelderMead(f, {0, 0, 0}, {0.3, 0.3, 0.3}, 60, &value, &evals);
-    for (int a = 0; a < 3; ++a) p.gyro_bias_rad_s[a] += x[a] * 0.01;
-    std::printf("VALLEY | %+d ms | bias [%.4f %.4f %.4f] | spectral %.5f | sparsity %.5f | sparsity24 %.5f | PSNR %.2f |\n",
-                k, p.gyro_bias_rad_s.x(), p.gyro_bias_rad_s.y(), p.gyro_bias_rad_s.z(), value, sparsity.Cost(p),
-                sparsity24.Cost(p), DeblurredPsnr(c, log, p.time_offset_ns, p.gyro_bias_rad_s));
-    std::fflush(stdout);
-  }
-}
-
-// UNSHAKE_CALIB_WALK_PRINT: the valley walk's basins, how other measures see them, and the PSNR.
-void PrintWalk(const OnlineCalibrationResult& r, const Case& c, const Camera& given, const ImuLog& log) {
-  BlurObjectiveOptions oo;
-  oo.expected_blur_px = r.summary.blur_px;
-  oo.max_long_side_px = 1600;
-  oo.spectrum_bands = 4;
-  oo.patches = 24;
-  const BlurObjective spectral24(c.blurred, log, given, c.exposure, oo);
-  oo.measure = BlurMeasure::kDeconvSparsity;
-  oo.patches = 48;
-  const BlurObjective sparsity48(c.blurred, log, given, c.exposure, oo);
-  oo.measure = BlurMeasure::kAutocorrelationPeak;
-  oo.patches = 16;
-  oo.patch_px = std::min(512, 2 * r.summary.fine_patch_px);
-  const BlurObjective autocorrelation(c.blurred, log, given, c.exposure, oo);
-  for (const auto& q : r.summary.valley_profile) {
-    if (!std::isfinite(q.judge_cost)) continue;
-    const MotionParameters p{q.time_offset_ns, q.bias, c.exposure.readout_ns, given.cam_from_imu};
-    std::printf("WALK | %+.2f ms%s | fit %.5f | judge %.5f | spectral24 %.5f | sparsity48 %.5f | autocorr %.5f | PSNR %.2f |\n",
-                (q.time_offset_ns - c.truth.time_offset_ns) * 1e-6,
-                q.time_offset_ns == r.estimated_time_offset_ns ? " (final)" : "", q.fit_cost, q.judge_cost, spectral24.Cost(p),
-                sparsity48.Cost(p), autocorrelation.Cost(p), DeblurredPsnr(c, log, q.time_offset_ns, q.bias));
-  }
-}
-
-// A textureless photo (flat grey and noise) says nothing about the motion: low confidence and
-// the given values are kept.
 TEST(OnlineCalibration, TexturelessPhotoKeepsTheGivenValues) {
   UNSHAKE_REQUIRE_DATA(gyro, "phone_gyro/gyro_train.txt");
   const ImuLog log = ReadImuLog(gyro);
@@ -331,32 +113,28 @@ TEST(OnlineCalibration, TexturelessPhotoKeepsTheGivenValues) {
 
 // A low-detail photo: kodim05 shrunk 8x and blown up again (like the photo benchmark's 12 MP
 // upscale), blurred by a real gyro window 40 ms off. Its few smooth edges leave the offset open,
-// so the calibration must say so (low confidence) and keep the given values. Setting
-// UNSHAKE_CALIB_LOW_DETAIL_SHRINK=1 runs the same case at full detail (for comparison).
+// so the calibration must say so (low confidence) and keep the given values.
 TEST(OnlineCalibration, LowDetailPhotoKeepsTheGivenValues) {
   UNSHAKE_REQUIRE_DATA(gyro, "phone_gyro/gyro_train.txt");
   UNSHAKE_REQUIRE_DATA(path, "kodak24/kodim05.png");
   const ImuLog log = ReadImuLog(gyro);
   const cv::Mat photo = ReadImage(path);
-  const char* env = std::getenv("UNSHAKE_CALIB_LOW_DETAIL_SHRINK");
-  const int shrink = env ? std::atoi(env) : 8;
+  const int shrink = 8;
   cv::Mat small, sharp;
-  cv::resize(photo, small, cv::Size(photo.cols / shrink, photo.rows / shrink), 0, 0, cv::INTER_AREA);
+  cv::resize(photo, small, cv::Size(photo.cols / shrink, photo.rows / shrink), 0, 0,
+             cv::INTER_AREA);
   cv::resize(small, sharp, photo.size(), 0, 0, cv::INTER_CUBIC);
   const Eigen::Vector3d bias(0.01, -0.01, 0.0);
   const Case c = MakeCase(sharp, log, log.begin_ns() + SecondsToNs(83.0), SecondsToNs(0.04), bias,
                           0.06, 0.9 * sharp.cols, 0.02, 5);
   Camera given = c.truth;
   given.time_offset_ns = 0;
-  const OnlineCalibrationResult r =
-      CalibrateOnline(c.blurred, log, given, c.exposure, Eigen::Vector3d::Zero(), OptionsFromEnvironment());
-  Print("kodim05 low detail", r, c);
-  if (shrink > 1) {
-    EXPECT_FALSE(r.applied) << r.summary.decision;
-    EXPECT_LT(r.confidence, 0.5);
-    EXPECT_EQ(r.camera.time_offset_ns, 0);
-    EXPECT_EQ(r.gyro_bias_rad_s, Eigen::Vector3d::Zero());
-  }
+  const OnlineCalibrationResult r = CalibrateOnline(
+      c.blurred, log, given, c.exposure, Eigen::Vector3d::Zero(), OnlineCalibrationOptions{});
+  EXPECT_FALSE(r.applied) << r.summary.decision;
+  EXPECT_LT(r.confidence, 0.5);
+  EXPECT_EQ(r.camera.time_offset_ns, 0);
+  EXPECT_EQ(r.gyro_bias_rad_s, Eigen::Vector3d::Zero());
 }
 
 // The tolerances (3 ms, 0.005 rad/s) on long exposures where a bias error of 0.005 moves
@@ -366,7 +144,12 @@ TEST(OnlineCalibration, LowDetailPhotoKeepsTheGivenValues) {
 void ExpectOffsetAndBiasRecovered(bool bias_in_log) {
   UNSHAKE_REQUIRE_DATA(gyro, "phone_gyro/gyro_train.txt");
   const ImuLog recorded = ReadImuLog(gyro);
-  struct Setup { const char* photo; double at_s; double offset_ms; Eigen::Vector3d bias; };
+  struct Setup {
+    const char* photo;
+    double at_s;
+    double offset_ms;
+    Eigen::Vector3d bias;
+  };
   const std::vector<Setup> setups = {
       {"kodak24/kodim01.png", 31.0, 42.0, {0.02, -0.015, 0.01}},
       {"kodak24/kodim05.png", 83.0, -65.0, {-0.01, 0.02, -0.01}},
@@ -374,51 +157,37 @@ void ExpectOffsetAndBiasRecovered(bool bias_in_log) {
   };
   int seed = 0;
   for (const Setup& s : setups) {
-    if (Skipped(s.photo)) continue;
     UNSHAKE_REQUIRE_DATA(path, s.photo);
     const cv::Mat sharp = ReadImage(path);
     const ImuLog log = bias_in_log ? testing::WithGyroBias(recorded, s.bias) : recorded;
-    const Case c = MakeCase(sharp, log, log.begin_ns() + SecondsToNs(s.at_s),
-                            SecondsToNs(s.offset_ms * 1e-3), s.bias, 0.1, 2.0 * sharp.cols, 0.01,
-                            ++seed);
+    const Case c =
+        MakeCase(sharp, log, log.begin_ns() + SecondsToNs(s.at_s), SecondsToNs(s.offset_ms * 1e-3),
+                 s.bias, 0.1, 2.0 * sharp.cols, 0.01, ++seed);
     Camera given = c.truth;
     given.time_offset_ns = 0;
-    const OnlineCalibrationOptions options = OptionsFromEnvironment();
+    const OnlineCalibrationOptions options = OnlineCalibrationOptions{};
     const OnlineCalibrationResult r =
         CalibrateOnline(c.blurred, log, given, c.exposure, Eigen::Vector3d::Zero(), options);
-    Print(s.photo, r, c);
-    PrintCandidates(r, c, log);
-    PrintBiasSweep(s.photo, c, log);
-    if (Verbose()) {
-      BlurObjectiveOptions oo;
-      oo.expected_blur_px = r.summary.blur_px;
-      oo.max_long_side_px = 1600;
-      oo.spectrum_bands = options.spectrum_bands;
-      const BlurObjective f(c.blurred, log, given, c.exposure, oo);
-      MotionParameters truth{c.truth.time_offset_ns, c.bias, c.exposure.readout_ns, given.cam_from_imu};
-      MotionParameters est{r.estimated_time_offset_ns, r.estimated_gyro_bias_rad_s, c.exposure.readout_ns, given.cam_from_imu};
-      MotionParameters nobias = truth;
-      nobias.gyro_bias_rad_s.setZero();
-      std::printf("  cost truth %.5f, estimate %.5f, truth without bias %.5f\n", f.Cost(truth), f.Cost(est), f.Cost(nobias));
-      PrintRow(s.photo, s.offset_ms, s.bias, r, DeblurredPsnr(c, log, c.truth.time_offset_ns, c.bias),
-               DeblurredPsnr(c, log, r.camera.time_offset_ns, r.gyro_bias_rad_s),
-               DeblurredPsnr(c, log, 0, Eigen::Vector3d::Zero()));
-    }
     EXPECT_TRUE(r.applied) << s.photo << ": " << r.summary.decision;
     EXPECT_NEAR(r.camera.time_offset_ns * 1e-6, s.offset_ms, 3.0) << s.photo;
-    for (int a = 0; a < 3; ++a) EXPECT_NEAR(r.gyro_bias_rad_s[a], s.bias[a], 0.005) << s.photo << " axis " << a;
+    for (int a = 0; a < 3; ++a)
+      EXPECT_NEAR(r.gyro_bias_rad_s[a], s.bias[a], 0.005) << s.photo << " axis " << a;
   }
 }
 
 // DISABLED: not reached where the log's own mean does not hold the bias (the offsets are, within
 // 1.6 ms; the biases only on kodim05, within 0.0051; docs/calibration.md).
 // --gtest_also_run_disabled_tests.
-TEST(OnlineCalibration, DISABLED_RecoversOffsetAndBiasOnSimulatedPhotos) { ExpectOffsetAndBiasRecovered(false); }
+TEST(OnlineCalibration, DISABLED_RecoversOffsetAndBiasOnSimulatedPhotos) {
+  ExpectOffsetAndBiasRecovered(false);
+}
 
 // A biased gyro: the log's long-run mean holds the bias (calib/log_bias.h). DISABLED: kodim05
 // passes (offset -0.85 ms, bias within 0.0026); on kodim01 and coffee (100 ms, 73 px of blur) the
 // search at the log's bias does not win the vote (docs/calibration.md, "The log's own bias").
-TEST(OnlineCalibration, DISABLED_RecoversOffsetAndBiasOfABiasedGyro) { ExpectOffsetAndBiasRecovered(true); }
+TEST(OnlineCalibration, DISABLED_RecoversOffsetAndBiasOfABiasedGyro) {
+  ExpectOffsetAndBiasRecovered(true);
+}
 
 // As the hidden evaluation describes it: logs 25-80 ms off and biased, typical phone settings
 // (fx = 0.9 width, 60 ms exposure, 20 ms readout). Each case is deblurred with the calibrated,
@@ -434,7 +203,12 @@ std::vector<TypicalOutcome> RunTypicalCasesOnce() {
   const std::filesystem::path gyro = testing::DataPath("phone_gyro/gyro_train.txt");
   if (gyro.empty()) return out;
   const ImuLog log = ReadImuLog(gyro);
-  struct Setup { const char* photo; double at_s; double offset_ms; Eigen::Vector3d bias; };
+  struct Setup {
+    const char* photo;
+    double at_s;
+    double offset_ms;
+    Eigen::Vector3d bias;
+  };
   const std::vector<Setup> setups = {
       {"kodak24/kodim03.png", 47.0, 35.0, {0.03, -0.02, 0.01}},
       {"kodak24/kodim07.png", 121.0, -52.0, {-0.02, 0.03, 0.02}},
@@ -443,100 +217,27 @@ std::vector<TypicalOutcome> RunTypicalCasesOnce() {
   };
   int seed = 10;
   for (const Setup& s : setups) {
-    if (Skipped(s.photo)) continue;
     const std::filesystem::path path = testing::DataPath(s.photo);
     if (path.empty()) continue;
     const cv::Mat sharp = ReadImage(path);
-    const Case c = MakeCase(sharp, log, log.begin_ns() + SecondsToNs(s.at_s),
-                            SecondsToNs(s.offset_ms * 1e-3), s.bias, 0.06, 0.9 * sharp.cols, 0.02,
-                            ++seed);
+    const Case c =
+        MakeCase(sharp, log, log.begin_ns() + SecondsToNs(s.at_s), SecondsToNs(s.offset_ms * 1e-3),
+                 s.bias, 0.06, 0.9 * sharp.cols, 0.02, ++seed);
     Camera given = c.truth;
     given.time_offset_ns = 0;
-    const OnlineCalibrationOptions options = OptionsFromEnvironment();
+    const OnlineCalibrationOptions options = OnlineCalibrationOptions{};
     const OnlineCalibrationResult r =
         CalibrateOnline(c.blurred, log, given, c.exposure, Eigen::Vector3d::Zero(), options);
-    Print(s.photo, r, c);
-    TypicalOutcome o{s.photo, r.camera.time_offset_ns * 1e-6, s.offset_ms,
+    TypicalOutcome o{s.photo,
+                     r.camera.time_offset_ns * 1e-6,
+                     s.offset_ms,
                      DeblurredPsnr(c, log, c.truth.time_offset_ns, c.bias),
                      DeblurredPsnr(c, log, r.camera.time_offset_ns, r.gyro_bias_rad_s),
-                     DeblurredPsnr(c, log, 0, Eigen::Vector3d::Zero()), r.applied};
-    if (Verbose()) {
-      std::printf("  PSNR blurred %.2f, true log %.2f, calibrated %.2f, uncalibrated %.2f dB\n",
-                  Psnr(c.sharp, c.blurred, 8), o.psnr_true, o.psnr_cal, o.psnr_none);
-    }
-    PrintRow(s.photo, s.offset_ms, s.bias, r, o.psnr_true, o.psnr_cal, o.psnr_none);
-    PrintBiasSweep(s.photo, c, log);
-    PrintCandidates(r, c, log);
-    PrintCosts(r, c, given, log);
+                     DeblurredPsnr(c, log, 0, Eigen::Vector3d::Zero()),
+                     r.applied};
     out.push_back(o);
   }
   return out;
-}
-
-// A wider set than the tests judge, for validation (docs/calibration.md, "Validation set"):
-// other kodak photos, gyro windows, offsets 25-80 ms of either sign and biases up to 0.03 rad/s
-// per axis, drawn from a fixed seed; typical phone settings. UNSHAKE_CALIB_VALIDATION=N cases.
-TEST(OnlineCalibration, DISABLED_ValidationSet) {
-  UNSHAKE_REQUIRE_DATA(gyro, "phone_gyro/gyro_train.txt");
-  const ImuLog log = ReadImuLog(gyro);
-  const char* n_env = std::getenv("UNSHAKE_CALIB_VALIDATION");
-  const int n = n_env ? std::atoi(n_env) : 12;
-  const char* from_env = std::getenv("UNSHAKE_CALIB_VALIDATION_FROM");  // skip the cases before it
-  const int from = from_env ? std::atoi(from_env) : 0;
-  cv::RNG rng(2026);
-  const double log_s = (log.end_ns() - log.begin_ns()) * 1e-9;
-  double gap_sum = 0, gain_sum = 0;
-  int within_1db = 0, within_5ms = 0, cases = 0;
-  const bool bias_in_log = std::getenv("UNSHAKE_CALIB_BIAS_IN_LOG") != nullptr;
-  // UNSHAKE_CALIB_PAN=x,y,z (rad/s, with UNSHAKE_CALIB_BIAS_IN_LOG): the camera also turns steadily
-  // at this rate over the whole log, so the log's long-run mean is off the bias by it.
-  Eigen::Vector3d pan = Eigen::Vector3d::Zero();
-  if (const char* v = std::getenv("UNSHAKE_CALIB_PAN")) {
-    std::sscanf(v, "%lf,%lf,%lf", &pan.x(), &pan.y(), &pan.z());
-  }
-  for (int i = 0; i < n; ++i) {
-    char name[64];
-    const int photo = 1 + (i * 5) % 12;  // the twelve kodak24 photos in ../shared/data
-    std::snprintf(name, sizeof name, "kodak24/kodim%02d.png", photo);
-    const std::filesystem::path path = testing::DataPath(name);
-    if (path.empty()) continue;
-    const cv::Mat sharp = ReadImage(path);
-    const double at = rng.uniform(1.0, log_s - 2.0);
-    const double offset_ms = (rng.uniform(0, 2) ? 1 : -1) * rng.uniform(25.0, 80.0);
-    const Eigen::Vector3d bias(rng.uniform(-0.03, 0.03), rng.uniform(-0.03, 0.03), rng.uniform(-0.03, 0.03));
-    if (i < from) continue;
-    // UNSHAKE_CALIB_BIAS_IN_LOG: the log handed over is the recorded one plus the bias, and the
-    // recorded one is the true motion (a biased gyro); otherwise the recorded log is handed over
-    // and the true motion is it minus the bias.
-    const ImuLog case_log = bias_in_log ? testing::WithGyroBias(log, bias + pan) : log;
-    const Case c = MakeCase(sharp, case_log, log.begin_ns() + SecondsToNs(at), SecondsToNs(offset_ms * 1e-3),
-                            bias, 0.06, 0.9 * sharp.cols, 0.02, 100 + i);
-    Camera given = c.truth;
-    given.time_offset_ns = 0;
-    const OnlineCalibrationResult r =
-        CalibrateOnline(c.blurred, case_log, given, c.exposure, Eigen::Vector3d::Zero(), OptionsFromEnvironment());
-    const double psnr_true = DeblurredPsnr(c, case_log, c.truth.time_offset_ns, c.bias);
-    const double psnr_cal = DeblurredPsnr(c, case_log, r.camera.time_offset_ns, r.gyro_bias_rad_s);
-    const double psnr_none = DeblurredPsnr(c, case_log, 0, Eigen::Vector3d::Zero());
-    const double error_ms = r.camera.time_offset_ns * 1e-6 - offset_ms;
-    std::printf("VAL | %s at %.1f s | %+.1f ms | %+.2f ms | blurred %.2f | true %.2f | cal %+.2f | none %+.2f | %.2f | %s |\n",
-                name, at, offset_ms, error_ms, Psnr(c.sharp, c.blurred, 8), psnr_true, psnr_cal - psnr_true,
-                psnr_none - psnr_true, r.confidence, r.summary.decision.c_str());
-    std::fflush(stdout);
-    Print(name, r, c);
-    PrintSigmaScales(name, c, case_log, r, psnr_true);
-    PrintCandidates(r, c, case_log);
-    PrintCosts(r, c, given, case_log);
-    PrintValley(c, given, case_log, r.summary.blur_px);
-    if (Verbose() && std::getenv("UNSHAKE_CALIB_WALK_PRINT")) PrintWalk(r, c, given, case_log);
-    ++cases;
-    gap_sum += psnr_cal - psnr_true;
-    gain_sum += psnr_cal - psnr_none;
-    within_1db += psnr_cal >= psnr_true - 1;
-    within_5ms += std::fabs(error_ms) <= 5;
-  }
-  std::printf("VAL summary: %d cases, mean calibrated - true %.2f dB, mean gain %.2f dB, within 1 dB %d, within 5 ms %d\n",
-              cases, gap_sum / cases, gain_sum / cases, within_1db, within_5ms);
 }
 
 // Both tests below judge the same runs.
@@ -596,7 +297,11 @@ TEST(OnlineCalibration, DeepGyroCaptureOffsetAndAxes) {
   cam.cam_from_imu = Eigen::Matrix3d::Identity();
   cam.time_offset_ns = 0;
   const auto axes = SignedAxisPermutations();
-  struct FrameData { std::string name; cv::Mat blurred; Exposure exposure; };
+  struct FrameData {
+    std::string name;
+    cv::Mat blurred;
+    Exposure exposure;
+  };
   std::vector<FrameData> data;
   for (int i : {2, 3}) {  // frames the log covers over a wide range of offsets
     char name[32];
@@ -626,7 +331,10 @@ TEST(OnlineCalibration, DeepGyroCaptureOffsetAndAxes) {
            d <= std::min(objective.MaxOffsetNs(), stated_ns + 45'000'000); d += 3'000'000) {
         p.time_offset_ns = d;
         const double c = objective.Cost(p);
-        if (c < best) { best = c; bp = p; }
+        if (c < best) {
+          best = c;
+          bp = p;
+        }
       }
       spectral[a] += best;
       best_p[a].push_back(bp);
@@ -646,21 +354,26 @@ TEST(OnlineCalibration, DeepGyroCaptureOffsetAndAxes) {
     for (int r = 0; r < 4; ++r) sparse[order[r]] += sparsity.Cost(best_p[order[r]][k]);
   }
   for (int r = 0; r < 4; ++r) {
-    if (sparse[order[r]] < best) { best = sparse[order[r]]; best_axes = order[r]; }
+    if (sparse[order[r]] < best) {
+      best = sparse[order[r]];
+      best_axes = order[r];
+    }
   }
   ASSERT_GE(best_axes, 0);
   Camera c = cam;
   c.cam_from_imu = axes[best_axes];
   c.time_offset_ns = stated_ns;
   std::printf("axes [%g %g %g; %g %g %g; %g %g %g] (spectral rank %d)\n", c.cam_from_imu(0, 0),
-              c.cam_from_imu(0, 1), c.cam_from_imu(0, 2), c.cam_from_imu(1, 0), c.cam_from_imu(1, 1),
-              c.cam_from_imu(1, 2), c.cam_from_imu(2, 0), c.cam_from_imu(2, 1), c.cam_from_imu(2, 2),
+              c.cam_from_imu(0, 1), c.cam_from_imu(0, 2), c.cam_from_imu(1, 0),
+              c.cam_from_imu(1, 1), c.cam_from_imu(1, 2), c.cam_from_imu(2, 0),
+              c.cam_from_imu(2, 1), c.cam_from_imu(2, 2),
               static_cast<int>(std::find(order.begin(), order.end(), best_axes) - order.begin()));
   std::vector<int64_t> found;
   for (const FrameData& f : data) {
     OnlineCalibrationOptions options;
     options.offset_range_ns = 45'000'000;
-    const OnlineCalibrationResult r = CalibrateOnline(f.blurred, log, c, f.exposure, Eigen::Vector3d::Zero(), options);
+    const OnlineCalibrationResult r =
+        CalibrateOnline(f.blurred, log, c, f.exposure, Eigen::Vector3d::Zero(), options);
     std::printf("%s: offset %.2f ms (stated %.2f ms), bias [%.4f %.4f %.4f], confidence %.2f, %s\n",
                 f.name.c_str(), r.estimated_time_offset_ns * 1e-6, stated_ns * 1e-6,
                 r.estimated_gyro_bias_rad_s.x(), r.estimated_gyro_bias_rad_s.y(),
@@ -696,25 +409,21 @@ TEST(ReblurFit, StaysAtTheTrueOffsetAndMovesTowardIt) {
                           Eigen::Vector3d(-0.02, 0.03, 0.02), 0.06, 0.9 * sharp.cols, 0.02, 12);
   Camera given = c.truth;
   given.time_offset_ns = 0;
-  const MotionParameters truth{c.truth.time_offset_ns, c.bias, c.exposure.readout_ns, given.cam_from_imu};
+  const MotionParameters truth{c.truth.time_offset_ns, c.bias, c.exposure.readout_ns,
+                               given.cam_from_imu};
   ReblurFitOptions o;
-  if (const char* b = std::getenv("UNSHAKE_CALIB_REBLUR_ALT")) o.alternations = std::atoi(b);
-  if (const char* b = std::getenv("UNSHAKE_CALIB_REBLUR_PRIOR")) o.latent_prior_scale = std::atof(b);
   for (const double start_error_ms : {0.0, 1.0, -1.0}) {
     MotionParameters start = truth;
     start.time_offset_ns += std::llround(start_error_ms * 1e6);
     const ReblurFitResult r = FitByReblur(c.blurred, log, given, c.exposure, start, o);
     const double error_ms = (r.parameters.time_offset_ns - truth.time_offset_ns) * 1e-6;
-    if (Verbose()) {
-      std::printf("reblur fit from %+.1f ms: %+.3f ms, cost %.4f -> %.4f, %d evaluations, %d patches\n",
-                  start_error_ms, error_ms, r.cost_start, r.cost_end, r.evaluations, r.patches);
-    }
     EXPECT_LE(r.cost_end, r.cost_start);
     EXPECT_EQ(r.parameters.gyro_bias_rad_s, c.bias);  // fit_bias is off by default
     if (start_error_ms == 0) {
       EXPECT_LT(std::fabs(error_ms), 0.1);
     } else {
-      EXPECT_LT(std::fabs(error_ms), std::fabs(start_error_ms) - 0.05) << "started " << start_error_ms << " ms off";
+      EXPECT_LT(std::fabs(error_ms), std::fabs(start_error_ms) - 0.05)
+          << "started " << start_error_ms << " ms off";
     }
   }
 }
