@@ -30,20 +30,23 @@ struct Photo {
 };
 
 ImuLog GyroLog() {
-  const std::filesystem::path path = std::filesystem::path(UNSHAKE_DATA_DIR) / "phone_gyro/gyro_train.txt";
+  const std::filesystem::path path =
+      std::filesystem::path(UNSHAKE_DATA_DIR) / "phone_gyro/gyro_train.txt";
   if (std::filesystem::exists(path)) return ReadImuLog(path);
   SensorSeries g;  // a synthetic tremor when the shared data is absent
   for (int i = 0; i < 4000; ++i) {
     g.t_ns.push_back(i * 5'000'000LL);
     const double t = i * 0.005;
-    g.values.emplace_back(0.3 * std::sin(2 * M_PI * 7 * t), 0.25 * std::cos(2 * M_PI * 5 * t), 0.05);
+    g.values.emplace_back(0.3 * std::sin(2 * M_PI * 7 * t), 0.25 * std::cos(2 * M_PI * 5 * t),
+                          0.05);
   }
   return ImuLog(std::move(g));
 }
 
 const Photo& TwelveMegapixels() {
   static const Photo photo = [] {
-    const std::filesystem::path path = std::filesystem::path(UNSHAKE_DATA_DIR) / "kodak24/kodim05.png";
+    const std::filesystem::path path =
+        std::filesystem::path(UNSHAKE_DATA_DIR) / "kodak24/kodim05.png";
     cv::Mat sharp;
     if (std::filesystem::exists(path)) {
       sharp = ReadImage(path);
@@ -61,7 +64,8 @@ const Photo& TwelveMegapixels() {
     p.camera.cy = 1499.5;
     p.exposure.start_ns = p.log.begin_ns() + 83'000'000'000LL;
     p.exposure.duration_ns = 40'000'000;
-    const CameraMotion motion = CameraMotion::FromGyro(p.log, p.exposure.start_ns, p.exposure.end_ns(), {});
+    const CameraMotion motion =
+        CameraMotion::FromGyro(p.log, p.exposure.start_ns, p.exposure.end_ns(), {});
     const cv::Mat kernel =
         RasterizePsf(DenseTrajectory(motion, p.camera, p.exposure, {1999.5, 1499.5}));
     p.blurred = QuantizeLikeFile(ConvolveFft(sharp, kernel));
@@ -97,9 +101,11 @@ void BM_Calibration12MP(benchmark::State& state) {
     }
     const auto& s = r.summary;
     if (!s.patch_agreement.empty()) {
-      std::fprintf(stderr, "detail %.4f, patch agreement %.2f %.2f %.2f, beats given %.2f %.2f %.2f; texture %.3g\n",
-                   s.detail, s.patch_agreement[0], s.patch_agreement[1], s.patch_agreement[2],
-                   s.patch_beats_given[0], s.patch_beats_given[1], s.patch_beats_given[2], s.texture);
+      std::fprintf(
+          stderr,
+          "detail %.4f, patch agreement %.2f %.2f %.2f, beats given %.2f %.2f %.2f; texture %.3g\n",
+          s.detail, s.patch_agreement[0], s.patch_agreement[1], s.patch_agreement[2],
+          s.patch_beats_given[0], s.patch_beats_given[1], s.patch_beats_given[2], s.texture);
     }
   }
 }
@@ -111,7 +117,8 @@ void BM_ReblurFit12MP(benchmark::State& state) {
   const Photo& p = TwelveMegapixels();
   Camera truth = p.camera;
   truth.time_offset_ns = 0;
-  const MotionParameters start{0, Eigen::Vector3d::Zero(), p.exposure.readout_ns, truth.cam_from_imu};
+  const MotionParameters start{0, Eigen::Vector3d::Zero(), p.exposure.readout_ns,
+                               truth.cam_from_imu};
   ReblurFitResult r;
   for (auto _ : state) r = FitByReblur(p.blurred, p.log, truth, p.exposure, start);
   state.counters["offset_ms"] = r.parameters.time_offset_ns * 1e-6;  // truth: 0

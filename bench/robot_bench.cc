@@ -28,8 +28,8 @@ WallSequenceOptions JudgedLike(bool coded, int frames) {
   WallSequenceOptions o;  // 640x480, 900 px/s, 30 fps
   o.frames = frames;
   o.wall_scale = 2.0;
-  o.shutter = coded ? ShutterTimeline::Coded(RaskarCode(), 1'000'000)
-                    : ShutterTimeline::Plain(26'000'000);
+  o.shutter =
+      coded ? ShutterTimeline::Coded(RaskarCode(), 1'000'000) : ShutterTimeline::Plain(26'000'000);
   return o;
 }
 
@@ -37,7 +37,8 @@ struct Fixture {
   std::vector<cv::Mat> gray, colour;
   cv::Mat kernel;
   Fixture() {
-    const cv::Mat wall = ReadImage(std::string(UNSHAKE_DATA_DIR) + "/lai2016/sharp_text/text_01.png");
+    const cv::Mat wall =
+        ReadImage(std::string(UNSHAKE_DATA_DIR) + "/lai2016/sharp_text/text_01.png");
     const WallSequence s = SimulateWallSequence(wall, JudgedLike(true, 2));
     colour = s.blurred;
     for (const cv::Mat& f : s.blurred) {
@@ -136,7 +137,8 @@ int WriteSequences(const std::filesystem::path& dir) {
 }
 
 int Sift(const char* a_path, const char* b_path) {
-  const cv::Mat a = cv::imread(a_path, cv::IMREAD_GRAYSCALE), b = cv::imread(b_path, cv::IMREAD_GRAYSCALE);
+  const cv::Mat a = cv::imread(a_path, cv::IMREAD_GRAYSCALE),
+                b = cv::imread(b_path, cv::IMREAD_GRAYSCALE);
   if (a.empty() || b.empty()) {
     std::fprintf(stderr, "cannot read %s or %s\n", a_path, b_path);
     return 2;
@@ -165,15 +167,17 @@ int Sift(const char* a_path, const char* b_path) {
       for (uchar m : mask) inliers += m ? 1 : 0;
     }
   }
-  std::printf("{\"keypoints_a\": %zu, \"keypoints_b\": %zu, \"ratio_matches\": %d, \"inliers\": %d}\n",
-              ka.size(), kb.size(), good, inliers);
+  std::printf(
+      "{\"keypoints_a\": %zu, \"keypoints_b\": %zu, \"ratio_matches\": %d, \"inliers\": %d}\n",
+      ka.size(), kb.size(), good, inliers);
   return 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc >= 2 && std::strncmp(argv[1], "--write-sequences=", 18) == 0) return WriteSequences(argv[1] + 18);
+  if (argc >= 2 && std::strncmp(argv[1], "--write-sequences=", 18) == 0)
+    return WriteSequences(argv[1] + 18);
   if (argc == 4 && std::strcmp(argv[1], "--sift") == 0) return Sift(argv[2], argv[3]);
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();

@@ -181,8 +181,10 @@ TEST_F(CliPhotoErrors, EvenKernelIsRejected) {
 
 TEST_F(CliPhotoErrors, GyroBiasNeedsThreeNumbers) {
   const fs::path out = dir_ / "out.png";
-  ExpectError("photo " + photo_ + " -o " + out.string() + Motion() + " --gyro-bias 0.1,0", "gyro-bias", out);
-  const ToolRun ok = RunTool("photo " + photo_ + " -o " + out.string() + Motion() + " --gyro-bias 0.01,0,-0.02");
+  ExpectError("photo " + photo_ + " -o " + out.string() + Motion() + " --gyro-bias 0.1,0",
+              "gyro-bias", out);
+  const ToolRun ok =
+      RunTool("photo " + photo_ + " -o " + out.string() + Motion() + " --gyro-bias 0.01,0,-0.02");
   EXPECT_EQ(ok.status, 0) << ok.err;
 }
 

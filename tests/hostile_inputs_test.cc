@@ -163,7 +163,8 @@ TEST_F(HostileInputs, EndlessLogsAreRefusedAtOnce) {
   const std::string photo = "photo " + photo_ + " -o " + Out();
   ExpectRefused(photo + Motion("/dev/zero"), "not a regular file", {Out()});
   ExpectRefused(photo + Motion() + " --depth-grid /dev/zero", "not a regular file", {Out()});
-  const std::string long_line = Write("long.csv", "t,gx,gy,gz\n" + std::string(2 << 20, '1') + "\n");
+  const std::string long_line =
+      Write("long.csv", "t,gx,gy,gz\n" + std::string(2 << 20, '1') + "\n");
   ExpectRefused(photo + Motion(long_line), "longer than", {Out()});
 }
 

@@ -30,14 +30,15 @@ TEST(PhotoGuard, StillPhotoComesBackUntouched) {
   UNSHAKE_REQUIRE_DATA(photo, "kodak24/kodim08.png");
   const ImuLog still = ScaledLog(ReadImuLog(gyro), 0.02);
   const int64_t at = still.begin_ns() + SecondsToNs(67.4);
-  const testing::GyroCase g =
-      testing::MakeGyroCase("kodim08 still", ReadImage(photo), still, at, 0.03, 600, 0.02, 0.003, 1);
+  const testing::GyroCase g = testing::MakeGyroCase("kodim08 still", ReadImage(photo), still, at,
+                                                    0.03, 600, 0.02, 0.003, 1);
   const PhotoResult r = DeblurPhoto(g.blurred, still, OptionsFor(g));
   EXPECT_EQ(r.report["guard"]["decision"], "skipped");
   EXPECT_LT(r.report["guard"]["predicted_blur_px"].get<double>(), 1.5);
   EXPECT_EQ(cv::norm(r.latent, g.blurred, cv::NORM_INF), 0);
   // And through an 8-bit file, as `photo` writes it: the sRGB round trip is exact.
-  const std::filesystem::path png = std::filesystem::temp_directory_path() / "unshake_guard_still.png";
+  const std::filesystem::path png =
+      std::filesystem::temp_directory_path() / "unshake_guard_still.png";
   WriteImage(png, g.blurred);
   const cv::Mat stored = ReadEncodedImage(png);
   EXPECT_EQ(cv::norm(EncodeForWriting(ReadImage(png), {}), stored, cv::NORM_INF), 0);
@@ -49,7 +50,8 @@ TEST(PhotoGuard, AnotherMomentsLogKeepsTheInput) {
   UNSHAKE_REQUIRE_DATA(photo, "kodak24/kodim11.png");
   const ImuLog log = ReadImuLog(gyro);
   const int64_t at = log.begin_ns() + SecondsToNs(91.1);
-  const testing::GyroCase g = testing::MakeGyroCase("kodim11", ReadImage(photo), log, at, 0.06, 600, 0.02, 0.003, 3);
+  const testing::GyroCase g =
+      testing::MakeGyroCase("kodim11", ReadImage(photo), log, at, 0.06, 600, 0.02, 0.003, 3);
   PhotoOptions wrong = OptionsFor(g);
   wrong.exposure.start_ns += SecondsToNs(7.3);
   const PhotoResult kept = DeblurPhoto(g.blurred, log, wrong);

@@ -9,10 +9,10 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "tool_run.h"
 #include "unshake/image/image_io.h"
 #include "unshake/image/metrics.h"
 #include "unshake/sim/wall_sequence.h"
-#include "tool_run.h"
 #include "unshake/testing/test_data.h"
 
 namespace unshake {

@@ -24,9 +24,9 @@ inline std::string Slurp(const std::filesystem::path& p) {
 
 // `unshake ARGS`, capturing its exit status, stdout and stderr.
 inline ToolRun RunTool(const std::string& args) {
-  const std::string base = (std::filesystem::temp_directory_path() /
-                            ("unshake_run_" + std::to_string(::getpid())))
-                               .string();
+  const std::string base =
+      (std::filesystem::temp_directory_path() / ("unshake_run_" + std::to_string(::getpid())))
+          .string();
   const std::string cmd =
       std::string(UNSHAKE_BINARY) + " " + args + " >" + base + ".out 2>" + base + ".err";
   const int raw = std::system(cmd.c_str());

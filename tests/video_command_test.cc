@@ -55,7 +55,8 @@ std::vector<cv::Mat> WriteClip(const fs::path& dir) {
     times << i << "," << frames[i].exposure.start_ns * 1e-9 << "," << o.exposure_s << "\n";
     sharp.push_back(frames[i].sharp);
   }
-  std::ofstream(dir / "camera.json") << R"({"width": 320, "height": 180, "fx": 250, "readout_s": 0.015})";
+  std::ofstream(dir / "camera.json")
+      << R"({"width": 320, "height": 180, "fx": 250, "readout_s": 0.015})";
   return sharp;
 }
 
@@ -64,15 +65,16 @@ TEST(VideoCommand, DeblursAFramePatternAndReportsEachFrame) {
   const std::vector<cv::Mat> sharp = WriteClip(dir);
   fs::create_directories(dir / "out");
   const std::string d = dir.string();
-  const ToolRun r = RunTool("video " + d + "/frame%03d.png -o " + d + "/out/out%03d.png --imu " + d +
-                            "/gyro.csv --camera " + d + "/camera.json --frame-times " + d +
+  const ToolRun r = RunTool("video " + d + "/frame%03d.png -o " + d + "/out/out%03d.png --imu " +
+                            d + "/gyro.csv --camera " + d + "/camera.json --frame-times " + d +
                             "/times.csv --report " + d + "/report.json");
   ASSERT_EQ(r.status, 0) << r.err;
   for (int i = 0; i < 4; ++i) {
     char in[32], out[32];
     std::snprintf(in, sizeof in, "/frame%03d.png", i);
     std::snprintf(out, sizeof out, "/out/out%03d.png", i);
-    const double before = Psnr(sharp[i], ReadImage(d + in)), after = Psnr(sharp[i], ReadImage(d + out));
+    const double before = Psnr(sharp[i], ReadImage(d + in)),
+                 after = Psnr(sharp[i], ReadImage(d + out));
     EXPECT_GT(after, before + 1) << "frame " << i;
   }
   const nlohmann::json report = nlohmann::json::parse(Slurp(dir / "report.json"));
@@ -82,22 +84,25 @@ TEST(VideoCommand, DeblursAFramePatternAndReportsEachFrame) {
   EXPECT_TRUE(report["frames"][1]["guard"].contains("decision"));
 
   // An output onto the input is refused, and nothing is written.
-  const ToolRun onto = RunTool("video " + d + "/frame%03d.png -o " + d + "/frame%03d.png --imu " + d +
-                               "/gyro.csv --camera " + d + "/camera.json --frame-times " + d + "/times.csv");
+  const ToolRun onto =
+      RunTool("video " + d + "/frame%03d.png -o " + d + "/frame%03d.png --imu " + d +
+              "/gyro.csv --camera " + d + "/camera.json --frame-times " + d + "/times.csv");
   EXPECT_EQ(onto.status, 2);
   EXPECT_NE(onto.err.find("error"), std::string::npos);
   // A report onto an input frame is refused, and the frame is untouched.
   const std::string frame2 = Slurp(dir / "frame002.png");
-  const ToolRun report_onto = RunTool("video " + d + "/frame%03d.png -o " + d + "/out/r%03d.png --imu " + d +
-                                      "/gyro.csv --camera " + d + "/camera.json --frame-times " + d +
-                                      "/times.csv --report " + d + "/frame002.png");
+  const ToolRun report_onto =
+      RunTool("video " + d + "/frame%03d.png -o " + d + "/out/r%03d.png --imu " + d +
+              "/gyro.csv --camera " + d + "/camera.json --frame-times " + d +
+              "/times.csv --report " + d + "/frame002.png");
   EXPECT_EQ(report_onto.status, 2);
   EXPECT_EQ(Slurp(dir / "frame002.png"), frame2);
   EXPECT_FALSE(fs::exists(dir / "out" / "r000.png"));
   // Too few frame times: one line, exit 2, no partial output.
   std::ofstream(dir / "short.csv") << "frame,exposure_start_s,exposure_s\n0,0.1,0.025\n";
-  const ToolRun short_times = RunTool("video " + d + "/frame%03d.png -o " + d + "/out/x%03d.png --imu " + d +
-                                      "/gyro.csv --camera " + d + "/camera.json --frame-times " + d + "/short.csv");
+  const ToolRun short_times =
+      RunTool("video " + d + "/frame%03d.png -o " + d + "/out/x%03d.png --imu " + d +
+              "/gyro.csv --camera " + d + "/camera.json --frame-times " + d + "/short.csv");
   EXPECT_EQ(short_times.status, 2);
   EXPECT_FALSE(fs::exists(dir / "out" / "x000.png"));
   fs::remove_all(dir);
@@ -109,9 +114,9 @@ TEST(VideoCommand, GoProMp4UsesItsOwnGyroAndKeepsEveryFrame) {
   fs::create_directories(dir);
   std::ofstream(dir / "camera.json") << R"({"width": 854, "height": 480, "fx": 400})";
   // Frames 100..102 restored, the other 359 pass through: every frame comes out.
-  const ToolRun r = RunTool("video " + karma.string() + " -o " + (dir / "out.mp4").string() + " --camera " +
-                            (dir / "camera.json").string() + " --frames 100:102 --report " +
-                            (dir / "report.json").string());
+  const ToolRun r = RunTool("video " + karma.string() + " -o " + (dir / "out.mp4").string() +
+                            " --camera " + (dir / "camera.json").string() +
+                            " --frames 100:102 --report " + (dir / "report.json").string());
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json report = nlohmann::json::parse(Slurp(dir / "report.json"));
   EXPECT_EQ(report["summary"]["frames"], 362);

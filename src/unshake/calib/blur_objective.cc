@@ -4,8 +4,8 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
-#include <optional>
 #include <opencv2/imgproc.hpp>
+#include <optional>
 #include <stdexcept>
 
 #include "unshake/calib/edge_patches.h"
@@ -22,9 +22,12 @@ namespace unshake {
 
 std::string BlurMeasureName(BlurMeasure measure) {
   switch (measure) {
-    case BlurMeasure::kSpectralLikelihood: return "spectral";
-    case BlurMeasure::kDeconvSparsity: return "sparsity";
-    case BlurMeasure::kAutocorrelationPeak: return "autocorrelation";
+    case BlurMeasure::kSpectralLikelihood:
+      return "spectral";
+    case BlurMeasure::kDeconvSparsity:
+      return "sparsity";
+    case BlurMeasure::kAutocorrelationPeak:
+      return "autocorrelation";
   }
   return "?";
 }
@@ -49,10 +52,10 @@ void BlurObjectiveOptions::Validate() const {
 }
 
 struct BlurPatch {
-  cv::Rect rect;              // at the working scale
-  Eigen::Vector2d centre;     // working-scale pixel coordinates
-  std::vector<float> power;   // spectral: |FFT(w ∇x B)|² + |FFT(w ∇y B)|²
-  ComplexBuffer spectrum;     // deconvolution measures: FFT of the tapered patch
+  cv::Rect rect;             // at the working scale
+  Eigen::Vector2d centre;    // working-scale pixel coordinates
+  std::vector<float> power;  // spectral: |FFT(w ∇x B)|² + |FFT(w ∇y B)|²
+  ComplexBuffer spectrum;    // deconvolution measures: FFT of the tapered patch
   double texture = 0;
 };
 
@@ -65,8 +68,10 @@ cv::Mat Window(int n, double flat_fraction) {
   for (int i = 0; i < n; ++i) {
     const double x = i + 0.5;
     double v = 1;
-    if (x < edge) v = 0.5 - 0.5 * std::cos(M_PI * x / edge);
-    else if (x > n - edge) v = 0.5 - 0.5 * std::cos(M_PI * (n - x) / edge);
+    if (x < edge)
+      v = 0.5 - 0.5 * std::cos(M_PI * x / edge);
+    else if (x > n - edge)
+      v = 0.5 - 0.5 * std::cos(M_PI * (n - x) / edge);
     w1.at<float>(0, i) = static_cast<float>(v);
   }
   cv::Mat w = w1.t() * w1;
@@ -77,7 +82,7 @@ cv::Mat Window(int n, double flat_fraction) {
 
 struct BlurObjective::Impl {
   const ImuLog* log;
-  Camera camera;        // at the working scale
+  Camera camera;  // at the working scale
   Exposure exposure;
   BlurObjectiveOptions options;
   double scale = 1;
@@ -119,7 +124,8 @@ WorkingPhoto MakeWorkingPhoto(const cv::Mat& blurred, const Camera& camera, int 
   } else {
     grey = blurred;
   }
-  w.scale = std::min(1.0, static_cast<double>(max_long_side_px) / std::max(blurred.cols, blurred.rows));
+  w.scale =
+      std::min(1.0, static_cast<double>(max_long_side_px) / std::max(blurred.cols, blurred.rows));
   if (w.scale < 1) {
     cv::resize(grey, w.grey, cv::Size(), w.scale, w.scale, cv::INTER_AREA);
     w.scale = static_cast<double>(w.grey.cols) / blurred.cols;
@@ -163,8 +169,8 @@ BlurObjective::BlurObjective(const cv::Mat& blurred, const ImuLog& log, const Ca
 
   cv::Mat gx, gy;
   ForwardDifferences(work, gx, gy);
-  for (const EdgePatch& e : ChooseEdgePatches(work, gx, gy, n, options.patches,
-                                              options.max_saturated_fraction)) {
+  for (const EdgePatch& e :
+       ChooseEdgePatches(work, gx, gy, n, options.patches, options.max_saturated_fraction)) {
     BlurPatch p;
     p.rect = e.rect;
     p.centre = e.centre;
@@ -173,7 +179,8 @@ BlurObjective::BlurObjective(const cv::Mat& blurred, const ImuLog& log, const Ca
   }
   Require(!m.patches.empty(), "the photo is too small to calibrate from");
   // Relative to what noise alone gives (2σ² per forward difference).
-  for (const BlurPatch& p : m.patches) m.texture += p.texture / m.patches.size() / (2 * m.sigma * m.sigma);
+  for (const BlurPatch& p : m.patches)
+    m.texture += p.texture / m.patches.size() / (2 * m.sigma * m.sigma);
 
   m.InitSpectra();
   for (BlurPatch& p : m.patches) m.PreparePatch(work, gx, gy, p);
@@ -186,11 +193,13 @@ void BlurObjective::Impl::InitSpectra() {
   band.resize(fft.spectrum_size());
   for (int v = 0; v < n; ++v) {
     for (int u = 0; u < hc; ++u) {
-      d2[v * hc + u] = static_cast<float>(4 - 2 * std::cos(2 * M_PI * u / n) -
-                                          2 * std::cos(2 * M_PI * v / n));
-      const double fu = static_cast<double>(u) / n, fv = static_cast<double>(std::min(v, n - v)) / n;
+      d2[v * hc + u] =
+          static_cast<float>(4 - 2 * std::cos(2 * M_PI * u / n) - 2 * std::cos(2 * M_PI * v / n));
+      const double fu = static_cast<double>(u) / n,
+                   fv = static_cast<double>(std::min(v, n - v)) / n;
       const double r = std::min(0.5, std::sqrt(fu * fu + fv * fv)) / 0.5;  // 0..1
-      band[v * hc + u] = std::min(options.spectrum_bands - 1, static_cast<int>(r * options.spectrum_bands));
+      band[v * hc + u] =
+          std::min(options.spectrum_bands - 1, static_cast<int>(r * options.spectrum_bands));
     }
   }
   const cv::Mat hann = Window(n, 0.0);
@@ -219,10 +228,12 @@ void BlurObjective::Impl::PreparePatch(const cv::Mat& work, const cv::Mat& gx, c
 
 double PatchBlurCost(const cv::Mat& patch, const cv::Mat& kernel, BlurMeasure measure,
                      double noise_sigma, int spectrum_bands) {
-  Require(patch.type() == CV_32FC1 && patch.rows == patch.cols && patch.rows >= 32 && patch.rows % 2 == 0,
+  Require(patch.type() == CV_32FC1 && patch.rows == patch.cols && patch.rows >= 32 &&
+              patch.rows % 2 == 0,
           "PatchBlurCost needs a square, even-sided CV_32FC1 patch of at least 32 px");
   Require(kernel.type() == CV_32FC1, "PatchBlurCost needs a CV_32FC1 kernel");
-  if (kernel.rows > patch.rows || kernel.cols > patch.cols) return std::numeric_limits<double>::infinity();
+  if (kernel.rows > patch.rows || kernel.cols > patch.cols)
+    return std::numeric_limits<double>::infinity();
   BlurObjective::Impl m;
   m.options.measure = measure;
   m.options.spectrum_bands = spectrum_bands;
@@ -275,7 +286,8 @@ double BlurObjective::Impl::PatchCost(const BlurPatch& patch, const cv::Mat& ker
       sum_k2[band[i]] += k2[i];
       sum_n[band[i]] += noise * d2[i];
     }
-    for (int b = 0; b < bands; ++b) s2[b] = std::max(1e-12, (sum_p[b] - sum_n[b]) / std::max(1e-12, sum_k2[b]));
+    for (int b = 0; b < bands; ++b)
+      s2[b] = std::max(1e-12, (sum_p[b] - sum_n[b]) / std::max(1e-12, sum_k2[b]));
     std::vector<double> num(bands), den(bands);
     for (int iteration = 0; iteration < 6; ++iteration) {
       std::fill(num.begin(), num.end(), 0.0);
@@ -286,7 +298,8 @@ double BlurObjective::Impl::PatchCost(const BlurPatch& patch, const cv::Mat& ker
         num[b] += k2[i] * patch.power[i] / (d * d);
         den[b] += k2[i] / d;
       }
-      for (int b = 0; b < bands; ++b) s2[b] = std::max(1e-12, s2[b] * num[b] / std::max(1e-300, den[b]));
+      for (int b = 0; b < bands; ++b)
+        s2[b] = std::max(1e-12, s2[b] * num[b] / std::max(1e-300, den[b]));
     }
     if (sharp_levels) *sharp_levels = s2;
     double nll = 0, total_p = 0;
@@ -357,8 +370,8 @@ std::vector<double> BlurObjective::PatchCosts(const MotionParameters& parameters
   return PatchCostsAndLevels(parameters, nullptr);
 }
 
-std::vector<double> BlurObjective::PatchCostsAndLevels(const MotionParameters& parameters,
-                                                       std::vector<std::vector<double>>* levels) const {
+std::vector<double> BlurObjective::PatchCostsAndLevels(
+    const MotionParameters& parameters, std::vector<std::vector<double>>* levels) const {
   const Impl& m = *impl_;
   std::vector<double> costs(m.patches.size(), std::numeric_limits<double>::infinity());
   if (levels) levels->assign(m.patches.size(), {});
@@ -370,8 +383,7 @@ std::vector<double> BlurObjective::PatchCostsAndLevels(const MotionParameters& p
   if (!motion) return costs;
 #pragma omp parallel for schedule(dynamic) num_threads(2)
   for (std::size_t i = 0; i < m.patches.size(); ++i) {
-    Trajectory trajectory =
-        DenseTrajectory(*motion, m.camera, exposure, m.patches[i].centre, 0.25);
+    Trajectory trajectory = DenseTrajectory(*motion, m.camera, exposure, m.patches[i].centre, 0.25);
     // None of the measures sees a shift, so the kernel is centred to keep it small.
     trajectory.ShiftBy(trajectory.MeanPx());
     // Checked before rasterizing: an exception must not leave this OpenMP loop, and a

@@ -9,8 +9,8 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <memory>
-#include <optional>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -109,14 +109,14 @@ class BlurObjective {
   int64_t MinOffsetNs() const;
   int64_t MaxOffsetNs() const;
 
-  double scale() const;          // working scale relative to the photo
+  double scale() const;  // working scale relative to the photo
   int patch_px() const;
   int patches() const;
   // Mean texture score of the chosen patches: the smallest eigenvalue of the gradients'
   // structure tensor (per pixel) over what the noise alone gives (2σ²); ~1 for a textureless
   // photo, well above for one with edges in two directions.
   double texture() const;
-  double noise_sigma() const;  // estimated at the working scale
+  double noise_sigma() const;                 // estimated at the working scale
   std::vector<cv::Rect> patch_rects() const;  // at the working scale
 
  private:

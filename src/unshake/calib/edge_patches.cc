@@ -31,7 +31,8 @@ std::vector<EdgePatch> ChooseEdgePatches(const cv::Mat& grey, const cv::Mat& gx,
       const double b = cv::sum(gx(r).mul(gy(r)))[0] / (n * n);
       const double c = cv::sum(gy(r).mul(gy(r)))[0] / (n * n);
       const Eigen::Vector2d centre(x + (n - 1) / 2.0, y + (n - 1) / 2.0);
-      candidates.push_back({r, centre, 0.5 * (a + c) - std::sqrt(0.25 * (a - c) * (a - c) + b * b)});
+      candidates.push_back(
+          {r, centre, 0.5 * (a + c) - std::sqrt(0.25 * (a - c) * (a - c) + b * b)});
     }
   }
   std::sort(candidates.begin(), candidates.end(),

@@ -76,19 +76,23 @@ Site MakeSite(const CameraMotion& motion, const Camera& camera, const Exposure& 
     s.weight.push_back(std::max(0.0, t.weight[i]) / std::max(1e-300, total));
     s.node.push_back(b);
     s.frac.push_back(f - b);
-    s.extent = std::max({s.extent, std::fabs(t.displacement_px[i].x()), std::fabs(t.displacement_px[i].y())});
+    s.extent = std::max(
+        {s.extent, std::fabs(t.displacement_px[i].x()), std::fabs(t.displacement_px[i].y())});
   }
   return s;
 }
 
 int KernelRadius(const Site& s, const PoseGrid& g, double scale, double shift_px = 0) {
-  return static_cast<int>(std::ceil(scale * (s.extent + g.r * g.spacing_px * std::sqrt(2.0) + shift_px))) + 1;
+  return static_cast<int>(
+             std::ceil(scale * (s.extent + g.r * g.spacing_px * std::sqrt(2.0) + shift_px))) +
+         1;
 }
 
 // Calls f(sample weight, node, offset, x, y) for every (sample, node side, offset) with its
 // kernel-canvas position at `scale` (radius R, plus `shift` in full-resolution px).
 template <typename F>
-void ForEachSplat(const Site& s, const PoseGrid& g, double scale, int R, const Eigen::Vector2d& shift, F&& f) {
+void ForEachSplat(const Site& s, const PoseGrid& g, double scale, int R,
+                  const Eigen::Vector2d& shift, F&& f) {
   const int J = g.offsets();
   for (std::size_t i = 0; i < s.d.size(); ++i) {
     if (s.weight[i] <= 0) continue;
@@ -120,14 +124,17 @@ cv::Mat Render(const std::vector<double>& w, const Site& s, const PoseGrid& g, d
 // The adjoint of Render: the gradient with respect to w of <G, Render(w)>.
 void RenderAdjoint(const cv::Mat& G, const Site& s, const PoseGrid& g, double scale, int R,
                    std::vector<double>& out) {
-  ForEachSplat(s, g, scale, R, Eigen::Vector2d::Zero(), [&](double a, int index, double x, double y) {
-    if (a == 0) return;
-    const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
-    if (x0 < 0 || y0 < 0 || x0 + 1 > 2 * R || y0 + 1 > 2 * R) return;
-    const double ax = x - x0, ay = y - y0;
-    out[index] += a * ((1 - ax) * (1 - ay) * G.at<double>(y0, x0) + ax * (1 - ay) * G.at<double>(y0, x0 + 1) +
-                       (1 - ax) * ay * G.at<double>(y0 + 1, x0) + ax * ay * G.at<double>(y0 + 1, x0 + 1));
-  });
+  ForEachSplat(
+      s, g, scale, R, Eigen::Vector2d::Zero(), [&](double a, int index, double x, double y) {
+        if (a == 0) return;
+        const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
+        if (x0 < 0 || y0 < 0 || x0 + 1 > 2 * R || y0 + 1 > 2 * R) return;
+        const double ax = x - x0, ay = y - y0;
+        out[index] +=
+            a *
+            ((1 - ax) * (1 - ay) * G.at<double>(y0, x0) + ax * (1 - ay) * G.at<double>(y0, x0 + 1) +
+             (1 - ax) * ay * G.at<double>(y0 + 1, x0) + ax * ay * G.at<double>(y0 + 1, x0 + 1));
+      });
 }
 
 cv::Mat ToFloatKernel(const cv::Mat& k64) {
@@ -155,7 +162,8 @@ cv::Mat KernelDft(const cv::Mat& k, int N) {
   cv::Mat pad = cv::Mat::zeros(N, N, CV_64F);
   const int R = k.rows / 2;
   for (int y = 0; y < k.rows; ++y) {
-    for (int x = 0; x < k.cols; ++x) pad.at<double>((y - R + N) % N, (x - R + N) % N) = k.at<double>(y, x);
+    for (int x = 0; x < k.cols; ++x)
+      pad.at<double>((y - R + N) % N, (x - R + N) % N) = k.at<double>(y, x);
   }
   cv::Mat f;
   cv::dft(pad, f);
@@ -171,10 +179,10 @@ cv::Mat Idft(const cv::Mat& f) {
 // One fitting region at one pyramid level.
 struct Region {
   Site site;
-  int R = 1;  // kernel radius at this level
-  int N = 0;  // FFT side
-  cv::Mat blurred;   // CV_64F N×N
-  cv::Mat mask;      // CV_64F: 1 where the data term counts
+  int R = 1;          // kernel radius at this level
+  int N = 0;          // FFT side
+  cv::Mat blurred;    // CV_64F N×N
+  cv::Mat mask;       // CV_64F: 1 where the data term counts
   cv::Mat grad_b[2];  // ∇B, masked
   cv::Mat fx[2];      // spectra of the latent's (thresholded) gradients
 };
@@ -184,7 +192,8 @@ cv::Mat Gradient(const cv::Mat& x, int axis) {
   for (int y = 0; y < x.rows; ++y) {
     for (int c = 0; c < x.cols; ++c) {
       const double v = x.at<double>(y, c);
-      g.at<double>(y, c) = (axis == 0 ? x.at<double>(y, (c + 1) % x.cols) : x.at<double>((y + 1) % x.rows, c)) - v;
+      g.at<double>(y, c) =
+          (axis == 0 ? x.at<double>(y, (c + 1) % x.cols) : x.at<double>((y + 1) % x.rows, c)) - v;
     }
   }
   return g;
@@ -212,7 +221,8 @@ double LatentStep(Region& r, const cv::Mat& kernel, double lambda, double keep_f
   cv::Mat pad = cv::Mat::zeros(N, N, CV_64F);
   const int R = kernel.rows / 2;
   for (int y = 0; y < kernel.rows; ++y)
-    for (int x = 0; x < kernel.cols; ++x) pad.at<double>((y - R + N) % N, (x - R + N) % N) = kernel.at<double>(y, x);
+    for (int x = 0; x < kernel.cols; ++x)
+      pad.at<double>((y - R + N) % N, (x - R + N) % N) = kernel.at<double>(y, x);
   cv::dft(pad, ck, cv::DFT_COMPLEX_OUTPUT);
   cv::Mat cx(N, N, CV_64FC2);
   for (int v = 0; v < N; ++v) {
@@ -221,7 +231,8 @@ double LatentStep(Region& r, const cv::Mat& kernel, double lambda, double keep_f
       const double d2 = 4 - 2 * std::cos(2 * M_PI * u / N) - 2 * std::cos(2 * M_PI * v / N);
       const double den = K[0] * K[0] + K[1] * K[1] + lambda * d2;
       // conj(K) * B
-      cx.at<cv::Vec2d>(v, u) = cv::Vec2d((K[0] * B[0] + K[1] * B[1]) / den, (K[0] * B[1] - K[1] * B[0]) / den);
+      cx.at<cv::Vec2d>(v, u) =
+          cv::Vec2d((K[0] * B[0] + K[1] * B[1]) / den, (K[0] * B[1] - K[1] * B[0]) / den);
     }
   }
   cv::Mat x;
@@ -229,8 +240,10 @@ double LatentStep(Region& r, const cv::Mat& kernel, double lambda, double keep_f
   cv::Mat g[2] = {Gradient(x, 0), Gradient(x, 1)};
   std::vector<double> magnitude;
   for (int y = 0; y < N; ++y)
-    for (int c = 0; c < N; ++c) magnitude.push_back(std::hypot(g[0].at<double>(y, c), g[1].at<double>(y, c)));
-  const std::size_t k = std::min(magnitude.size() - 1, static_cast<std::size_t>((1 - keep_fraction) * magnitude.size()));
+    for (int c = 0; c < N; ++c)
+      magnitude.push_back(std::hypot(g[0].at<double>(y, c), g[1].at<double>(y, c)));
+  const std::size_t k = std::min(magnitude.size() - 1,
+                                 static_cast<std::size_t>((1 - keep_fraction) * magnitude.size()));
   std::nth_element(magnitude.begin(), magnitude.begin() + k, magnitude.end());
   const double threshold = magnitude[k];
   for (int y = 0; y < N; ++y) {
@@ -272,8 +285,8 @@ std::vector<double> NormalOperator(const std::vector<Region>& regions, const Pos
 }
 
 // Aᵀ M ∇B.
-std::vector<double> RightHandSide(const std::vector<Region>& regions, const PoseGrid& g, double scale,
-                                  std::size_t size) {
+std::vector<double> RightHandSide(const std::vector<Region>& regions, const PoseGrid& g,
+                                  double scale, std::size_t size) {
   std::vector<double> out(size, 0.0);
   for (const Region& r : regions) {
     cv::Mat G = cv::Mat::zeros(2 * r.R + 1, 2 * r.R + 1, CV_64F);
@@ -303,7 +316,10 @@ std::vector<cv::Rect> ChooseRegions(const cv::Mat& grey, int side, int count) {
   cv::Sobel(grey, gx, CV_32F, 1, 0);
   cv::Sobel(grey, gy, CV_32F, 0, 1);
   const cv::Mat saturated = grey > 0.98f;
-  struct Candidate { cv::Rect rect; double score; };
+  struct Candidate {
+    cv::Rect rect;
+    double score;
+  };
   std::vector<Candidate> candidates;
   const int stride = std::max(8, side / 4);
   for (int y = 0; y + side <= grey.rows; y += stride) {
@@ -315,7 +331,8 @@ std::vector<cv::Rect> ChooseRegions(const cv::Mat& grey, int side, int count) {
       candidates.push_back({r, 0.5 * (a + c) - std::sqrt(0.25 * (a - c) * (a - c) + b * b)});
     }
   }
-  std::sort(candidates.begin(), candidates.end(), [](auto& a, auto& b) { return a.score > b.score; });
+  std::sort(candidates.begin(), candidates.end(),
+            [](auto& a, auto& b) { return a.score > b.score; });
   std::vector<cv::Rect> out;
   for (const Candidate& c : candidates) {
     if (static_cast<int>(out.size()) >= count) break;
@@ -330,8 +347,10 @@ std::vector<cv::Rect> ChooseRegions(const cv::Mat& grey, int side, int count) {
 cv::Rect CropAround(const cv::Size& size, const Eigen::Vector2d& centre, int side) {
   side = std::min({side, size.width, size.height});
   side -= side % 2;
-  const int x = std::clamp(static_cast<int>(std::lround(centre.x() - side / 2.0)), 0, size.width - side);
-  const int y = std::clamp(static_cast<int>(std::lround(centre.y() - side / 2.0)), 0, size.height - side);
+  const int x =
+      std::clamp(static_cast<int>(std::lround(centre.x() - side / 2.0)), 0, size.width - side);
+  const int y =
+      std::clamp(static_cast<int>(std::lround(centre.y() - side / 2.0)), 0, size.height - side);
   return {x, y, side, side};
 }
 
@@ -356,7 +375,8 @@ KernelRefinementResult RefineKernelField(const cv::Mat& blurred, const CameraMot
   PoseGrid grid;
   grid.start_ns = exposure.start_ns;
   grid.node_ns = static_cast<double>(exposure.duration_ns) / options.time_bins;
-  grid.nodes = static_cast<int>(std::ceil((exposure.end_ns() - exposure.start_ns) / grid.node_ns)) + 1;
+  grid.nodes =
+      static_cast<int>(std::ceil((exposure.end_ns() - exposure.start_ns) / grid.node_ns)) + 1;
   grid.nodes = std::max(grid.nodes, 2);
   grid.r = options.reach_steps;
   grid.spacing_px = options.reach_px / options.reach_steps;
@@ -364,10 +384,13 @@ KernelRefinementResult RefineKernelField(const cv::Mat& blurred, const CameraMot
   std::vector<double> w = w_sensor;
 
   cv::Mat grey;
-  if (blurred.channels() == 3) cv::cvtColor(blurred, grey, cv::COLOR_BGR2GRAY);
-  else grey = blurred;
+  if (blurred.channels() == 3)
+    cv::cvtColor(blurred, grey, cv::COLOR_BGR2GRAY);
+  else
+    grey = blurred;
   double largest = 1;
-  for (const cv::Mat& k : sensor.kernels()) largest = std::max<double>(largest, std::max(k.rows, k.cols));
+  for (const cv::Mat& k : sensor.kernels())
+    largest = std::max<double>(largest, std::max(k.rows, k.cols));
   const double work_scale = std::min(1.0, options.max_kernel_px / largest);
   summary.scale = work_scale;
 
@@ -377,7 +400,8 @@ KernelRefinementResult RefineKernelField(const cv::Mat& blurred, const CameraMot
   cv::resize(grey, grey_work, cv::Size(), work_scale, work_scale, cv::INTER_AREA);
   const double sx = static_cast<double>(grey_work.cols) / grey.cols;
   std::vector<Eigen::Vector2d> centres;
-  for (const cv::Rect& r : ChooseRegions(grey_work, std::min({region_px, grey_work.cols, grey_work.rows}), options.regions)) {
+  for (const cv::Rect& r : ChooseRegions(
+           grey_work, std::min({region_px, grey_work.cols, grey_work.rows}), options.regions)) {
     centres.emplace_back((r.x + r.width / 2.0) / sx, (r.y + r.height / 2.0) / sx);
   }
   summary.regions = static_cast<int>(centres.size());
@@ -410,7 +434,9 @@ KernelRefinementResult RefineKernelField(const cv::Mat& blurred, const CameraMot
     if (regions.empty()) continue;
     for (int it = 0; it < options.alternations; ++it) {
       double energy = 0;
-      for (Region& r : regions) energy += LatentStep(r, Render(w, r.site, grid, s, r.R), options.latent_lambda, options.keep_fraction);
+      for (Region& r : regions)
+        energy += LatentStep(r, Render(w, r.site, grid, s, r.R), options.latent_lambda,
+                             options.keep_fraction);
       // γ relative to the data term's diagonal: a pose node carries ~1/time_bins of the kernel.
       const double gamma = options.prior * energy / (options.time_bins * options.time_bins);
       std::vector<double> b = RightHandSide(regions, grid, s, w.size());
@@ -427,7 +453,10 @@ KernelRefinementResult RefineKernelField(const cv::Mat& blurred, const CameraMot
       for (int k = 0; k < options.cg_iterations && rr > 1e-30; ++k) {
         const std::vector<double> hp = apply(p);
         const double alpha = rr / std::max(1e-300, Dot(p, hp));
-        for (std::size_t i = 0; i < w.size(); ++i) { w[i] += alpha * p[i]; res[i] -= alpha * hp[i]; }
+        for (std::size_t i = 0; i < w.size(); ++i) {
+          w[i] += alpha * p[i];
+          res[i] -= alpha * hp[i];
+        }
         const double rr_new = Dot(res, res);
         for (std::size_t i = 0; i < w.size(); ++i) p[i] = res[i] + rr_new / rr * p[i];
         rr = rr_new;
@@ -436,7 +465,10 @@ KernelRefinementResult RefineKernelField(const cv::Mat& blurred, const CameraMot
     }
   }
   double change = 0, base = 0;
-  for (std::size_t i = 0; i < w.size(); ++i) { change += std::fabs(w[i] - w_sensor[i]); base += w_sensor[i]; }
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    change += std::fabs(w[i] - w_sensor[i]);
+    base += w_sensor[i];
+  }
   summary.weight_change = change / base;
 
   // Per tile: the refined kernel only where it scores better than the sensor's on the measure.
@@ -450,7 +482,8 @@ KernelRefinementResult RefineKernelField(const cv::Mat& blurred, const CameraMot
       const cv::Mat k0 = Render(w_sensor, site, grid, sx, R), k1 = Render(w, site, grid, sx, R);
       // Same centroid as the sensor's: a shifted latent would cost more than the shape gains.
       const Eigen::Vector2d shift = (Centroid(k0) - Centroid(k1)) / sx;
-      const cv::Mat k1c = Render(w, site, grid, sx, KernelRadius(site, grid, sx, shift.norm()), shift);
+      const cv::Mat k1c =
+          Render(w, site, grid, sx, KernelRadius(site, grid, sx, shift.norm()), shift);
       const int side = cv::getOptimalDFTSize(std::max(64, 3 * k1c.rows));
       const cv::Rect crop = CropAround(grey_work.size(), sx * site.p, side);
       if (crop.width < std::max(32, k1c.rows)) continue;
@@ -460,13 +493,16 @@ KernelRefinementResult RefineKernelField(const cv::Mat& blurred, const CameraMot
       if (!(c1 < c0 - options.min_gain * std::fabs(c0))) continue;
       ++summary.refined;
       cost_change += c1 - c0;
-      const cv::Mat full = Render(w, site, grid, 1.0, KernelRadius(site, grid, 1.0, shift.norm()), shift);
+      const cv::Mat full =
+          Render(w, site, grid, 1.0, KernelRadius(site, grid, 1.0, shift.norm()), shift);
       kernels[ty * sensor.tiles_x() + tx] = ToFloatKernel(full);
     }
   }
   summary.mean_cost_change = summary.refined > 0 ? cost_change / summary.refined : 0;
-  result.field = KernelField(sensor.width(), sensor.height(), sensor.tiles_x(), sensor.tiles_y(), kernels);
-  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  result.field =
+      KernelField(sensor.width(), sensor.height(), sensor.tiles_x(), sensor.tiles_y(), kernels);
+  summary.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return result;
 }
 

@@ -44,10 +44,10 @@ struct KernelRefinementOptions {
 
 struct KernelRefinementSummary {
   int tiles = 0;
-  int refined = 0;        // tiles whose refined kernel scored better (and was used)
+  int refined = 0;  // tiles whose refined kernel scored better (and was used)
   int regions = 0;
-  double scale = 1;       // working scale
-  double weight_change = 0;  // ‖w − w_sensor‖₁ / ‖w_sensor‖₁
+  double scale = 1;             // working scale
+  double weight_change = 0;     // ‖w − w_sensor‖₁ / ‖w_sensor‖₁
   double mean_cost_change = 0;  // over the refined tiles (negative = better)
   double seconds = 0;
 };

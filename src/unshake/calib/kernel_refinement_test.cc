@@ -35,7 +35,10 @@ double DeblurredPsnr(const cv::Mat& sharp, const cv::Mat& blurred, const KernelF
   return Psnr(sharp, DeconvolveField(blurred, field, deconv).latent, 8);
 }
 
-struct Outcome { double sensor, refined, truth; KernelRefinementSummary summary; };
+struct Outcome {
+  double sensor, refined, truth;
+  KernelRefinementSummary summary;
+};
 
 Outcome RunCase(const char* photo, double at_s, double gyro_noise, uint64_t seed) {
   const ImuLog log = ReadImuLog(testing::DataPath("phone_gyro/gyro_train.txt"));
@@ -46,22 +49,25 @@ Outcome RunCase(const char* photo, double at_s, double gyro_noise, uint64_t seed
   exposure.duration_ns = 60'000'000;
   exposure.readout_ns = camera.readout_ns;
   const GyroIntegrationOptions gyro = GyroIntegrationOptions::FromCamera(camera);
-  const CameraMotion truth = CameraMotion::FromGyro(log, exposure.start_ns, exposure.end_ns(), gyro);
+  const CameraMotion truth =
+      CameraMotion::FromGyro(log, exposure.start_ns, exposure.end_ns(), gyro);
   SimulateOptions so;
   so.noise_sigma = 0.003;
   so.seed = seed;
   const cv::Mat blurred = QuantizeLikeFile(SimulateBlur(sharp, truth, camera, exposure, so));
   const ImuLog noisy = Noisier(log, gyro_noise, seed);
-  const CameraMotion sensed = CameraMotion::FromGyro(noisy, exposure.start_ns, exposure.end_ns(), gyro);
+  const CameraMotion sensed =
+      CameraMotion::FromGyro(noisy, exposure.start_ns, exposure.end_ns(), gyro);
   const KernelField field = BuildKernelField(sensed, camera, exposure);
   const KernelRefinementOptions ro;  // the defaults
   const KernelRefinementResult r = RefineKernelField(blurred, sensed, camera, exposure, field, ro);
   Outcome o{DeblurredPsnr(sharp, blurred, field), DeblurredPsnr(sharp, blurred, r.field),
             DeblurredPsnr(sharp, blurred, BuildKernelField(truth, camera, exposure)), r.summary};
-  std::printf("%s: PSNR sensor %.2f, refined %.2f, true kernels %.2f dB; %d of %d tiles refined, "
-              "weights changed %.2f, %d regions, scale %.2f, %.1f s\n",
-              photo, o.sensor, o.refined, o.truth, r.summary.refined, r.summary.tiles,
-              r.summary.weight_change, r.summary.regions, r.summary.scale, r.summary.seconds);
+  std::printf(
+      "%s: PSNR sensor %.2f, refined %.2f, true kernels %.2f dB; %d of %d tiles refined, "
+      "weights changed %.2f, %d regions, scale %.2f, %.1f s\n",
+      photo, o.sensor, o.refined, o.truth, r.summary.refined, r.summary.tiles,
+      r.summary.weight_change, r.summary.regions, r.summary.scale, r.summary.seconds);
   return o;
 }
 

@@ -12,7 +12,8 @@
 
 namespace unshake {
 
-KernelAt MotionKernelAt(const CameraMotion& motion, const Camera& camera, const Exposure& exposure) {
+KernelAt MotionKernelAt(const CameraMotion& motion, const Camera& camera,
+                        const Exposure& exposure) {
   return [&motion, camera, exposure](const Eigen::Vector2d& pixel) {
     Trajectory trajectory = DenseTrajectory(motion, camera, exposure, pixel, 0.25);
     trajectory.ShiftBy(trajectory.MeanPx());

@@ -111,7 +111,8 @@ cv::Mat ClippedKernelShape(const cv::Mat& kernel, int saturated_px, double light
 
 }  // namespace
 
-std::vector<LightStreak> DetectLightStreaks(const cv::Mat& blurred, const LightStreakOptions& options) {
+std::vector<LightStreak> DetectLightStreaks(const cv::Mat& blurred,
+                                            const LightStreakOptions& options) {
   options.Validate();
   Require(blurred.type() == CV_32FC1 || blurred.type() == CV_32FC3,
           "light streaks need a linear CV_32FC1 or CV_32FC3 photo");
@@ -141,7 +142,8 @@ std::vector<LightStreak> DetectLightStreaks(const cv::Mat& blurred, const LightS
     // A streak cut by the frame is not the whole kernel.
     if (box.x < 2 || box.y < 2 || box.br().x > width - 2 || box.br().y > height - 2) continue;
     const int m = options.margin_px;
-    const cv::Rect rect = cv::Rect(box.x - m, box.y - m, box.width + 2 * m, box.height + 2 * m) & frame;
+    const cv::Rect rect =
+        cv::Rect(box.x - m, box.y - m, box.width + 2 * m, box.height + 2 * m) & frame;
     const cv::Mat region = labels(rect) == i;
     const cv::Mat own = region & saturated(rect);
     if (cv::countNonZero(saturated(rect) & ~own) > 0) continue;  // another light too close
@@ -192,8 +194,9 @@ std::vector<LightStreak> DetectLightStreaks(const cv::Mat& blurred, const LightS
     s.centre = Eigen::Vector2d(rect.x + mo.m10 / mo.m00, rect.y + mo.m01 / mo.m00);
     streaks.push_back(std::move(s));
   }
-  std::stable_sort(streaks.begin(), streaks.end(),
-                   [](const LightStreak& a, const LightStreak& b) { return a.isolation > b.isolation; });
+  std::stable_sort(streaks.begin(), streaks.end(), [](const LightStreak& a, const LightStreak& b) {
+    return a.isolation > b.isolation;
+  });
   if (static_cast<int>(streaks.size()) > options.max_streaks) streaks.resize(options.max_streaks);
   // Agreement: one motion blurs every light alike (up to the field's slow change and the
   // lights' brightness), so a streak unlike all others is more likely a lit shape.
@@ -231,8 +234,8 @@ double StreakKernelSimilarity(const LightStreak& streak, const cv::Mat& kernel,
   return BestShiftCosine(Smoothed(Padded(streak.patch, s), s), Smoothed(Padded(shape, s), s));
 }
 
-LightStreakScore ScoreLightStreaks(const std::vector<LightStreak>& streaks, const KernelAt& kernel_at,
-                                   const StreakMatchOptions& options) {
+LightStreakScore ScoreLightStreaks(const std::vector<LightStreak>& streaks,
+                                   const KernelAt& kernel_at, const StreakMatchOptions& options) {
   options.Validate();
   LightStreakScore score;
   if (streaks.empty()) return score;

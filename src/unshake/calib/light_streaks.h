@@ -32,13 +32,13 @@ struct LightStreakOptions {
   int max_saturated_px = 5000;
   // The saturated share of the streak's region (>= extent_level) at least this.
   double min_saturated_fraction = 0.05;
-  int max_extent_px = 0;          // largest box side; 0 = a quarter of the image's short side
+  int max_extent_px = 0;  // largest box side; 0 = a quarter of the image's short side
   // Largest inscribed radius of the saturated pixels, px or 0.15 x the extent if more: thin
   // curves, not lit areas.
   double max_half_width_px = 4;
-  int margin_px = 8;              // around the box: the patch, and where darkness is checked
-  double max_surround = 0.2;      // the surroundings' 90th percentile must stay below this
-  int max_streaks = 24;           // the most isolated are kept
+  int margin_px = 8;          // around the box: the patch, and where darkness is checked
+  double max_surround = 0.2;  // the surroundings' 90th percentile must stay below this
+  int max_streaks = 24;       // the most isolated are kept
 
   void Validate() const;
 };
@@ -77,12 +77,13 @@ using KernelAt = std::function<cv::Mat(const Eigen::Vector2d& pixel)>;
 struct LightStreakScore {
   double cost = 1;  // robust mean of 1 - similarity over the streaks, 0..1; lower is better
   double mean_similarity = 0;
-  double agreement = 0;  // share of streaks whose similarity is at least agree_above
+  double agreement = 0;            // share of streaks whose similarity is at least agree_above
   std::vector<double> similarity;  // per streak
 };
 
 // Scores the kernels a candidate predicts against every streak. Without streaks: cost 1.
-LightStreakScore ScoreLightStreaks(const std::vector<LightStreak>& streaks, const KernelAt& kernel_at,
+LightStreakScore ScoreLightStreaks(const std::vector<LightStreak>& streaks,
+                                   const KernelAt& kernel_at,
                                    const StreakMatchOptions& options = {});
 
 }  // namespace unshake

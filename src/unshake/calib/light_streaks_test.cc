@@ -6,8 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
-#include <ctime>
 #include <cstdlib>
+#include <ctime>
 #include <limits>
 #include <opencv2/imgproc.hpp>
 #include <random>
@@ -58,7 +58,8 @@ NightCase MakeNightCase(const cv::Mat& scene, const ImuLog& log, int64_t imu_sta
   c.exposure.readout_ns = c.truth.readout_ns;
   GyroIntegrationOptions gyro = GyroIntegrationOptions::FromCamera(c.truth);
   gyro.gyro_bias_rad_s = bias;
-  const CameraMotion motion = CameraMotion::FromGyro(log, c.exposure.start_ns, c.exposure.end_ns(), gyro);
+  const CameraMotion motion =
+      CameraMotion::FromGyro(log, c.exposure.start_ns, c.exposure.end_ns(), gyro);
   cv::Mat latent = scene * 0.02;
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> ux(0.15 * scene.cols, 0.85 * scene.cols),
@@ -87,8 +88,10 @@ NightCase MakeNightCase(const cv::Mat& scene, const ImuLog& log, int64_t imu_sta
       for (int x = static_cast<int>(p.x()) - 3; x <= static_cast<int>(p.x()) + 3; ++x) {
         const double r2 = (x - p.x()) * (x - p.x()) + (y - p.y()) * (y - p.y());
         const float v = static_cast<float>(flux * std::exp(-r2 / (2 * 0.36)) / (2 * M_PI * 0.36));
-        if (latent.channels() == 3) latent.at<cv::Vec3f>(y, x) += cv::Vec3f(v, v, v);
-        else latent.at<float>(y, x) += v;
+        if (latent.channels() == 3)
+          latent.at<cv::Vec3f>(y, x) += cv::Vec3f(v, v, v);
+        else
+          latent.at<float>(y, x) += v;
       }
     }
   }
@@ -148,12 +151,14 @@ TEST(LightStreaks, FoundWhereTheKernelPutsEachLight) {
     for (std::size_t i = 0; i < c.lights.size(); ++i) {
       const LightStreak* nearest = nullptr;
       for (const auto& s : streaks) {
-        if (!nearest || (s.centre - c.streak_centres[i]).norm() < (nearest->centre - c.streak_centres[i]).norm()) {
+        if (!nearest || (s.centre - c.streak_centres[i]).norm() <
+                            (nearest->centre - c.streak_centres[i]).norm()) {
           nearest = &s;
         }
       }
       ASSERT_NE(nearest, nullptr);
-      EXPECT_LT((nearest->centre - c.streak_centres[i]).norm(), 2 + 0.05 * c.blur_px) << w.photo << " light " << i;
+      EXPECT_LT((nearest->centre - c.streak_centres[i]).norm(), 2 + 0.05 * c.blur_px)
+          << w.photo << " light " << i;
       // The whole path lies in the streak's box (the light's own size and the bilinear splat
       // add up to 2 px).
       int outside = 0;
@@ -251,8 +256,8 @@ TEST(LightStreaks, DaylightPhotosGiveLittleConfidence) {
 // light at the frame border are all rejected, while a thin streak beside them is kept.
 TEST(LightStreaks, RejectsLitAreasAndCutStreaks) {
   cv::Mat image(240, 320, CV_32FC1, cv::Scalar(0.02f));
-  cv::rectangle(image, cv::Rect(20, 20, 40, 30), cv::Scalar(1.0f), cv::FILLED);   // window
-  cv::circle(image, cv::Point(250, 60), 8, cv::Scalar(1.0f), cv::FILLED);        // disc
+  cv::rectangle(image, cv::Rect(20, 20, 40, 30), cv::Scalar(1.0f), cv::FILLED);    // window
+  cv::circle(image, cv::Point(250, 60), 8, cv::Scalar(1.0f), cv::FILLED);          // disc
   cv::line(image, cv::Point(0, 200), cv::Point(20, 190), cv::Scalar(1.0f), 1);     // at the border
   cv::line(image, cv::Point(150, 150), cv::Point(180, 160), cv::Scalar(1.0f), 2);  // a streak
   const std::vector<LightStreak> streaks = DetectLightStreaks(image);

@@ -15,8 +15,8 @@ namespace unshake {
 
 struct LogBias {
   Eigen::Vector3d bias_rad_s = Eigen::Vector3d::Zero();  // the gyro's time-weighted mean
-  double span_s = 0;     // the log's duration
-  bool usable = false;   // the log spans at least the minimum asked
+  double span_s = 0;                                     // the log's duration
+  bool usable = false;                                   // the log spans at least the minimum asked
 };
 
 // The time-weighted (trapezoid) mean of the gyro over the whole log; usable when the log spans

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <optional>
 #include <opencv2/imgproc.hpp>
+#include <optional>
 
 #include "unshake/calib/edge_patches.h"
 #include "unshake/calib/nelder_mead.h"
@@ -32,20 +32,21 @@ namespace {
 double LargestKernelPx(const CameraMotion& motion, const Camera& camera, const Exposure& exposure) {
   double largest = 0;
   const double w = camera.width - 1, h = camera.height - 1;
-  for (const Eigen::Vector2d& p : {Eigen::Vector2d(w / 2, h / 2), Eigen::Vector2d(0, 0),
-                                  Eigen::Vector2d(w, 0), Eigen::Vector2d(0, h), Eigen::Vector2d(w, h)}) {
+  for (const Eigen::Vector2d& p :
+       {Eigen::Vector2d(w / 2, h / 2), Eigen::Vector2d(0, 0), Eigen::Vector2d(w, 0),
+        Eigen::Vector2d(0, h), Eigen::Vector2d(w, h)}) {
     largest = std::max(largest, DenseTrajectory(motion, camera, exposure, p, 0.5).SpanPx());
   }
   return largest;
 }
 
 struct Patch {
-  cv::Mat blurred;   // CV_32FC1, the working scale
+  cv::Mat blurred;  // CV_32FC1, the working scale
   Eigen::Vector2d centre;
   // Subtracted from every candidate's displacements: the start's mean displacement.
   Eigen::Vector2d shift = Eigen::Vector2d::Zero();
   cv::Mat latent;
-  int margin = 0;    // the data term ignores this rim (the kernel reaches past the patch)
+  int margin = 0;  // the data term ignores this rim (the kernel reaches past the patch)
 };
 
 // ∇ of (a − b) over the interior, summed squares per pixel.
@@ -85,8 +86,9 @@ ReblurFitResult FitByReblur(const cv::Mat& blurred, const ImuLog& log, const Cam
   const double sigma = std::max(1e-4, EstimateNoiseSigma(photo.grey));
 
   // The blur measures' choice of patches (calib/edge_patches.h), at 1% clipped pixels at most.
-  const int side = PatchSide(
-      std::clamp(2 * static_cast<int>(std::ceil(1.75 * blur * scale + 16)), 64, 256), photo.grey.size());
+  const int side =
+      PatchSide(std::clamp(2 * static_cast<int>(std::ceil(1.75 * blur * scale + 16)), 64, 256),
+                photo.grey.size());
   cv::Mat gx, gy;
   ForwardDifferences(photo.grey, gx, gy);
   std::vector<Patch> patches;
@@ -115,20 +117,22 @@ ReblurFitResult FitByReblur(const cv::Mat& blurred, const ImuLog& log, const Cam
   {  // The start's mean displacement is every candidate's origin: a latent then stays aligned.
     Exposure e = exposure;
     const std::optional<CameraMotion> motion = MotionForParameters(log, e, start);
-    for (Patch& p : patches) p.shift = DenseTrajectory(*motion, photo.camera, e, p.centre, 0.25).MeanPx();
+    for (Patch& p : patches)
+      p.shift = DenseTrajectory(*motion, photo.camera, e, p.centre, 0.25).MeanPx();
   }
   const std::vector<cv::Mat> start_kernels = kernels(start);
   const int reach_px = 4;  // what the searched ranges may add to a kernel's half-size
   for (std::size_t i = 0; i < patches.size(); ++i) {
-    patches[i].margin = std::min(start_kernels[i].rows / 2 + reach_px,
-                                 patches[i].blurred.rows / 2 - 8);
+    patches[i].margin =
+        std::min(start_kernels[i].rows / 2 + reach_px, patches[i].blurred.rows / 2 - 8);
   }
 
   DeconvOptions deconv;
   deconv.method = DeconvMethod::kHl;
   deconv.noise_sigma = sigma;
   deconv.hl_polish = 0;
-  deconv.regularization = options.latent_prior_scale / AutoHyperLaplacianWeight(sigma, KernelField());
+  deconv.regularization =
+      options.latent_prior_scale / AutoHyperLaplacianWeight(sigma, KernelField());
   auto deblur_patches = [&](const MotionParameters& parameters) {
     const std::vector<cv::Mat> k = kernels(parameters);
 #pragma omp parallel for schedule(dynamic) num_threads(2)
@@ -174,17 +178,25 @@ ReblurFitResult FitByReblur(const cv::Mat& blurred, const ImuLog& log, const Cam
     return true;
   };
   std::vector<double> x, step;
-  if (options.fit_offset) { x.push_back(0); step.push_back(0.5); }
+  if (options.fit_offset) {
+    x.push_back(0);
+    step.push_back(0.5);
+  }
   if (options.fit_bias) {
-    for (int a = 0; a < 3; ++a) { x.push_back(0); step.push_back(0.003); }
+    for (int a = 0; a < 3; ++a) {
+      x.push_back(0);
+      step.push_back(0.003);
+    }
   }
   if (x.empty()) return result;
   for (int a = 0; a < options.alternations; ++a) {
     deblur_patches(unpack(x));
     double value = 0;
-    x = NelderMead([&](const std::vector<double>& v) {
+    x = NelderMead(
+        [&](const std::vector<double>& v) {
           return in_range(v) ? cost(unpack(v)) : std::numeric_limits<double>::infinity();
-        }, x, step, options.evaluations, &value, &result.evaluations);
+        },
+        x, step, options.evaluations, &value, &result.evaluations);
     for (double& s : step) s *= 0.5;
   }
   result.parameters = unpack(x);

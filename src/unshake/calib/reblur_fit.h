@@ -25,8 +25,8 @@ struct ReblurFitOptions {
   // Measured on the seven simulated cases (docs/calibration.md): 10 / 30 / 100 gave
   // -5.29 / -4.75 / -5.61 dB summed over the four typical ones (from -6.85 without the fit).
   double latent_prior_scale = 30;
-  int evaluations = 40;       // Nelder–Mead calls per parameter step
-  double max_offset_change_ms = 3;    // around the start
+  int evaluations = 40;                 // Nelder–Mead calls per parameter step
+  double max_offset_change_ms = 3;      // around the start
   double max_bias_change_rad_s = 0.05;  // per component, around the start
   bool fit_offset = true;
   // Off by default: fitting the bias as well moved it further from the truth (0.05 rad/s errors)

@@ -23,11 +23,13 @@ void RotationCentreOptions::Validate() const {
   Require(min_z < 0 && max_z > 0 && min_z > -5 && max_z < 1,
           "rotation centre: need -5 < min_z < 0 < max_z < 1");
   Require(max_lateral >= 0 && max_lateral < 5, "rotation centre: max_lateral must be in [0, 5)");
-  Require(grid_step > 0 && grid_step <= max_z - min_z, "rotation centre: grid_step must be in (0, max_z - min_z]");
+  Require(grid_step > 0 && grid_step <= max_z - min_z,
+          "rotation centre: grid_step must be in (0, max_z - min_z]");
   Require(max_evaluations >= 10, "rotation centre: max_evaluations must be at least 10");
 }
 
-CameraMotion WithPivotOverDepth(const CameraMotion& motion, const Eigen::Vector3d& pivot_over_depth) {
+CameraMotion WithPivotOverDepth(const CameraMotion& motion,
+                                const Eigen::Vector3d& pivot_over_depth) {
   CameraMotion m = motion;
   m.SetTranslation(CameraTranslation::AboutPivot(pivot_over_depth), SceneDepth::Constant(1.0));
   return m;
@@ -44,7 +46,8 @@ struct Patch {
 std::vector<Trajectory> Trajectories(const CameraMotion& motion, const Camera& camera,
                                      const Exposure& exposure, const std::vector<Patch>& patches) {
   std::vector<Trajectory> out;
-  for (const Patch& p : patches) out.push_back(PixelTrajectory(motion, camera, exposure, p.centre, 64));
+  for (const Patch& p : patches)
+    out.push_back(PixelTrajectory(motion, camera, exposure, p.centre, 64));
   return out;
 }
 
@@ -74,7 +77,9 @@ RotationCentreEstimate EstimateRotationCentre(const cv::Mat& blurred, const Came
     }
   }
   int n = options.patch_px;
-  if (n == 0) n = std::clamp(FastFftSize(static_cast<int>(std::ceil(2.5 * blur * (1 - options.min_z)))), 64, 256);
+  if (n == 0)
+    n = std::clamp(FastFftSize(static_cast<int>(std::ceil(2.5 * blur * (1 - options.min_z)))), 64,
+                   256);
   n = PatchSide(n, work.size());
 
   // Edge-rich patches (central differences here: the choice this estimate was measured with).
@@ -126,8 +131,10 @@ RotationCentreEstimate EstimateRotationCentre(const cv::Mat& blurred, const Came
         for (double sign : {1.0, -1.0}) {
           Eigen::Vector3d s = best;
           s[axis] += sign * step;
-          if (axis == 2) s[axis] = std::clamp(s[axis], options.min_z, options.max_z);
-          else s[axis] = std::clamp(s[axis], -options.max_lateral, options.max_lateral);
+          if (axis == 2)
+            s[axis] = std::clamp(s[axis], options.min_z, options.max_z);
+          else
+            s[axis] = std::clamp(s[axis], -options.max_lateral, options.max_lateral);
           if (s == best) continue;
           const double v = cost(s);
           if (v < best_cost) {
@@ -145,9 +152,9 @@ RotationCentreEstimate EstimateRotationCentre(const cv::Mat& blurred, const Came
       Trajectories(WithPivotOverDepth(motion, best), cam, exposure, patches);
   for (std::size_t i = 0; i < patches.size(); ++i) {
     for (std::size_t j = 0; j < before[i].displacement_px.size(); ++j) {
-      estimate.kernel_change_px = std::max(
-          estimate.kernel_change_px,
-          (before[i].displacement_px[j] - after[i].displacement_px[j]).norm() / scale);
+      estimate.kernel_change_px =
+          std::max(estimate.kernel_change_px,
+                   (before[i].displacement_px[j] - after[i].displacement_px[j]).norm() / scale);
     }
   }
   return estimate;

@@ -4,7 +4,8 @@
 // that ratio is estimated: the kernels of the gyro's motion plus that swing are scored against
 // edge-rich patches by a blur measure (blur_objective.h's PatchBlurCost). The z component
 // (a pivot behind the lens makes pitch and yaw blur 1 + |r_z|/Z times longer) is well observed;
-// the lateral ones only through the roll, and far less well. docs/calibration_streaks.md gives the accuracy.
+// the lateral ones only through the roll, and far less well. docs/calibration_streaks.md gives the
+// accuracy.
 #pragma once
 
 #include <Eigen/Core>
@@ -31,7 +32,7 @@ struct RotationCentreOptions {
   double min_z = -1.5, max_z = 0.2;
   double max_lateral = 0.5;  // |x|, |y| components
   bool lateral = true;       // also the x and y components (else only z)
-  double grid_step = 0.05;  // the z component's coarse grid
+  double grid_step = 0.05;   // the z component's coarse grid
   int max_evaluations = 200;
 
   void Validate() const;
@@ -59,6 +60,7 @@ RotationCentreEstimate EstimateRotationCentre(const cv::Mat& blurred, const Came
 
 // `motion` turning about the point r = pivot_over_depth (metres) with the scene at 1 m: the same
 // warps as any r and Z of that ratio.
-CameraMotion WithPivotOverDepth(const CameraMotion& motion, const Eigen::Vector3d& pivot_over_depth);
+CameraMotion WithPivotOverDepth(const CameraMotion& motion,
+                                const Eigen::Vector3d& pivot_over_depth);
 
 }  // namespace unshake

@@ -7,8 +7,8 @@
 
 #include <chrono>
 #include <cstdio>
-#include <ctime>
 #include <cstdlib>
+#include <ctime>
 
 #include "unshake/image/image_io.h"
 #include "unshake/image/metrics.h"
@@ -40,7 +40,9 @@ double WienerPsnr(const cv::Mat& sharp, const cv::Mat& blurred, const CameraMoti
                   const Camera& camera, const Exposure& exposure) {
   DeconvOptions deconv;
   deconv.method = DeconvMethod::kWiener;
-  return Psnr(sharp, DeconvolveField(blurred, BuildKernelField(motion, camera, exposure), deconv).latent, 8);
+  return Psnr(sharp,
+              DeconvolveField(blurred, BuildKernelField(motion, camera, exposure), deconv).latent,
+              8);
 }
 
 // r/Z's z component within 0.04 of the truth (the pivot's distance within 4-8 cm at 1-2 m), the
@@ -60,18 +62,20 @@ TEST(RotationCentre, RecoversThePivotOverDepthOnSimulatedPhotos) {
     const CameraMotion rotation = CameraMotion::FromGyro(
         log, exposure.start_ns, exposure.end_ns(), GyroIntegrationOptions::FromCamera(camera));
     CameraMotion truth = rotation;
-    truth.SetTranslation(CameraTranslation::AboutPivot(pc.pivot_m), SceneDepth::Constant(pc.depth_m));
+    truth.SetTranslation(CameraTranslation::AboutPivot(pc.pivot_m),
+                         SceneDepth::Constant(pc.depth_m));
     SimulateOptions o;
     o.noise_sigma = 0.003;
     o.seed = 5;
     const cv::Mat blurred = QuantizeLikeFile(SimulateBlur(sharp, truth, camera, exposure, o));
     RotationCentreOptions options;
-    const RotationCentreEstimate e = EstimateRotationCentre(blurred, rotation, camera, exposure, options);
+    const RotationCentreEstimate e =
+        EstimateRotationCentre(blurred, rotation, camera, exposure, options);
     const Eigen::Vector3d want = pc.pivot_m / pc.depth_m;
     const double psnr_rotation = WienerPsnr(sharp, blurred, rotation, camera, exposure);
     const double psnr_truth = WienerPsnr(sharp, blurred, truth, camera, exposure);
-    const double psnr_estimate =
-        WienerPsnr(sharp, blurred, WithPivotOverDepth(rotation, e.pivot_over_depth), camera, exposure);
+    const double psnr_estimate = WienerPsnr(
+        sharp, blurred, WithPivotOverDepth(rotation, e.pivot_over_depth), camera, exposure);
     EXPECT_NEAR(e.pivot_over_depth.z(), want.z(), 0.04) << pc.photo;
     if (options.lateral) {
       EXPECT_LT((e.pivot_over_depth.head<2>() - want.head<2>()).norm(), 0.06) << pc.photo;
@@ -92,15 +96,16 @@ TEST(RotationCentre, NoPivotGivesNearZero) {
   Exposure exposure;
   exposure.start_ns = log.begin_ns() + SecondsToNs(83.0);
   exposure.duration_ns = SecondsToNs(0.08);
-  const CameraMotion rotation = CameraMotion::FromGyro(
-      log, exposure.start_ns, exposure.end_ns(), GyroIntegrationOptions::FromCamera(camera));
+  const CameraMotion rotation = CameraMotion::FromGyro(log, exposure.start_ns, exposure.end_ns(),
+                                                       GyroIntegrationOptions::FromCamera(camera));
   SimulateOptions o;
   o.noise_sigma = 0.003;
   o.seed = 6;
   const cv::Mat blurred = QuantizeLikeFile(SimulateBlur(sharp, rotation, camera, exposure, o));
   RotationCentreOptions options;
   options.lateral = false;
-  const RotationCentreEstimate e = EstimateRotationCentre(blurred, rotation, camera, exposure, options);
+  const RotationCentreEstimate e =
+      EstimateRotationCentre(blurred, rotation, camera, exposure, options);
   EXPECT_NEAR(e.pivot_over_depth.z(), 0.0, 0.04);
 }
 

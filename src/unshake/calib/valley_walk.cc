@@ -15,7 +15,8 @@ void ValleyWalkOptions::Validate() const {
   Require(bias_evaluations >= 0, "valley walk: bias_evaluations must be >= 0");
   Require(bias_step_rad_s > 0, "valley walk: bias_step_rad_s must be > 0");
   Require(basin_steps >= 1, "valley walk: basin_steps must be >= 1");
-  Require(min_judge_gain >= 0 && min_judge_gain < 1, "valley walk: min_judge_gain must be in [0, 1)");
+  Require(min_judge_gain >= 0 && min_judge_gain < 1,
+          "valley walk: min_judge_gain must be in [0, 1)");
   Require(bias_per_ms.allFinite(), "valley walk: bias_per_ms must be finite");
 }
 
@@ -27,7 +28,8 @@ ValleyWalkResult WalkOffsetValley(const std::function<double(const MotionParamet
   result.parameters = start;
   result.judge_start = result.judge_best = judge_cost(start);
   ++result.evaluations;
-  result.profile.push_back({start.time_offset_ns, start.gyro_bias_rad_s, fit_cost(start), result.judge_start});
+  result.profile.push_back(
+      {start.time_offset_ns, start.gyro_bias_rad_s, fit_cost(start), result.judge_start});
   ++result.evaluations;
   const int steps = static_cast<int>(std::floor(options.reach_ms / options.step_ms + 1e-9));
   // Outward from the start in each direction, each point from its neighbour's bias: the valley
@@ -63,7 +65,8 @@ ValleyWalkResult WalkOffsetValley(const std::function<double(const MotionParamet
     auto& point = result.profile[i];
     if (point.time_offset_ns == start.time_offset_ns) continue;  // judged above
     bool basin = i > 0 && i + 1 < n;  // the ends are cut off by the reach, not minima
-    for (int j = std::max(0, i - options.basin_steps); basin && j <= std::min(n - 1, i + options.basin_steps); ++j) {
+    for (int j = std::max(0, i - options.basin_steps);
+         basin && j <= std::min(n - 1, i + options.basin_steps); ++j) {
       if (j != i && result.profile[j].fit_cost <= point.fit_cost) basin = false;
     }
     if (!basin) {

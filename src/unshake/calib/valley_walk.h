@@ -20,9 +20,9 @@ namespace unshake {
 struct ValleyWalkOptions {
   double reach_ms = 10;  // offsets from ± reach around the start
   double step_ms = 1;
-  int bias_evaluations = 30;  // Nelder–Mead over the bias at each offset
+  int bias_evaluations = 30;       // Nelder–Mead over the bias at each offset
   double bias_step_rad_s = 0.003;  // its first simplex step per component
-  int basin_steps = 2;  // a basin's point is the fit's lowest within ± this many steps
+  int basin_steps = 2;             // a basin's point is the fit's lowest within ± this many steps
   // A basin replaces the start only where the judge's cost is lower by this fraction of it.
   double min_judge_gain = 0.003;
   // The bias change per ms of offset that keeps the kernels' linear drift (−α, rad/s per ms):
@@ -49,6 +49,7 @@ struct ValleyWalkResult {
 // Both are lower-is-better and +infinity outside their domain.
 ValleyWalkResult WalkOffsetValley(const std::function<double(const MotionParameters&)>& fit_cost,
                                   const std::function<double(const MotionParameters&)>& judge_cost,
-                                  const MotionParameters& start, const ValleyWalkOptions& options = {});
+                                  const MotionParameters& start,
+                                  const ValleyWalkOptions& options = {});
 
 }  // namespace unshake

@@ -52,10 +52,14 @@ TEST(ValleyWalk, MovesToTheBasinTheJudgePrefers) {
 }
 
 TEST(ValleyWalk, StaysWhereTheJudgeAgreesWithTheFitOrBarelyDisagrees) {
-  auto prefers_start = [](const MotionParameters& p) { return 1 + 0.01 * OffsetMs(p) * OffsetMs(p); };
+  auto prefers_start = [](const MotionParameters& p) {
+    return 1 + 0.01 * OffsetMs(p) * OffsetMs(p);
+  };
   EXPECT_EQ(WalkOffsetValley(Fit, prefers_start, Start(), Options()).parameters.time_offset_ns, 0);
   // The second basin is better by 0.1%, under the default margin of 0.3%.
-  auto barely = [](const MotionParameters& p) { return std::fabs(OffsetMs(p) - 6) < 0.5 ? 0.999 : 1.0; };
+  auto barely = [](const MotionParameters& p) {
+    return std::fabs(OffsetMs(p) - 6) < 0.5 ? 0.999 : 1.0;
+  };
   EXPECT_EQ(WalkOffsetValley(Fit, barely, Start(), Options()).parameters.time_offset_ns, 0);
   ValleyWalkOptions no_margin = Options();
   no_margin.min_judge_gain = 0;
@@ -67,7 +71,9 @@ TEST(ValleyWalk, StopsAtTheEndOfTheLog) {
   auto fit = [](const MotionParameters& p) {
     return OffsetMs(p) > 3.5 ? std::numeric_limits<double>::infinity() : Fit(p);
   };
-  auto judge = [](const MotionParameters& p) { return 1 + 0.01 * (OffsetMs(p) - 6) * (OffsetMs(p) - 6); };
+  auto judge = [](const MotionParameters& p) {
+    return 1 + 0.01 * (OffsetMs(p) - 6) * (OffsetMs(p) - 6);
+  };
   const ValleyWalkResult r = WalkOffsetValley(fit, judge, Start(), Options());
   EXPECT_EQ(r.parameters.time_offset_ns, 0);  // no basin but the start on the reachable side
   for (const auto& q : r.profile) EXPECT_LE(q.time_offset_ns, 3'000'000);

@@ -19,9 +19,14 @@ struct CodesArgs {
 };
 
 nlohmann::json Row(const FlutterCode& code, const CodeQuality& q) {
-  return {{"name", code.name}, {"code", code.ToString()}, {"length", code.length()},
-          {"open", code.open_chops()}, {"fft_length", q.fft_length}, {"min_dft", q.min_dft},
-          {"variance_dft", q.variance_dft}, {"raskar_score", q.raskar_score},
+  return {{"name", code.name},
+          {"code", code.ToString()},
+          {"length", code.length()},
+          {"open", code.open_chops()},
+          {"fft_length", q.fft_length},
+          {"min_dft", q.min_dft},
+          {"variance_dft", q.variance_dft},
+          {"raskar_score", q.raskar_score},
           {"noise_gain", q.noise_gain}};
 }
 
@@ -35,7 +40,8 @@ void RunCodes(const CodesArgs& a) {
   std::filesystem::path lib = a.library;
   if (lib.empty()) {
     const char* data = std::getenv("UNSHAKE_DATA");
-    if (data != nullptr && std::filesystem::is_directory(std::filesystem::path(data) / "flutter_codes")) {
+    if (data != nullptr &&
+        std::filesystem::is_directory(std::filesystem::path(data) / "flutter_codes")) {
       lib = std::filesystem::path(data) / "flutter_codes";
     }
   }
@@ -69,11 +75,13 @@ void RunCodes(const CodesArgs& a) {
 
 void AddCodesCommand(CLI::App& app) {
   auto args = std::make_shared<CodesArgs>();
-  CLI::App* cmd = app.add_subcommand("codes", "list and score flutter-shutter codes, or search for one");
+  CLI::App* cmd =
+      app.add_subcommand("codes", "list and score flutter-shutter codes, or search for one");
   cmd->add_option("--library", args->library,
                   "folder of code files (default: $UNSHAKE_DATA/flutter_codes, if present)")
       ->check(CLI::ExistingDirectory);
-  cmd->add_option("--fft-length", args->fft_length, "zero-padded DFT length for scoring (default 9 n)");
+  cmd->add_option("--fft-length", args->fft_length,
+                  "zero-padded DFT length for scoring (default 9 n)");
   cmd->add_option("--search", args->search_length, "also search for the best code of this length");
   cmd->add_option("--open", args->search_open, "open chops of the searched code (default n/2)");
   cmd->add_option("--restarts", args->restarts, "random starts of the search");

@@ -25,9 +25,12 @@ struct KernelsArgs {
 void RunKernels(const KernelsArgs& a) {
   const ExposureArgs& x = a.exposure;
   Require(!a.output.empty() || !a.field.empty(), "give -o PICTURE.png, --field FILE or both");
-  if (!a.output.empty()) CheckImageOutputPath(a.output, {a.photo, x.imu, x.camera, x.frame_times, a.translation.depth_grid});
+  if (!a.output.empty())
+    CheckImageOutputPath(a.output,
+                         {a.photo, x.imu, x.camera, x.frame_times, a.translation.depth_grid});
   for (const std::string& out : {a.field, a.report}) {
-    if (!out.empty()) CheckOutputPath(out, {a.photo, x.imu, x.camera, x.frame_times, a.translation.depth_grid});
+    if (!out.empty())
+      CheckOutputPath(out, {a.photo, x.imu, x.camera, x.frame_times, a.translation.depth_grid});
   }
   RequireDistinctOutputs({a.output, a.field, a.report});
   PhotoOptions options;
@@ -53,7 +56,8 @@ void RunKernels(const KernelsArgs& a) {
       a.field_grid == "restore" ? PhotoRestorationField(motion, field, options) : field;
   StagedOutputs outputs;  // all or none
   if (!a.field.empty()) {
-    outputs.Stage(a.field, [&](const std::filesystem::path& temp) { WriteKernelField(temp, saved); });
+    outputs.Stage(a.field,
+                  [&](const std::filesystem::path& temp) { WriteKernelField(temp, saved); });
   }
   if (!a.output.empty()) {
     outputs.Stage(a.output, [&](const std::filesystem::path& temp) {

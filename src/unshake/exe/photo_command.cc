@@ -39,12 +39,13 @@ struct PhotoArgs {
 // warning says so (a calibrated fx is better: the 35 mm figure is rounded to whole mm).
 std::string FocalFromExif(Camera& camera, const PhotoMetadata& metadata) {
   if (camera.fx > 0) return "";
-  Require(metadata.focal_length_35mm.has_value(),
-          "the camera has no fx and the photo's EXIF no 35 mm focal length (FocalLengthIn35mmFilm)");
+  Require(
+      metadata.focal_length_35mm.has_value(),
+      "the camera has no fx and the photo's EXIF no 35 mm focal length (FocalLengthIn35mmFilm)");
   camera.fx = camera.fy = FocalPxFrom35mm(*metadata.focal_length_35mm, camera.width, camera.height);
   char text[160];
-  std::snprintf(text, sizeof text, "fx %.1f px from the photo's EXIF (%.0f mm, 35 mm equivalent)", camera.fx,
-                *metadata.focal_length_35mm);
+  std::snprintf(text, sizeof text, "fx %.1f px from the photo's EXIF (%.0f mm, 35 mm equivalent)",
+                camera.fx, *metadata.focal_length_35mm);
   return text;
 }
 
@@ -54,8 +55,10 @@ void CheckPhotoOutputs(const PhotoArgs& a) {
   const std::string& grid = a.translation.depth_grid;
   CheckImageOutputPath(a.output, {a.input, x.imu, x.camera, x.frame_times, grid});
   if (!a.report.empty()) CheckOutputPath(a.report, {a.input, x.imu, x.camera, x.frame_times, grid});
-  if (!a.kernels.empty()) CheckImageOutputPath(a.kernels, {a.input, x.imu, x.camera, x.frame_times, grid});
-  if (!a.compare.empty()) CheckImageOutputPath(a.compare, {a.input, x.imu, x.camera, x.frame_times, grid});
+  if (!a.kernels.empty())
+    CheckImageOutputPath(a.kernels, {a.input, x.imu, x.camera, x.frame_times, grid});
+  if (!a.compare.empty())
+    CheckImageOutputPath(a.compare, {a.input, x.imu, x.camera, x.frame_times, grid});
   RequireDistinctOutputs({a.output, a.report, a.kernels, a.compare});
 }
 
@@ -87,7 +90,8 @@ void RunPhoto(PhotoArgs a) {
   options.refine = a.refine;
   options.guard.enabled = !a.no_guard;
   options.faces.enabled = !a.no_faces;
-  Require(!(a.fuse_gyro_bias && !a.gyro_bias.empty()), "--fuse-gyro-bias and --gyro-bias are exclusive");
+  Require(!(a.fuse_gyro_bias && !a.gyro_bias.empty()),
+          "--fuse-gyro-bias and --gyro-bias are exclusive");
   options.fuse_gyro_bias = a.fuse_gyro_bias;
   options.progress = TerminalProgress();
   PhotoResult result = DeblurPhoto(blurred, log, options);
@@ -154,10 +158,12 @@ void AddPhotoCommand(CLI::App& app) {
   cmd->add_flag("--linear", args->linear, "the photo holds linear values, not sRGB");
   cmd->add_flag("--refine", args->refine,
                 "refine the gyro's kernels from the photo (Hu et al. 2016; report: refinement)");
-  cmd->add_flag("--no-guard", args->no_guard,
-                "restore even where the blur is under 1.5 px or the log does not explain the photo");
-  cmd->add_flag("--no-faces", args->no_faces,
-                "no face-adaptive choice between the full and a gentle restoration (report: faces)");
+  cmd->add_flag(
+      "--no-guard", args->no_guard,
+      "restore even where the blur is under 1.5 px or the log does not explain the photo");
+  cmd->add_flag(
+      "--no-faces", args->no_faces,
+      "no face-adaptive choice between the full and a gentle restoration (report: faces)");
   cmd->add_flag("--fuse-gyro-bias", args->fuse_gyro_bias,
                 "take the gyro bias from sensor fusion of the gyro with the accelerometer (and "
                 "magnetometer) over the whole log");

@@ -23,7 +23,8 @@ struct SimulateArgs {
 
 void RunSimulate(const SimulateArgs& a) {
   const ExposureArgs& x = a.exposure;
-  CheckImageOutputPath(a.output, {a.input, x.imu, x.camera, x.frame_times, a.translation.depth_grid});
+  CheckImageOutputPath(a.output,
+                       {a.input, x.imu, x.camera, x.frame_times, a.translation.depth_grid});
   Camera camera = a.exposure.LoadCamera();
   const ImuLog log = ReadImuLog(a.exposure.imu, ParseImuFormat(a.exposure.imu_format));
   PhotoOptions photo;  // the motion is the photo pipeline's, so kernels match the simulation

@@ -10,11 +10,14 @@
 namespace unshake {
 
 void GuardOptions::Validate() const {
-  Require(skip_below_px >= 0 && skip_below_px < 1000, "guard: skip threshold must be in [0, 1000) px");
+  Require(skip_below_px >= 0 && skip_below_px < 1000,
+          "guard: skip threshold must be in [0, 1000) px");
   Require(skip_max_shift_px >= 0, "guard: skip shift must not be negative");
   Require(log.tolerance >= 0 && log.tolerance < 10, "guard: log tolerance must be in [0, 10)");
-  Require(log.far_shift_ms > 0 && log.far_shift_ms < 1e5, "guard: far shift must be in (0, 1e5) ms");
-  for (double s : log.shifts_ms) Require(std::isfinite(s) && std::fabs(s) < 1e5, "guard: shifts must be within 100 s");
+  Require(log.far_shift_ms > 0 && log.far_shift_ms < 1e5,
+          "guard: far shift must be in (0, 1e5) ms");
+  for (double s : log.shifts_ms)
+    Require(std::isfinite(s) && std::fabs(s) < 1e5, "guard: shifts must be within 100 s");
 }
 
 double KernelBlurPx(const cv::Mat& kernel) {
@@ -83,7 +86,8 @@ nlohmann::json BlurCategory(double blur_px) {
   static constexpr double kUpperPx[] = {11, 21, 41, 61};
   int index = 0;
   while (index < 4 && blur_px > kUpperPx[index]) ++index;
-  const std::string label = index < 4 ? "<= " + std::to_string(static_cast<int>(kUpperPx[index])) + " px" : "> 61 px";
+  const std::string label =
+      index < 4 ? "<= " + std::to_string(static_cast<int>(kUpperPx[index])) + " px" : "> 61 px";
   return {{"index", index + 1}, {"label", label}};
 }
 
@@ -98,14 +102,16 @@ nlohmann::json SkippedReport(const KernelField& field, const GuardOptions& optio
 
 nlohmann::json KeptInputReport(const KernelField& field, const LogConsistency& log) {
   return {{"decision", "kept-input"},
-          {"reason", "other moments of the log explain the photo's blur better than the given one "
-                     "(another moment's log, or a wrong offset?): the input is the output"},
+          {"reason",
+           "other moments of the log explain the photo's blur better than the given one "
+           "(another moment's log, or a wrong offset?): the input is the output"},
           {"predicted_blur_px", PredictedBlurPx(field)},
           {"blur_category", BlurCategory(PredictedBlurPx(field))},
           {"log_consistency", Describe(log)}};
 }
 
-nlohmann::json DeblurredReport(const KernelField& field, const LogConsistency& log, const GuardOptions& options) {
+nlohmann::json DeblurredReport(const KernelField& field, const LogConsistency& log,
+                               const GuardOptions& options) {
   std::string reason = "the predicted blur is large enough to restore";
   if (!options.enabled) {
     reason = "the guard is off";

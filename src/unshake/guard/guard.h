@@ -7,9 +7,9 @@
 //     other moments (log_consistency.h); where it does not, the input is kept.
 #pragma once
 
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
-#include <limits>
 #include <string>
 
 #include "unshake/guard/log_consistency.h"
@@ -23,7 +23,7 @@ struct GuardOptions {
   // And the kernels' centroids within this of their centre (video: a skipped frame keeps its
   // rolling-shutter geometry, a restored one moves to the latent's, and a clip would wobble).
   double skip_max_shift_px = std::numeric_limits<double>::infinity();
-  bool check_log = true;       // rule 2
+  bool check_log = true;  // rule 2
   LogConsistencyOptions log;
 
   void Validate() const;
@@ -45,6 +45,7 @@ nlohmann::json BlurCategory(double blur_px);
 // The report's "guard" entry for each outcome.
 nlohmann::json SkippedReport(const KernelField& field, const GuardOptions& options);
 nlohmann::json KeptInputReport(const KernelField& field, const LogConsistency& log);
-nlohmann::json DeblurredReport(const KernelField& field, const LogConsistency& log, const GuardOptions& options);
+nlohmann::json DeblurredReport(const KernelField& field, const LogConsistency& log,
+                               const GuardOptions& options);
 
 }  // namespace unshake

@@ -37,11 +37,13 @@ LogConsistency CheckLogConsistency(const cv::Mat& blurred, const ImuLog& log, co
   for (double shift_ms : options.shifts_ms) {
     MotionParameters q = p;
     q.time_offset_ns = p.time_offset_ns + static_cast<int64_t>(std::llround(shift_ms * 1e6));
-    if (q.time_offset_ns < objective.MinOffsetNs() || q.time_offset_ns > objective.MaxOffsetNs()) continue;
+    if (q.time_offset_ns < objective.MinOffsetNs() || q.time_offset_ns > objective.MaxOffsetNs())
+      continue;
     const double cost = objective.Cost(q);
     if (!std::isfinite(cost)) continue;
     costs.push_back(cost);
-    if (std::fabs(shift_ms) >= options.far_shift_ms) r.best_far_cost = std::min(r.best_far_cost, cost);
+    if (std::fabs(shift_ms) >= options.far_shift_ms)
+      r.best_far_cost = std::min(r.best_far_cost, cost);
     if (cost < r.best_cost) r.best_cost = cost, r.best_shift_ms = shift_ms;
     r.worst_cost = std::max(r.worst_cost, cost);
   }
@@ -49,7 +51,9 @@ LogConsistency CheckLogConsistency(const cv::Mat& blurred, const ImuLog& log, co
   std::nth_element(costs.begin(), costs.begin() + costs.size() / 2, costs.end());
   r.median_cost = costs[costs.size() / 2];
   r.measured = true;
-  r.consistent = r.cost_at_given <= r.best_far_cost + options.tolerance * std::max(0.0, r.median_cost - r.best_far_cost);
+  r.consistent =
+      r.cost_at_given <=
+      r.best_far_cost + options.tolerance * std::max(0.0, r.median_cost - r.best_far_cost);
   return r;
 }
 

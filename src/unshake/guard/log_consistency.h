@@ -17,7 +17,7 @@ namespace unshake {
 struct LogConsistencyOptions {
   // Offsets scored around the given one, ms (those the log covers): near ones, where the
   // motion is similar, and far ones, other moments of the same log.
-  std::vector<double> shifts_ms = {-2000, -1000, -500, -250, -80, -40, -20, -10,
+  std::vector<double> shifts_ms = {-2000, -1000, -500, -250, -80, -40, -20,  -10,
                                    10,    20,    40,   80,   250, 500, 1000, 2000};
   // Shifts at least this far are other moments; nearer ones, where the motion is similar and a
   // small calibration error can win, are only reported.

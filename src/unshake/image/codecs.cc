@@ -94,8 +94,7 @@ bool ReadPngInto(std::FILE* f, png_structp png, png_infop info, cv::Mat* out,
 
 cv::Mat ReadPng(std::FILE* f, const std::string& path) {
   PngMessage message;
-  png_structp png =
-      png_create_read_struct(PNG_LIBPNG_VER_STRING, &message, PngError, PngWarning);
+  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &message, PngError, PngWarning);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   if (info == nullptr) {
     png_destroy_read_struct(&png, nullptr, nullptr);
@@ -149,7 +148,8 @@ void WritePng(std::FILE* f, const cv::Mat& image, const std::string& path) {
         }
       }
     }
-    for (std::size_t i = row_bytes; i-- > static_cast<std::size_t>(pixel);) out[i] -= out[i - pixel];
+    for (std::size_t i = row_bytes; i-- > static_cast<std::size_t>(pixel);)
+      out[i] -= out[i - pixel];
   }
   libdeflate_compressor* compressor = libdeflate_alloc_compressor(1);
   if (compressor == nullptr) throw IoError(path, "out of memory writing the PNG");
@@ -247,7 +247,8 @@ bool WriteJpegFrom(std::FILE* f, jpeg_compress_struct* c, JpegError* err, const 
   jpeg_set_quality(c, quality, TRUE);
   jpeg_start_compress(c, TRUE);
   while (c->next_scanline < c->image_height) {
-    JSAMPROW row = const_cast<JSAMPROW>(image.ptr<unsigned char>(static_cast<int>(c->next_scanline)));
+    JSAMPROW row =
+        const_cast<JSAMPROW>(image.ptr<unsigned char>(static_cast<int>(c->next_scanline)));
     jpeg_write_scanlines(c, &row, 1);
   }
   jpeg_finish_compress(c);

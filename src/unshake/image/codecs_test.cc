@@ -57,8 +57,9 @@ TEST(CodecsTest, JpegMatchesOpenCvBothWays) {
     cv::imwrite(theirs.string(), image, {cv::IMWRITE_JPEG_QUALITY, 95});
     const cv::Mat a = ReadEncodedImage(ours), b = cv::imread(ours.string(), cv::IMREAD_UNCHANGED);
     EXPECT_EQ(MaxDiff(a, b), 0);  // the same decoder settings as OpenCV's
-    EXPECT_EQ(MaxDiff(ReadEncodedImage(theirs), cv::imread(theirs.string(), cv::IMREAD_UNCHANGED)), 0);
-    EXPECT_LT(MaxDiff(a, image), 24);  // quality 95 of smooth content
+    EXPECT_EQ(MaxDiff(ReadEncodedImage(theirs), cv::imread(theirs.string(), cv::IMREAD_UNCHANGED)),
+              0);
+    EXPECT_LT(MaxDiff(a, image), 24);                    // quality 95 of smooth content
     EXPECT_EQ(MaxDiff(a, ReadEncodedImage(theirs)), 0);  // the same encoder settings too
   }
 }

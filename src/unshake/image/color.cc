@@ -35,7 +35,8 @@ cv::Mat SrgbToLinear(const cv::Mat& srgb) { return Apply<SrgbToLinear>(srgb); }
 cv::Mat LinearToSrgb(const cv::Mat& linear) { return Apply<LinearToSrgb>(linear); }
 
 cv::Mat EncodedToLinear(const cv::Mat& encoded) {
-  Require(encoded.depth() == CV_8U || encoded.depth() == CV_16U, "EncodedToLinear needs a CV_8U or CV_16U image");
+  Require(encoded.depth() == CV_8U || encoded.depth() == CV_16U,
+          "EncodedToLinear needs a CV_8U or CV_16U image");
   if (encoded.depth() == CV_16U) {
     cv::Mat unit;
     encoded.convertTo(unit, CV_MAKETYPE(CV_32F, encoded.channels()), 1.0 / 65535);

@@ -5,7 +5,6 @@
 #include <sys/mman.h>
 
 #include <cstdlib>
-
 #include <map>
 #include <memory>
 #include <mutex>

@@ -47,7 +47,8 @@ PhotoMetadata ReadPhotoMetadata(const std::filesystem::path& path) {
     m.make = Text(exif, "Exif.Image.Make");
     m.model = Text(exif, "Exif.Image.Model");
     const std::optional<double> orientation = Number(exif, "Exif.Image.Orientation");
-    if (orientation && *orientation >= 1 && *orientation <= 8) m.orientation = static_cast<int>(*orientation);
+    if (orientation && *orientation >= 1 && *orientation <= 8)
+      m.orientation = static_cast<int>(*orientation);
   } catch (const Exiv2::AnyError&) {
     return {};
   }

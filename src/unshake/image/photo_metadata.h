@@ -9,10 +9,10 @@
 namespace unshake {
 
 struct PhotoMetadata {
-  std::optional<double> exposure_s;          // Exif.Photo.ExposureTime
-  std::optional<double> focal_length_35mm;   // Exif.Photo.FocalLengthIn35mmFilm, mm
-  std::string make, model;                   // Exif.Image.Make / Model
-  int orientation = 1;                       // Exif.Image.Orientation (1: as stored)
+  std::optional<double> exposure_s;         // Exif.Photo.ExposureTime
+  std::optional<double> focal_length_35mm;  // Exif.Photo.FocalLengthIn35mmFilm, mm
+  std::string make, model;                  // Exif.Image.Make / Model
+  int orientation = 1;                      // Exif.Image.Orientation (1: as stored)
 };
 
 // What the file's EXIF says; empty fields where it has none, or no EXIF, or Exiv2 cannot read

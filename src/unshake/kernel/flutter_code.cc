@@ -145,9 +145,9 @@ std::vector<StoredCode> ReadJeweler(const std::filesystem::path& path, std::istr
     throw ParseError(path.string(), 0, "no \"code\" object");
   }
   for (const auto& [key, bits] : j["code"].items()) {
-    const std::string objective =
-        j.contains("objective") && j["objective"].contains(key) ? j["objective"][key].get<std::string>()
-                                                                : "";
+    const std::string objective = j.contains("objective") && j["objective"].contains(key)
+                                      ? j["objective"][key].get<std::string>()
+                                      : "";
     StoredCode row;
     std::string s;
     for (const auto& b : bits) s += b.get<int>() ? '1' : '0';
@@ -204,7 +204,8 @@ std::vector<StoredCode> ReadFlutterCodeLibrary(const std::filesystem::path& fold
 
 void CodeSearchOptions::Validate() const {
   Require(length >= 2 && length <= 4096, "code search: length must be in [2, 4096]");
-  Require(open_chops >= 1 && open_chops <= length, "code search: open chops must be in [1, length]");
+  Require(open_chops >= 1 && open_chops <= length,
+          "code search: open chops must be in [1, length]");
   Require(fft_length == 0 || fft_length >= length, "code search: FFT length shorter than the code");
   Require(restarts >= 1 && max_sweeps >= 0, "code search: restarts >= 1, sweeps >= 0");
   Require(!first_chop_open || open_chops >= 2 || length == 1,

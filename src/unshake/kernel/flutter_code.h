@@ -28,7 +28,7 @@ FlutterCode RaskarCode();
 // The spectrum of a code as a blur: |DFT| of code / open_chops, zero-padded to `fft_length`.
 struct CodeQuality {
   int fft_length = 0;
-  double min_dft = 0;       // smallest |DFT| (0 for a plain box of the same length: it has zeros)
+  double min_dft = 0;  // smallest |DFT| (0 for a plain box of the same length: it has zeros)
   double mean_dft = 0;
   double variance_dft = 0;  // population variance of |DFT|
   // Raskar's criterion: large min |DFT|, small variance; score = min - variance on the
@@ -45,8 +45,8 @@ CodeQuality ScoreCode(const FlutterCode& code, int fft_length = 0);
 // One row of a code file: the code, and the quality value the file stores for it (NaN if none).
 struct StoredCode {
   FlutterCode code;
-  double stored_min_dft = -1;  // BestSeq files: min |DFT(code/k, T)|; < 0 if absent
-  int stored_fft_length = 0;   // T of a BestSeq file
+  double stored_min_dft = -1;     // BestSeq files: min |DFT(code/k, T)|; < 0 if absent
+  int stored_fft_length = 0;      // T of a BestSeq file
   double stored_raskar_cost = 0;  // jeweler catalog: "cost" of "minimal_variance" (= raskar_score)
   bool has_raskar_cost = false;
 };
@@ -62,9 +62,9 @@ std::vector<StoredCode> ReadFlutterCodeLibrary(const std::filesystem::path& fold
 struct CodeSearchOptions {
   int length = 52;
   int open_chops = 26;
-  int fft_length = 0;      // 0: 9 x length
-  int restarts = 20;       // random starts
-  int max_sweeps = 50;     // swap-improvement sweeps per start
+  int fft_length = 0;   // 0: 9 x length
+  int restarts = 20;    // random starts
+  int max_sweeps = 50;  // swap-improvement sweeps per start
   uint64_t seed = 1;
   bool first_chop_open = true;  // a code starts and ends with an open chop (no wasted window)
 

@@ -127,25 +127,25 @@ static void BuildKernelRow(const CameraMotion& motion, const Camera& camera,
                            const Exposure& exposure, const KernelFieldOptions& options,
                            const KernelField& layout, int ty, int tiles_x,
                            std::vector<cv::Mat>& kernels) {
-    constexpr int kProbe = 64;
-    const double y = layout.TileCentre(0, ty).y();
-    const std::vector<RowWarp> probe = RowWarps(motion, camera, exposure, y, kProbe);
-    // Each tile sees the scene at its own depth (translation only).
-    auto inverse_depth = [&](int tx) {
-      return WarpInverseDepth(motion, camera, layout.TileCentre(tx, ty));
-    };
-    double step = 0;
-    for (int tx = 0; tx < tiles_x; ++tx) {
-      step = std::max(
-          step, WarpTrajectory(probe, layout.TileCentre(tx, ty), inverse_depth(tx)).MaxStepPx());
-    }
-    const int samples = DenseSampleCount(kProbe, step, options.max_sample_step_px);
-    const std::vector<RowWarp> warps =
-        samples == kProbe ? probe : RowWarps(motion, camera, exposure, y, samples);
-    for (int tx = 0; tx < tiles_x; ++tx) {
-      kernels[ty * tiles_x + tx] =
-          RasterizePsf(WarpTrajectory(warps, layout.TileCentre(tx, ty), inverse_depth(tx)));
-    }
+  constexpr int kProbe = 64;
+  const double y = layout.TileCentre(0, ty).y();
+  const std::vector<RowWarp> probe = RowWarps(motion, camera, exposure, y, kProbe);
+  // Each tile sees the scene at its own depth (translation only).
+  auto inverse_depth = [&](int tx) {
+    return WarpInverseDepth(motion, camera, layout.TileCentre(tx, ty));
+  };
+  double step = 0;
+  for (int tx = 0; tx < tiles_x; ++tx) {
+    step = std::max(
+        step, WarpTrajectory(probe, layout.TileCentre(tx, ty), inverse_depth(tx)).MaxStepPx());
+  }
+  const int samples = DenseSampleCount(kProbe, step, options.max_sample_step_px);
+  const std::vector<RowWarp> warps =
+      samples == kProbe ? probe : RowWarps(motion, camera, exposure, y, samples);
+  for (int tx = 0; tx < tiles_x; ++tx) {
+    kernels[ty * tiles_x + tx] =
+        RasterizePsf(WarpTrajectory(warps, layout.TileCentre(tx, ty), inverse_depth(tx)));
+  }
 }
 
 KernelField BuildKernelField(const CameraMotion& motion, const Camera& camera,

@@ -94,7 +94,8 @@ PairDisplacement MatchFramePair(const cv::Mat& frame_a, const cv::Mat& frame_b,
   for (const Candidate& c : candidates) {
     bool near = false;
     for (const Candidate& s : chosen) {
-      near = near || (std::abs(c.origin.x - s.origin.x) < P / 2 && std::abs(c.origin.y - s.origin.y) < P / 2);
+      near = near || (std::abs(c.origin.x - s.origin.x) < P / 2 &&
+                      std::abs(c.origin.y - s.origin.y) < P / 2);
     }
     if (!near) chosen.push_back(c);
     if (static_cast<int>(chosen.size()) == options.patches) break;
@@ -134,7 +135,8 @@ PairDisplacement MatchFramePair(const cv::Mat& frame_a, const cv::Mat& frame_b,
     const int lx1 = std::clamp(c.origin.x + dx0 + r + P, lx0 + P, W);
     const int ly0 = std::max(0, c.origin.y - r), ly1 = std::min(H, c.origin.y + P + r);
     cv::Mat ncc;
-    cv::matchTemplate(b(cv::Rect(lx0, ly0, lx1 - lx0, ly1 - ly0)), templ, ncc, cv::TM_CCOEFF_NORMED);
+    cv::matchTemplate(b(cv::Rect(lx0, ly0, lx1 - lx0, ly1 - ly0)), templ, ncc,
+                      cv::TM_CCOEFF_NORMED);
     cv::Point peak;
     double peak_ncc = 0;
     cv::minMaxLoc(ncc, nullptr, &peak_ncc, nullptr, &peak);
@@ -171,7 +173,8 @@ PairDisplacement MatchFramePair(const cv::Mat& frame_a, const cv::Mat& frame_b,
       const int g = P / 2;
       const int dx = static_cast<int>(std::lround(m.displacement_px.x()));
       const int dy = static_cast<int>(std::lround(m.displacement_px.y()));
-      const int x0 = std::max({0, c.origin.x - g, -dx + 2}), y0 = std::max({0, c.origin.y - g, -dy + 2});
+      const int x0 = std::max({0, c.origin.x - g, -dx + 2}),
+                y0 = std::max({0, c.origin.y - g, -dy + 2});
       const int x1 = std::min({W, c.origin.x + P + g, W - dx - 2});
       const int y1 = std::min({H, c.origin.y + P + g, H - dy - 2});
       if (x1 - x0 >= P && y1 - y0 >= P) {
@@ -227,8 +230,8 @@ PairDisplacement MatchFramePair(const cv::Mat& frame_a, const cv::Mat& frame_b,
   out.accepted = static_cast<int>(best_support);
   out.displacement_px = best_mean;
   std::ostringstream s;
-  s << out.accepted << " of " << out.matches.size() << " patches agree on (" << best_mean.x() << ", "
-    << best_mean.y() << ") px";
+  s << out.accepted << " of " << out.matches.size() << " patches agree on (" << best_mean.x()
+    << ", " << best_mean.y() << ") px";
   out.summary = s.str();
   return out;
 }
@@ -261,8 +264,9 @@ VelocityEstimate EstimateSequenceVelocity(const std::vector<cv::Mat>& frames,
     ux.push_back(p.match.displacement_px.x() / g);
     uy.push_back(p.match.displacement_px.y() / g);
   }
-  Require(!ux.empty(), "velocity: no frame pair could be matched (too little texture, or the "
-                       "motion is larger than the frame)");
+  Require(!ux.empty(),
+          "velocity: no frame pair could be matched (too little texture, or the "
+          "motion is larger than the frame)");
   auto median = [](std::vector<double> v) {
     std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
     return v[v.size() / 2];
@@ -274,7 +278,8 @@ VelocityEstimate EstimateSequenceVelocity(const std::vector<cv::Mat>& frames,
     est.inliers = 0;
     for (auto& p : est.pairs) {
       const double g = p.second - p.first;
-      p.inlier = p.match.valid() && (p.match.displacement_px - g * u).norm() < options.outlier_px * g;
+      p.inlier =
+          p.match.valid() && (p.match.displacement_px - g * u).norm() < options.outlier_px * g;
       if (!p.inlier) continue;
       num += g * p.match.displacement_px;
       den += g * g;

@@ -14,24 +14,24 @@
 namespace unshake {
 
 struct TemplateMatchOptions {
-  int patch_size_px = 64;          // side of the square template
-  int candidates = 96;             // random candidate positions per frame
-  int patches = 4;                 // best candidates matched per pair (spread over the frame)
+  int patch_size_px = 64;  // side of the square template
+  int candidates = 96;     // random candidate positions per frame
+  int patches = 4;         // best candidates matched per pair (spread over the frame)
   uint64_t seed = 1;
-  int max_shift_px = 0;            // horizontal search range; 0: the whole frame width
-  int vertical_search_px = 12;     // radius of the 2-D local search around the horizontal peak
-  double min_ncc = 0.6;            // reject weaker peaks
-  double min_peak_ratio = 1.5;     // (1 - runner-up NCC + 0.01) / (1 - best NCC + 0.01), the
-                                   // runner-up being the best peak away from the main one
-  double min_texture = 0.004;      // mean gradient magnitude per pixel of a patch (images in [0,1])
-  bool refine = true;              // refine the NCC peak by ECC (Lucas–Kanade-type) alignment
-  int refine_iterations = 50;      // at most, per patch
+  int max_shift_px = 0;         // horizontal search range; 0: the whole frame width
+  int vertical_search_px = 12;  // radius of the 2-D local search around the horizontal peak
+  double min_ncc = 0.6;         // reject weaker peaks
+  double min_peak_ratio = 1.5;  // (1 - runner-up NCC + 0.01) / (1 - best NCC + 0.01), the
+                                // runner-up being the best peak away from the main one
+  double min_texture = 0.004;   // mean gradient magnitude per pixel of a patch (images in [0,1])
+  bool refine = true;           // refine the NCC peak by ECC (Lucas–Kanade-type) alignment
+  int refine_iterations = 50;   // at most, per patch
   void Validate() const;
 };
 
 // One template matched from frame a into frame b.
 struct PatchMatch {
-  cv::Point origin_px;                  // top-left of the template in frame a
+  cv::Point origin_px;                    // top-left of the template in frame a
   Eigen::Vector2d displacement_px{0, 0};  // content moved by this from a to b
   double ncc = 0;
   double peak_ratio = 0;
@@ -55,8 +55,8 @@ PairDisplacement MatchFramePair(const cv::Mat& a, const cv::Mat& b,
 
 struct VelocityOptions {
   TemplateMatchOptions matching;
-  int max_gap = 2;                // also match frames k and k+2 (constant velocity)
-  double outlier_px = 0.75;       // residual (per frame of gap) beyond which a pair is an outlier
+  int max_gap = 2;           // also match frames k and k+2 (constant velocity)
+  double outlier_px = 0.75;  // residual (per frame of gap) beyond which a pair is an outlier
   void Validate() const;
 };
 

@@ -75,7 +75,8 @@ int RestorationTilePx(const KernelField& field) {
   const int size = 2 * std::max(field.MaxRadiusX(), field.MaxRadiusY()) + 1;
   // At most ~400 restoration tiles: on large photos each FFT window's margins then stay a
   // modest fraction of its tile (12 MP: ~170 px tiles).
-  const int by_count = static_cast<int>(std::sqrt(static_cast<double>(field.width()) * field.height() / 400.0));
+  const int by_count =
+      static_cast<int>(std::sqrt(static_cast<double>(field.width()) * field.height() / 400.0));
   return std::max({32, size / 2, by_count});
 }
 
@@ -181,9 +182,8 @@ PhotoResult DeblurUncalibrated(const cv::Mat& blurred, const ImuLog& log,
   const std::string warning = "calibration skipped (" + why + "): restored with the given values";
   result.warnings.push_back(warning);
   result.report["warnings"].push_back(warning);
-  result.report["calibration"] = {{"applied", false},
-                                  {"skipped", why},
-                                  {"calibrated", options.calibration.targets.ToString()}};
+  result.report["calibration"] = {
+      {"applied", false}, {"skipped", why}, {"calibrated", options.calibration.targets.ToString()}};
   return result;
 }
 
@@ -275,14 +275,17 @@ PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOp
   ReportProgress(options.progress, "kernels", 1);
   result.warnings = log.Gaps();
   nlohmann::json refinement;
-  if (options.refine) {  // the kernels restored with, refined from the photo (calib/kernel_refinement.h)
+  if (options.refine) {  // the kernels restored with, refined from the photo
+                         // (calib/kernel_refinement.h)
     timer.Start("refinement");
     try {
       const KernelRefinementResult r = RefineKernelField(
           blurred, motion, options.camera, options.exposure, restore_field, options.refinement);
       restore_field = r.field;
-      refinement = {{"tiles", r.summary.tiles}, {"refined", r.summary.refined},
-                    {"regions", r.summary.regions}, {"weight_change", r.summary.weight_change},
+      refinement = {{"tiles", r.summary.tiles},
+                    {"refined", r.summary.refined},
+                    {"regions", r.summary.regions},
+                    {"weight_change", r.summary.weight_change},
                     {"mean_cost_change", r.summary.mean_cost_change}};
     } catch (const std::bad_alloc&) {
       throw;
@@ -299,8 +302,8 @@ PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOp
   const bool skip = GuardSkips(result.field, options.guard);
   if (!skip && options.guard.enabled && options.guard.check_log) {
     timer.Start("guard");
-    consistency = CheckLogConsistency(blurred, log, options.camera, options.exposure, options.gyro_bias_rad_s,
-                                      options.guard.log);
+    consistency = CheckLogConsistency(blurred, log, options.camera, options.exposure,
+                                      options.gyro_bias_rad_s, options.guard.log);
   }
   if (skip) {
     result.latent = blurred.clone();
@@ -313,7 +316,8 @@ PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOp
     DeconvOptions deconv = options.deconv;
     deconv.progress = options.progress;
     std::future<std::vector<Face>> blurred_faces = std::async(std::launch::async, [&] {
-      return FacesNeeded(options.faces) ? DetectFaces(blurred, options.faces.detection) : std::vector<Face>{};
+      return FacesNeeded(options.faces) ? DetectFaces(blurred, options.faces.detection)
+                                        : std::vector<Face>{};
     });
     DeconvResult restored = DeconvolveField(blurred, restore_field, deconv);
     result.deconv = restored.summary;
@@ -321,13 +325,15 @@ PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOp
     guard = DeblurredReport(result.field, consistency, options.guard);
     if (options.faces.enabled) {
       timer.Start("faces");
-      FaceAdaptiveResult faces = AdaptFaces(blurred, result.latent, blurred_faces.get(), restore_field,
-                                            result.deconv.noise_sigma, options.faces);
+      FaceAdaptiveResult faces =
+          AdaptFaces(blurred, result.latent, blurred_faces.get(), restore_field,
+                     result.deconv.noise_sigma, options.faces);
       result.latent = std::move(faces.latent);
       faces_report = faces.Report();
     }
     timer.Start("low_light");
-    const LowLightResult low_light = DenoiseResidual(result.latent, result.deconv.noise_sigma, options.low_light);
+    const LowLightResult low_light =
+        DenoiseResidual(result.latent, result.deconv.noise_sigma, options.low_light);
     result.latent = low_light.latent;
     low_light_report = {{"applied", low_light.applied},
                         {"input_noise_sigma", result.deconv.noise_sigma},

@@ -53,7 +53,8 @@ cv::Mat Rectify(const cv::Mat& frame, double yaw_deg, const Context& ctx) {
 }
 
 // The rectified result seen by the camera again; where it has nothing, the input frame.
-cv::Mat Unrectify(const cv::Mat& rectified, const cv::Mat& input, double yaw_deg, const Context& ctx) {
+cv::Mat Unrectify(const cv::Mat& rectified, const cv::Mat& input, double yaw_deg,
+                  const Context& ctx) {
   if (yaw_deg == 0) return rectified;
   const cv::Mat H(YawRectification(yaw_deg, ctx.focal_px, ctx.size));
   cv::Mat out, valid;
@@ -102,7 +103,8 @@ void BuildCanvas(const std::vector<cv::Mat>& rect, int k, const Eigen::Vector2d&
       const cv::Rect valid(x0, y0, x1 - x0, y1 - y0);
       cv::Mat need = mask(valid) == 0;
       if (cv::countNonZero(need) == 0) continue;
-      const cv::Mat M = (cv::Mat_<double>(2, 3) << 1, 0, x0 - fr.x + d.x(), 0, 1, y0 - fr.y + d.y());
+      const cv::Mat M =
+          (cv::Mat_<double>(2, 3) << 1, 0, x0 - fr.x + d.x(), 0, 1, y0 - fr.y + d.y());
       cv::Mat warped;
       cv::warpAffine(rect[j], warped, M, valid.size(), cv::INTER_CUBIC | cv::WARP_INVERSE_MAP,
                      cv::BORDER_REPLICATE);
@@ -114,7 +116,7 @@ void BuildCanvas(const std::vector<cv::Mat>& rect, int k, const Eigen::Vector2d&
 
 struct YawTrial {
   double yaw_deg = 0;
-  double energy = 0;  // gradient energy of the deblurred frame
+  double energy = 0;     // gradient energy of the deblurred frame
   double spread_px = 0;  // how much the patches' displacements differ (0 on a fronto wall)
   Eigen::Vector2d u{0, 0};
   bool valid = false;
@@ -139,7 +141,11 @@ YawTrial TryYaw(const Context& ctx, int k, double yaw_deg) {
   for (const auto& pm : pd.matches) {
     if (!pm.accepted) continue;
     const double x = pm.origin_px.x, d = pm.displacement_px.x();
-    sx += x; sd += d; sxx += x * x; sxd += x * d; cnt += 1;
+    sx += x;
+    sd += d;
+    sxx += x * x;
+    sxd += x * d;
+    cnt += 1;
   }
   const double var = sxx / cnt - (sx / cnt) * (sx / cnt);
   t.spread_px = var > 0 ? std::abs((sxd / cnt - sx / cnt * sd / cnt) / var) * ctx.size.width : 0;
@@ -166,7 +172,8 @@ YawTrial SearchYaw(const Context& ctx, int k, double predicted_deg) {
   };
   // Coarse: 1° (or the step, if coarser) over the window; then halve around the best.
   double step = std::max(1.0, o.yaw_step_deg);
-  for (double y = -o.yaw_search_deg; y <= o.yaw_search_deg + 1e-9; y += step) consider(predicted_deg + y);
+  for (double y = -o.yaw_search_deg; y <= o.yaw_search_deg + 1e-9; y += step)
+    consider(predicted_deg + y);
   while (best.valid && step > o.yaw_step_deg + 1e-9) {
     step = std::max(step / 2, o.yaw_step_deg);
     const double centre = best.yaw_deg;
@@ -213,8 +220,10 @@ SequenceResult DeblurSequence(const std::vector<cv::Mat>& frames, const Sequence
     for (int k = 0; k < n; ++k) {
       // Constant angular velocity from the two previous choices.
       double predicted = options.yaw_deg;
-      if (k >= 2) predicted = 2 * yaw[k - 1] - yaw[k - 2];
-      else if (k == 1) predicted = yaw[0];
+      if (k >= 2)
+        predicted = 2 * yaw[k - 1] - yaw[k - 2];
+      else if (k == 1)
+        predicted = yaw[0];
       const YawTrial t = SearchYaw(ctx, k, predicted);
       yaw[k] = t.yaw_deg;
       u[k] = t.u;
@@ -229,7 +238,8 @@ SequenceResult DeblurSequence(const std::vector<cv::Mat>& frames, const Sequence
     std::nth_element(ux.begin(), ux.begin() + n / 2, ux.end());
     std::nth_element(uy.begin(), uy.begin() + n / 2, uy.end());
     result.velocity.displacement_per_frame_px = {ux[n / 2], uy[n / 2]};
-    result.velocity.velocity_px_s = result.velocity.displacement_per_frame_px / options.frame_interval_s;
+    result.velocity.velocity_px_s =
+        result.velocity.displacement_per_frame_px / options.frame_interval_s;
     result.velocity.summary = "per-frame matches in the rectified views (yaw auto)";
   } else {
     std::vector<cv::Mat> rect;
@@ -265,8 +275,9 @@ SequenceResult DeblurSequence(const std::vector<cv::Mat>& frames, const Sequence
       deblurrer = own.get();
       // Only the neighbours that can fill the borders need rectifying.
       for (int j = 0; j < n; ++j) {
-        rect_own.push_back(std::abs(j - k) <= options.border_neighbours ? Rectify(frames[j], yaw[k], ctx)
-                                                                         : frames[j]);
+        rect_own.push_back(std::abs(j - k) <= options.border_neighbours
+                               ? Rectify(frames[j], yaw[k], ctx)
+                               : frames[j]);
       }
       rect = &rect_own;
     }
@@ -298,9 +309,11 @@ SequenceResult DeblurSequence(const std::vector<cv::Mat>& frames, const Sequence
   j["velocity_summary"] = result.velocity.summary;
   nlohmann::json pairs = nlohmann::json::array();
   for (const auto& p : result.velocity.pairs) {
-    pairs.push_back({{"first", p.first}, {"second", p.second},
+    pairs.push_back({{"first", p.first},
+                     {"second", p.second},
                      {"displacement_px", Vec(p.match.displacement_px)},
-                     {"patches_agreeing", p.match.accepted}, {"inlier", p.inlier}});
+                     {"patches_agreeing", p.match.accepted},
+                     {"inlier", p.inlier}});
   }
   j["pairs"] = pairs;
   j["shutter"] = {{"description", options.shutter.Describe()},
@@ -313,14 +326,16 @@ SequenceResult DeblurSequence(const std::vector<cv::Mat>& frames, const Sequence
     j["shutter"]["code"] = bits;
     j["shutter"]["chop_s"] = options.shutter.chop_ns * 1e-9;
   }
-  j["kernel"] = {{"width", result.kernel.cols}, {"height", result.kernel.rows},
+  j["kernel"] = {{"width", result.kernel.cols},
+                 {"height", result.kernel.rows},
                  {"blur_length_px", result.blur_length_px}};
   j["yaw"] = {{"mode", options.yaw_mode == YawMode::kAuto ? "auto" : "fixed"},
               {"focal_px", ctx.focal_px}};
   j["noise_sigma"] = ctx.noise_sigma;
   nlohmann::json per_frame = nlohmann::json::array();
   for (const auto& f : result.frames) {
-    per_frame.push_back({{"yaw_deg", f.yaw_deg}, {"gradient_energy", f.gradient_energy},
+    per_frame.push_back({{"yaw_deg", f.yaw_deg},
+                         {"gradient_energy", f.gradient_energy},
                          {"regularization", f.regularization},
                          {"observed_border_fraction", f.observed_border_fraction}});
   }

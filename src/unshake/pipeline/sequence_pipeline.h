@@ -29,11 +29,11 @@ struct SequenceOptions {
   double frame_interval_s = 0;
   ShutterTimeline shutter = ShutterTimeline::Plain(1);
   YawMode yaw_mode = YawMode::kFixed;
-  double yaw_deg = 0;             // kFixed: the yaw; kAuto: the first prediction
-  double yaw_search_deg = 5;      // kAuto: searched within ± this of the prediction
-  double yaw_step_deg = 0.5;      // kAuto: finest step of the search
-  double focal_px = 0;            // for the yaw homography; 0: the frame width
-  int border_neighbours = 3;      // frames on each side that fill a frame's surroundings
+  double yaw_deg = 0;         // kFixed: the yaw; kAuto: the first prediction
+  double yaw_search_deg = 5;  // kAuto: searched within ± this of the prediction
+  double yaw_step_deg = 0.5;  // kAuto: finest step of the search
+  double focal_px = 0;        // for the yaw homography; 0: the frame width
+  int border_neighbours = 3;  // frames on each side that fill a frame's surroundings
   VelocityOptions velocity;
   // deblur.iterations = 0 is the real-time direct solve; `unshake sequence` uses 80 (the
   // border-aware refinement, docs/robot.md).

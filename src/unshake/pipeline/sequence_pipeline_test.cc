@@ -24,7 +24,7 @@ struct Scores {
 };
 
 Scores RunSequence(const cv::Mat& wall, const WallSequenceOptions& sim, SequenceOptions options,
-           SequenceResult* out = nullptr) {
+                   SequenceResult* out = nullptr) {
   const WallSequence seq = SimulateWallSequence(wall, sim);
   options.frame_interval_s = sim.frame_interval_s;
   options.shutter = sim.shutter;
@@ -85,7 +85,8 @@ TEST(SequencePipeline, NeighbouringFramesFillTheBorders) {
   SequenceOptions with, without;
   with.deblur.iterations = without.deblur.iterations = 80;
   without.border_neighbours = 0;
-  const Scores a = RunSequence(wall, TextWall(true), with), b = RunSequence(wall, TextWall(true), without);
+  const Scores a = RunSequence(wall, TextWall(true), with),
+               b = RunSequence(wall, TextWall(true), without);
   std::printf("borders from neighbours %.2f dB, without %.2f dB\n", a.deblurred, b.deblurred);
   EXPECT_GT(a.deblurred, b.deblurred + 1);
 }

@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
-#include <numeric>
 #include <numbers>
+#include <numeric>
 #include <opencv2/imgproc.hpp>
 
 #include "unshake/image/convolve.h"
@@ -151,7 +151,8 @@ void BuildMask(const cv::Mat& clipped, const cv::Rect& window, int rx, int ry, f
 // The orthonormal opponent transform of three channels, in place: (a+b+c)/√3, (a−c)/√2,
 // (a−2b+c)/√6. Orthonormal, so white noise stays white with the same σ; `inverse` undoes it.
 void OpponentTransform(std::vector<cv::Mat>& ch, bool inverse) {
-  const float s3 = static_cast<float>(1 / std::sqrt(3.0)), s2 = static_cast<float>(1 / std::sqrt(2.0)),
+  const float s3 = static_cast<float>(1 / std::sqrt(3.0)),
+              s2 = static_cast<float>(1 / std::sqrt(2.0)),
               s6 = static_cast<float>(1 / std::sqrt(6.0));
   const int rows = ch[0].rows, cols = ch[0].cols;
 #pragma omp parallel for schedule(static)
@@ -200,11 +201,10 @@ DeconvResult DeconvolveField(const cv::Mat& blurred, const KernelField& field,
                                                  summary.noise_sigma, field);
   summary.regularization = hl ? 1.0 / hl_weight : lambda;
   const double pixels = static_cast<double>(field.width()) * field.height();
-  const int cg_iterations =
-      options.cg_iterations >= 0   ? options.cg_iterations
-      : pixels <= kRefillPixels     ? 8
-      : pixels <= kFewCgPixels      ? 4
-                                    : 2;
+  const int cg_iterations = options.cg_iterations >= 0 ? options.cg_iterations
+                            : pixels <= kRefillPixels  ? 8
+                            : pixels <= kFewCgPixels   ? 4
+                                                       : 2;
   const bool refill = options.hl_refill < 0 ? pixels <= kRefillPixels : options.hl_refill > 0;
   // hl continuation steps (all ending at the same β): measured, refilling the border data
   // needs the early steps (5 instead of 8 lose 0.2 dB on the issue-3 set), without refill 5
@@ -374,10 +374,10 @@ DeconvResult Deconvolve(const cv::Mat& blurred, const cv::Mat& kernel,
     return DeconvolveField(blurred, KernelField::Uniform(blurred.cols, blurred.rows, kernel),
                            options);
   }
-  return DeconvolveField(blurred,
-                         KernelField(blurred.cols, blurred.rows, tiles, 1,
-                                     std::vector<cv::Mat>(tiles, kernel)),
-                         options);
+  return DeconvolveField(
+      blurred,
+      KernelField(blurred.cols, blurred.rows, tiles, 1, std::vector<cv::Mat>(tiles, kernel)),
+      options);
 }
 
 }  // namespace unshake

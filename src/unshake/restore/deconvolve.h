@@ -61,7 +61,7 @@ struct DeconvOptions {
   int hl_refill = -1;
   DeconvColour colour = DeconvColour::kAuto;
   double chroma_regularization_scale = 30;  // λ of the chroma channels over λ (measured)
-  bool rl_tv = false;  // total-variation regularized Richardson–Lucy
+  bool rl_tv = false;                       // total-variation regularized Richardson–Lucy
   double rl_tv_weight = 0.002;
   // hl: Richardson–Lucy iterations from its result (tiles and EFF alike). Measured: one
   // gains +0.18 dB on the issue-3 set (66 cases, −0.17 … +1.25) and +0.21 dB on the end-to-end
@@ -79,11 +79,11 @@ struct DeconvSummary {
   double noise_sigma = 0;
   double regularization = 0;
   int iterations = 0;
-  int windows = 0;         // FFT windows solved
-  int masked_windows = 0;  // of those, solved with the masked (unknown-boundary) data term
-  int cg_iterations = 0;   // the most CG iterations any masked window ran
-  double cg_residual = 0;  // the largest final relative CG residual
-  int clipped_pixels = 0;  // pixels left out of the data term as clipped
+  int windows = 0;           // FFT windows solved
+  int masked_windows = 0;    // of those, solved with the masked (unknown-boundary) data term
+  int cg_iterations = 0;     // the most CG iterations any masked window ran
+  double cg_residual = 0;    // the largest final relative CG residual
+  int clipped_pixels = 0;    // pixels left out of the data term as clipped
   bool luma_chroma = false;  // colour restored as luminance/chroma (DeconvColour)
   ForwardModel forward_model = ForwardModel::kTiles;  // what ran: kTiles or kEff
   int eff_cg_iterations = 0;  // EFF refinement: CG iterations (rl: iterations), all channels

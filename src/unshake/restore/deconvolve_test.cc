@@ -23,8 +23,6 @@ namespace {
 using testing::LineKernel;
 using testing::RandomImage;
 
-
-
 double Dot(const cv::Mat& a, const cv::Mat& b) {
   cv::Mat a64, b64;
   a.convertTo(a64, CV_64F);

@@ -88,16 +88,17 @@ cv::Mat EffOperator::Run(const cv::Mat& in, Pass pass, const EffInverseWeights& 
       const cv::Rect r = t.window & frame_in_latent;
       for (int y = r.y; y < r.y + r.height; ++y) {
         const float* src = in.ptr<float>(y - pad_.height) + (r.x - pad_.width);
-        std::copy(src, src + r.width,
-                  real.data() + static_cast<std::size_t>(y - t.window.y) * cols + (r.x - t.window.x));
+        std::copy(
+            src, src + r.width,
+            real.data() + static_cast<std::size_t>(y - t.window.y) * cols + (r.x - t.window.x));
       }
     } else {
       const std::vector<float>& wx = pass == Pass::kForward ? t.wx : t.swx;
       const std::vector<float>& wy = pass == Pass::kForward ? t.wy : t.swy;
       for (int y = 0; y < s.height; ++y) {
         const float* src = in.ptr<float>(s.y + y) + s.x;
-        float* dst =
-            real.data() + static_cast<std::size_t>(s.y + y - t.window.y) * cols + (s.x - t.window.x);
+        float* dst = real.data() + static_cast<std::size_t>(s.y + y - t.window.y) * cols +
+                     (s.x - t.window.x);
         for (int x = 0; x < s.width; ++x) dst[x] = wy[y] * wx[x] * src[x];
       }
     }

@@ -37,8 +37,8 @@ class EffOperator {
 
  private:
   struct Tile {
-    cv::Rect support;  // where w_r > 0, latent coordinates
-    cv::Rect window;   // the FFT window: the support grown by the kernel's radius
+    cv::Rect support;             // where w_r > 0, latent coordinates
+    cv::Rect window;              // the FFT window: the support grown by the kernel's radius
     std::vector<float> wx, wy;    // separable weights over the support
     std::vector<float> swx, swy;  // their square roots
     ComplexBuffer otf;

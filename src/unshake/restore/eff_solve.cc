@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <stdexcept>
 #include <opencv2/imgproc.hpp>
+#include <stdexcept>
 #include <vector>
 
 #include "unshake/restore/window_solvers.h"
@@ -281,8 +281,7 @@ double EffDataResidual(const EffOperator& op, const cv::Mat& blurred, const cv::
           "EFF residual: the latent must be CV_32FC1 of the frame's size");
   const cv::Size pad = op.pad();
   cv::Mat x;
-  cv::copyMakeBorder(latent, x, pad.height, pad.height, pad.width, pad.width,
-                     cv::BORDER_REPLICATE);
+  cv::copyMakeBorder(latent, x, pad.height, pad.height, pad.width, pad.width, cv::BORDER_REPLICATE);
   const cv::Rect inner(margin, margin, blurred.cols - 2 * margin, blurred.rows - 2 * margin);
   Require(inner.width > 0 && inner.height > 0, "EFF residual: margin larger than the frame");
   const cv::Mat e = op.Apply(x)(inner) - blurred(inner);
@@ -299,8 +298,8 @@ void RefineOnEff(const std::vector<cv::Mat>& channels, const cv::Mat& clipped,
     EffSolveSettings s;
     // As the tiles: luminance/chroma restores the chroma with the Gaussian prior.
     const bool chroma = summary.luma_chroma && c > 0;
-    s.method = chroma && summary.method != DeconvMethod::kWiener ? DeconvMethod::kGauss
-                                                                  : summary.method;
+    s.method =
+        chroma && summary.method != DeconvMethod::kWiener ? DeconvMethod::kGauss : summary.method;
     s.regularization = lambda * (chroma ? options.chroma_regularization_scale : 1.0);
     s.hl_weight = hl_weight;
     s.hl_alpha = options.hl_alpha;

@@ -24,7 +24,7 @@ struct EffSolveSettings {
 };
 
 struct EffSolveStats {
-  int cg_iterations = 0;  // in all
+  int cg_iterations = 0;                        // in all
   double residual_start = 0, residual_end = 0;  // ‖M(Ax − y)‖ / ‖My‖ before and after
 };
 

@@ -3,8 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
 #include <opencv2/imgproc.hpp>
+#include <stdexcept>
 
 #include "unshake/image/metrics.h"
 #include "unshake/restore/blur_field.h"
@@ -18,8 +18,6 @@ namespace {
 
 using testing::LineKernel;
 using testing::RandomImage;
-
-
 
 // A field whose kernel length and direction change quickly from tile to tile.
 KernelField VaryingField(int w, int h, int tiles_x, int tiles_y, double vary = 1) {
@@ -61,7 +59,8 @@ TEST(EffOperatorTest, PaddedOperatorIsAdjointAndExtendsTheFrame) {
   const cv::Mat x = RandomImage(op.latent_size(), CV_32F, 3), y = RandomImage({120, 90}, CV_32F, 4);
   const double lhs = Dot(op.Apply(x), y), rhs = Dot(x, op.ApplyAdjoint(y));
   EXPECT_NEAR(lhs, rhs, 1e-5 * std::fabs(lhs));
-  cv::Mat inner = RandomImage({120, 90}, CV_32F, 5), padded = cv::Mat::zeros(op.latent_size(), CV_32F);
+  cv::Mat inner = RandomImage({120, 90}, CV_32F, 5),
+          padded = cv::Mat::zeros(op.latent_size(), CV_32F);
   inner.copyTo(padded(cv::Rect(pad.width, pad.height, 120, 90)));
   EXPECT_LT(RelativeError(op.Apply(padded), ApplyEff(inner, field)), 1e-5);
   // The padding is seen: a latent that is non-zero only there blurs into the frame's rim.
@@ -74,7 +73,8 @@ TEST(EffOperatorTest, PaddedOperatorIsAdjointAndExtendsTheFrame) {
 TEST(EffOperatorTest, IndependentOfThreadCount) {
   const KernelField field = VaryingField(150, 110, 4, 3);
   const EffOperator op(field, {6, 6});
-  const cv::Mat x = RandomImage(op.latent_size(), CV_32F, 8), y = RandomImage({150, 110}, CV_32F, 9);
+  const cv::Mat x = RandomImage(op.latent_size(), CV_32F, 8),
+                y = RandomImage({150, 110}, CV_32F, 9);
   const int threads = omp_get_max_threads();
   omp_set_num_threads(1);
   const cv::Mat a1 = op.Apply(x), t1 = op.ApplyAdjoint(y);
@@ -98,7 +98,8 @@ TEST(EffSolveTest, OptionsAndAutoRule) {
   EXPECT_TRUE(UseEffModel(ForwardModel::kAuto, varying, DeconvMethod::kHl));
   EXPECT_FALSE(UseEffModel(ForwardModel::kAuto, varying, DeconvMethod::kRl));
   EXPECT_FALSE(UseEffModel(ForwardModel::kTiles, varying, DeconvMethod::kHl));
-  EXPECT_FALSE(UseEffModel(ForwardModel::kAuto, VaryingField(320, 240, 5, 4, 0), DeconvMethod::kHl));
+  EXPECT_FALSE(
+      UseEffModel(ForwardModel::kAuto, VaryingField(320, 240, 5, 4, 0), DeconvMethod::kHl));
   EXPECT_FALSE(UseEffModel(ForwardModel::kAuto, VaryingField(1200, 900, 5, 4), DeconvMethod::kHl));
   EXPECT_TRUE(UseEffModel(ForwardModel::kEff, VaryingField(1200, 900, 5, 4), DeconvMethod::kGauss));
 }
@@ -108,7 +109,8 @@ TEST(EffOperatorTest, InverseIsSymmetricPositive) {
   const KernelField field = VaryingField(100, 80, 3, 2);
   const EffOperator op(field, {5, 5});
   const EffInverseWeights w{2000, 1448, 0};
-  const cv::Mat a = RandomImage(op.latent_size(), CV_32F, 6) - 0.5, b = RandomImage(op.latent_size(), CV_32F, 7);
+  const cv::Mat a = RandomImage(op.latent_size(), CV_32F, 6) - 0.5,
+                b = RandomImage(op.latent_size(), CV_32F, 7);
   const double ab = Dot(op.ApplyInverse(a, w), b), ba = Dot(a, op.ApplyInverse(b, w));
   EXPECT_NEAR(ab, ba, 1e-4 * std::fabs(ab));
   EXPECT_GT(Dot(a, op.ApplyInverse(a, w)), 0);
@@ -145,8 +147,8 @@ Outcome RestoreVarying(DeconvMethod method, cv::Size size, int tiles_x, int tile
   cv::Mat blurred = op.Apply(sharp), noise(blurred.size(), CV_32F);
   cv::RNG(12).fill(noise, cv::RNG::NORMAL, 0.0, 0.005);
   blurred += noise;
-  const cv::Mat frame_sharp = sharp(cv::Rect(op.pad().width, op.pad().height, size.width,
-                                             size.height));
+  const cv::Mat frame_sharp =
+      sharp(cv::Rect(op.pad().width, op.pad().height, size.width, size.height));
   DeconvOptions o;
   o.method = method;
   o.noise_sigma = 0.005;
@@ -166,11 +168,11 @@ Outcome RestoreVarying(DeconvMethod method, cv::Size size, int tiles_x, int tile
     (m == ForwardModel::kTiles ? r.seconds_tiles : r.seconds_eff) = sec;
   }
   std::printf("blurred %.2f dB vary %.2f ", Psnr(frame_sharp, blurred), vary);
-  std::printf("%s %dx%d %dx%d tiles it %d: PSNR tiles %.2f eff %.2f dB, residual %.5f -> %.5f, "
-              "%.2f s -> %.2f s\n",
-              MethodName(method).c_str(), size.width, size.height, tiles_x, tiles_y, iters,
-              r.psnr_tiles, r.psnr_eff, r.residual_tiles, r.residual_eff, r.seconds_tiles,
-              r.seconds_eff);
+  std::printf(
+      "%s %dx%d %dx%d tiles it %d: PSNR tiles %.2f eff %.2f dB, residual %.5f -> %.5f, "
+      "%.2f s -> %.2f s\n",
+      MethodName(method).c_str(), size.width, size.height, tiles_x, tiles_y, iters, r.psnr_tiles,
+      r.psnr_eff, r.residual_tiles, r.residual_eff, r.seconds_tiles, r.seconds_eff);
   return r;
 }
 

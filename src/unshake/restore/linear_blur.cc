@@ -14,7 +14,8 @@
 namespace unshake {
 
 void LinearDeblurOptions::Validate() const {
-  Require(!std::isnan(noise_sigma) && noise_sigma < 0.5, "linear deblur: noise sigma must be < 0.5");
+  Require(!std::isnan(noise_sigma) && noise_sigma < 0.5,
+          "linear deblur: noise sigma must be < 0.5");
   Require(!std::isnan(regularization), "linear deblur: regularization is NaN");
   Require(second_order_weight >= 0, "linear deblur: second-order weight must be >= 0");
   Require(taper_px >= 1 && margin_px >= 0, "linear deblur: taper >= 1 px, margin >= 0 px");
@@ -138,7 +139,8 @@ void LinearDeblurrer::Refine(const cv::Mat& y, const cv::Mat& observed, float la
   std::vector<float> mask(real.size());
   for (int r = 0; r < rows; ++r) {
     const uint8_t* m = observed.ptr<uint8_t>(r);
-    for (int x = 0; x < cols; ++x) mask[static_cast<std::size_t>(r) * cols + x] = m[x] ? inv_n : 0.0f;
+    for (int x = 0; x < cols; ++x)
+      mask[static_cast<std::size_t>(r) * cols + x] = m[x] ? inv_n : 0.0f;
   }
   // out = conj(K) F(M F⁻¹(K in)) + λ P in
   auto apply = [&](const ComplexBuffer& in, ComplexBuffer& out) {
@@ -146,7 +148,8 @@ void LinearDeblurrer::Refine(const cv::Mat& y, const cv::Mat& observed, float la
     fft_->Inverse(tmp.data(), real.data());
     for (std::size_t i = 0; i < real.size(); ++i) real[i] *= mask[i];
     fft_->Forward(real.data(), out.data());
-    for (std::size_t i = 0; i < n; ++i) out[i] = otf_conj_[i] * out[i] + lambda * prior_power_[i] * in[i];
+    for (std::size_t i = 0; i < n; ++i)
+      out[i] = otf_conj_[i] * out[i] + lambda * prior_power_[i] * in[i];
   };
   // b = conj(K) F(M y)
   ComplexBuffer b(n), r(n), z(n), p(n), q(n);
@@ -198,8 +201,8 @@ LinearDeblurResult LinearDeblurrer::Solve(cv::Mat canvas, const cv::Mat& observe
   LinearDeblurSummary& s = result.summary;
   s.canvas = canvas_size_;
   s.observed_border_fraction = observed_fraction;
-  s.noise_sigma = options_.noise_sigma >= 0 ? options_.noise_sigma
-                                            : EstimateNoiseSigma(canvas(frame_rect_));
+  s.noise_sigma =
+      options_.noise_sigma >= 0 ? options_.noise_sigma : EstimateNoiseSigma(canvas(frame_rect_));
   s.regularization = options_.regularization >= 0 ? options_.regularization
                                                   : LinearDeblurRegularization(s.noise_sigma);
   const int rows = canvas_size_.height, cols = canvas_size_.width;
@@ -254,7 +257,8 @@ LinearDeblurResult LinearDeblurrer::Solve(cv::Mat canvas, const cv::Mat& observe
     fft_->Inverse(spectrum.data(), data.data());
     out[c].create(frame_size_, CV_32F);
     for (int y = 0; y < frame_size_.height; ++y) {
-      const float* src = data.data() + static_cast<std::size_t>(y + frame_rect_.y) * cols + frame_rect_.x;
+      const float* src =
+          data.data() + static_cast<std::size_t>(y + frame_rect_.y) * cols + frame_rect_.x;
       std::copy(src, src + frame_size_.width, out[c].ptr<float>(y));
     }
   }

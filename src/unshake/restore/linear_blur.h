@@ -13,11 +13,11 @@
 namespace unshake {
 
 struct LinearDeblurOptions {
-  double noise_sigma = -1;       // linear light; < 0: estimated from each frame
-  double regularization = -1;    // λ of the prior; < 0: chosen from the noise
+  double noise_sigma = -1;            // linear light; < 0: estimated from each frame
+  double regularization = -1;         // λ of the prior; < 0: chosen from the noise
   double second_order_weight = 0.25;  // Levin et al.'s second-derivative filters against the first
-  int taper_px = 24;             // outer band of the canvas faded to make it periodic
-  int margin_px = 8;             // extra canvas beyond kernel extent + taper
+  int taper_px = 24;                  // outer band of the canvas faded to make it periodic
+  int margin_px = 8;                  // extra canvas beyond kernel extent + taper
   // Conjugate-gradient refinements (0: the direct solve only). They solve the same Gaussian-
   // prior problem with the data term only where the canvas was observed (the frame and what
   // neighbours saw), so unseen surroundings are left to the prior instead of ringing into the
@@ -74,9 +74,9 @@ class LinearDeblurrer {
   cv::Rect frame_rect_;
   LinearDeblurOptions options_;
   const RealFft2d* fft_ = nullptr;
-  ComplexBuffer otf_conj_;   // conj(K)
-  RealBuffer otf_power_;     // |K|²
-  RealBuffer prior_power_;   // |Dx|²+|Dy|² + w (|Dxx|²+|Dyy|²+2|Dxy|²)
+  ComplexBuffer otf_conj_;  // conj(K)
+  RealBuffer otf_power_;    // |K|²
+  RealBuffer prior_power_;  // |Dx|²+|Dy|² + w (|Dxx|²+|Dyy|²+2|Dxy|²)
 };
 
 }  // namespace unshake

@@ -13,8 +13,10 @@ double EstimateNoiseSigma(const cv::Mat& image) {
   Require(image.depth() == CV_32F && image.rows >= 3 && image.cols >= 3,
           "noise estimate needs a CV_32F image of at least 3x3");
   cv::Mat gray;
-  if (image.channels() == 3) cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
-  else gray = image;
+  if (image.channels() == 3)
+    cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
+  else
+    gray = image;
   const cv::Mat mask = (cv::Mat_<float>(3, 3) << 1, -2, 1, -2, 4, -2, 1, -2, 1);
   cv::Mat response;
   cv::filter2D(gray, response, CV_32F, mask, cv::Point(-1, -1), 0, cv::BORDER_REFLECT);

@@ -52,7 +52,8 @@ TileWindow Partition::Window(int tx, int ty, const cv::Mat& kernel, bool masked)
   const int margin = masked ? std::max(r, w.taper) + r + 4 : w.taper + 2 * r + 4;
   const int cols = EfficientFftSize(w.support.width + 2 * margin);
   const int rows = EfficientFftSize(w.support.height + 2 * margin);
-  w.window = cv::Rect(x0 - (cols - w.support.width) / 2, y0 - (rows - w.support.height) / 2, cols, rows);
+  w.window =
+      cv::Rect(x0 - (cols - w.support.width) / 2, y0 - (rows - w.support.height) / 2, cols, rows);
   return w;
 }
 

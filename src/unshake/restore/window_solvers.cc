@@ -113,7 +113,6 @@ ShrinkTable::ShrinkTable(double alpha, double beta)
 
 namespace {
 
-
 // ⟨x, y⟩ of two real images from their half spectra (up to the factor 1/N): the columns
 // other than 0 and cols/2 stand for their mirror images too.
 double SpectralDot(const RealFft2d& fft, const Complex* a, const Complex* b) {

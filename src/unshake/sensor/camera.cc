@@ -195,7 +195,8 @@ Camera CameraFromJson(const nlohmann::json& j, const std::string& file) {
   c.fx = number.Get("fx", false, 0);
   c.fy = number.Get("fy", false, c.fx);
   const bool no_focal = !j.contains("fx") && !j.contains("fy");
-  if (!no_focal && (c.fx <= 0 || c.fy <= 0)) throw ParseError(file, 0, "\"fx\" and \"fy\" must be positive");
+  if (!no_focal && (c.fx <= 0 || c.fy <= 0))
+    throw ParseError(file, 0, "\"fx\" and \"fy\" must be positive");
   c.cx = number.Get("cx", false, (c.width - 1) / 2.0);
   c.cy = number.Get("cy", false, (c.height - 1) / 2.0);
   c.time_offset_ns = SecondsToNs(number.Get("time_offset_s", false, 0));

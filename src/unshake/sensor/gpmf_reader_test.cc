@@ -47,7 +47,8 @@ std::filesystem::path WriteBytes(const std::string& name, const std::vector<uint
   std::filesystem::create_directories(dir);
   const auto p = dir / name;
   std::ofstream out(p, std::ios::binary);
-  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  out.write(reinterpret_cast<const char*>(bytes.data()),
+            static_cast<std::streamsize>(bytes.size()));
   return p;
 }
 
@@ -171,8 +172,8 @@ TEST(GpmfReader, TruncatedAndCorruptFilesThrowParseError) {
     std::vector<uint8_t> cut(bytes.begin(), bytes.begin() + static_cast<long>(bytes.size() * frac));
     EXPECT_THROW(ReadGpmf(WriteBytes("cut.mp4", cut)), ParseError) << frac;
   }
-  // Every 4-byte field of the GPMF track's boxes overwritten with 0xFFFFFFFF in turn (sizes, counts, offsets):
-  // always a clean ParseError or a log, never a crash or a huge allocation.
+  // Every 4-byte field of the GPMF track's boxes overwritten with 0xFFFFFFFF in turn (sizes,
+  // counts, offsets): always a clean ParseError or a log, never a crash or a huge allocation.
   std::size_t moov = 0;
   for (std::size_t i = 4; i + 4 <= bytes.size(); ++i) {
     if (std::memcmp(&bytes[i], "moov", 4) == 0) moov = i - 4;
@@ -187,9 +188,9 @@ TEST(GpmfReader, TruncatedAndCorruptFilesThrowParseError) {
     if (std::memcmp(&bytes[i], "trak", 4) == 0) trak = i - 4;
   }
   ASSERT_GT(trak, moov);
-  const std::size_t trak_end = trak + ((std::size_t(bytes[trak]) << 24) |
-                                       (std::size_t(bytes[trak + 1]) << 16) |
-                                       (std::size_t(bytes[trak + 2]) << 8) | bytes[trak + 3]);
+  const std::size_t trak_end =
+      trak + ((std::size_t(bytes[trak]) << 24) | (std::size_t(bytes[trak + 1]) << 16) |
+              (std::size_t(bytes[trak + 2]) << 8) | bytes[trak + 3]);
   ASSERT_LE(trak_end, bytes.size());
   // Patched in place (and restored) so the test does not rewrite 4 MB per case.
   const auto bad = WriteBytes("bad.mp4", bytes);

@@ -172,7 +172,8 @@ std::optional<ImuFormat> BinaryFormat(const std::filesystem::path& path) {
 // A header with a quaternion's four columns and nothing that names a rate.
 bool IsOrientationHeader(const std::vector<std::string>& fields) {
   auto has = [&](const char* name) {
-    return std::any_of(fields.begin(), fields.end(), [&](const std::string& f) { return ToLower(f) == name; });
+    return std::any_of(fields.begin(), fields.end(),
+                       [&](const std::string& f) { return ToLower(f) == name; });
   };
   const bool quaternion = (has("qw") && has("qx") && has("qy") && has("qz")) ||
                           (has("w") && has("x") && has("y") && has("z"));
@@ -220,8 +221,8 @@ ImuFormat ParseImuFormat(const std::string& name) {
   if (n == "gpmf") return ImuFormat::kGpmf;
   if (n == "orientation") return ImuFormat::kOrientation;
   throw std::invalid_argument("unknown IMU format \"" + name +
-                              "\" (auto, csv, android, tsv, lai, gcsv, gpmf, orientation; " + kKnownFormats +
-                              ")");
+                              "\" (auto, csv, android, tsv, lai, gcsv, gpmf, orientation; " +
+                              kKnownFormats + ")");
 }
 
 ImuLog ReadImuLog(const std::filesystem::path& path, ImuFormat format) {

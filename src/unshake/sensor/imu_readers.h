@@ -10,16 +10,16 @@
 namespace unshake {
 
 enum class ImuFormat {
-  kAuto,     // from the content, never the extension: MP4/MOV/LRV boxes or "DEVC" (GPMF),
-             // the gcsv magic line, else the first data line of a text file
-  kCsv,      // a header naming the columns and their units (sensor/csv_columns.h: EuRoC,
-             // rostopic echo -p, Sensor Logger, ...); else DESIGN.md's positions
-             // t,gx,gy,gz[,ax,ay,az[,mx,my,mz]] in s, rad/s, m/s^2, uT
-  kAndroid,  // "type t_ns x y z" rows, type 1 accel, 2 mag, 4 gyro (DeepGyro's imu.txt)
-  kNsTsv,    // "t_ns wx wy wz", whitespace-separated (GyroDeblurNet's gyro logs)
-  kLai,      // "ax ay az wx wy wz t_s", accelerations in g (Lai et al. 2016 gyro.txt)
-  kGcsv,     // Gyroflow .gcsv
-  kGpmf,     // GoPro GPMF: an .mp4 with a gpmd track or a raw payload (.raw/.bin)
+  kAuto,         // from the content, never the extension: MP4/MOV/LRV boxes or "DEVC" (GPMF),
+                 // the gcsv magic line, else the first data line of a text file
+  kCsv,          // a header naming the columns and their units (sensor/csv_columns.h: EuRoC,
+                 // rostopic echo -p, Sensor Logger, ...); else DESIGN.md's positions
+                 // t,gx,gy,gz[,ax,ay,az[,mx,my,mz]] in s, rad/s, m/s^2, uT
+  kAndroid,      // "type t_ns x y z" rows, type 1 accel, 2 mag, 4 gyro (DeepGyro's imu.txt)
+  kNsTsv,        // "t_ns wx wy wz", whitespace-separated (GyroDeblurNet's gyro logs)
+  kLai,          // "ax ay az wx wy wz t_s", accelerations in g (Lai et al. 2016 gyro.txt)
+  kGcsv,         // Gyroflow .gcsv
+  kGpmf,         // GoPro GPMF: an .mp4 with a gpmd track or a raw payload (.raw/.bin)
   kOrientation,  // a CSV of orientations (qw,qx,qy,qz or Android's x,y,z,w; no gyro
                  // columns), read as the rates that integrate to them (orientation_log.h)
 };

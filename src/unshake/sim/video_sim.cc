@@ -10,14 +10,19 @@ namespace unshake {
 
 void WalkingClipOptions::Validate() const {
   Require(frames >= 1 && frames <= 10000, "walking clip: frames must be in [1, 10000]");
-  Require(frame_rate_hz > 0 && frame_rate_hz <= 1000, "walking clip: frame rate must be in (0, 1000] Hz");
+  Require(frame_rate_hz > 0 && frame_rate_hz <= 1000,
+          "walking clip: frame rate must be in (0, 1000] Hz");
   Require(exposure_s > 0 && exposure_s <= 1 / frame_rate_hz,
           "walking clip: exposure must be positive and at most the frame interval");
-  Require(velocity_m_s.allFinite() && velocity_m_s.norm() < 100, "walking clip: velocity must be finite, < 100 m/s");
-  Require(std::isfinite(bob_amplitude_m) && std::fabs(bob_amplitude_m) < 1, "walking clip: bob must be < 1 m");
-  Require(plane_depth_m > 0.1 && plane_depth_m < 1e4, "walking clip: plane depth must be in (0.1, 1e4) m");
+  Require(velocity_m_s.allFinite() && velocity_m_s.norm() < 100,
+          "walking clip: velocity must be finite, < 100 m/s");
+  Require(std::isfinite(bob_amplitude_m) && std::fabs(bob_amplitude_m) < 1,
+          "walking clip: bob must be < 1 m");
+  Require(plane_depth_m > 0.1 && plane_depth_m < 1e4,
+          "walking clip: plane depth must be in (0.1, 1e4) m");
   Require(noise_sigma >= 0 && noise_sigma < 0.5, "walking clip: noise sigma must be in [0, 0.5)");
-  Require(max_step_px > 0 && max_step_px <= 1, "walking clip: sub-sample step must be in (0, 1] px");
+  Require(max_step_px > 0 && max_step_px <= 1,
+          "walking clip: sub-sample step must be in (0, 1] px");
 }
 
 Eigen::Vector3d WalkingPosition(const WalkingClipOptions& o, int64_t t_ns) {
@@ -39,8 +44,9 @@ int Mirror(int i, int n) {
 }
 
 // Adds the plane's colour seen by each pixel of row `y` at time t to `acc` (width x channels).
-void AccumulateRowView(const cv::Mat& texture, const Camera& camera, const Eigen::Matrix3d& world_from_cam,
-                       const Eigen::Vector3d& centre_m, double depth_m, int y, double* acc) {
+void AccumulateRowView(const cv::Mat& texture, const Camera& camera,
+                       const Eigen::Matrix3d& world_from_cam, const Eigen::Vector3d& centre_m,
+                       double depth_m, int y, double* acc) {
   const int ch = texture.channels();
   const Eigen::Matrix3d K_inv = camera.K().inverse();
   for (int x = 0; x < camera.width; ++x) {
@@ -65,8 +71,8 @@ void AccumulateRowView(const cv::Mat& texture, const Camera& camera, const Eigen
 
 // Sub-samples per row window so that the image moves at most `max_step_px` between them,
 // probed at the corners and the centre.
-int RenderSubsamples(const CameraMotion& rotation, const Camera& camera, const WalkingClipOptions& o,
-                     const Exposure& e) {
+int RenderSubsamples(const CameraMotion& rotation, const Camera& camera,
+                     const WalkingClipOptions& o, const Exposure& e) {
   const Eigen::Matrix3d K = camera.K(), K_inv = K.inverse();
   double largest_px = 0;
   constexpr int kProbe = 32;
@@ -80,7 +86,8 @@ int RenderSubsamples(const CameraMotion& rotation, const Camera& camera, const W
         const Eigen::Vector3d d = R * (K_inv * Eigen::Vector3d(x, y, 1.0));
         const Eigen::Vector3d c = WalkingPosition(o, t);
         const Eigen::Vector3d X = c + (o.plane_depth_m - c.z()) / d.z() * d;
-        const Eigen::Vector2d q(X.x() / o.plane_depth_m * K(0, 0), X.y() / o.plane_depth_m * K(1, 1));
+        const Eigen::Vector2d q(X.x() / o.plane_depth_m * K(0, 0),
+                                X.y() / o.plane_depth_m * K(1, 1));
         if (j > 0) largest_px = std::max(largest_px, (q - prev).norm());
         prev = q;
       }
@@ -89,8 +96,8 @@ int RenderSubsamples(const CameraMotion& rotation, const Camera& camera, const W
   return std::clamp(static_cast<int>(std::ceil(largest_px / o.max_step_px)), 8, 4096);
 }
 
-SimulatedFrame RenderFrame(const cv::Mat& texture, const CameraMotion& rotation, const Camera& camera,
-                           const WalkingClipOptions& o, const Exposure& e) {
+SimulatedFrame RenderFrame(const cv::Mat& texture, const CameraMotion& rotation,
+                           const Camera& camera, const WalkingClipOptions& o, const Exposure& e) {
   const int w = camera.width, h = camera.height, ch = texture.channels();
   const int n = RenderSubsamples(rotation, camera, o, e);
   SimulatedFrame frame;
@@ -105,7 +112,8 @@ SimulatedFrame RenderFrame(const cv::Mat& texture, const CameraMotion& rotation,
     std::vector<double> acc(static_cast<std::size_t>(w) * ch, 0.0);
     const int64_t row_start = e.RowStartNs(y, h);
     for (int j = 0; j < n; ++j) {
-      const int64_t t = row_start + static_cast<int64_t>(std::llround((j + 0.5) / n * e.duration_ns));
+      const int64_t t =
+          row_start + static_cast<int64_t>(std::llround((j + 0.5) / n * e.duration_ns));
       AccumulateRowView(texture, camera, rotation.WorldFromCam(t).toRotationMatrix(),
                         WalkingPosition(o, t), o.plane_depth_m, y, acc.data());
     }
@@ -121,8 +129,9 @@ SimulatedFrame RenderFrame(const cv::Mat& texture, const CameraMotion& rotation,
 
 }  // namespace
 
-std::vector<SimulatedFrame> SimulateWalkingClip(const cv::Mat& texture, const CameraMotion& rotation,
-                                                const Camera& camera, const WalkingClipOptions& o) {
+std::vector<SimulatedFrame> SimulateWalkingClip(const cv::Mat& texture,
+                                                const CameraMotion& rotation, const Camera& camera,
+                                                const WalkingClipOptions& o) {
   o.Validate();
   camera.Validate();
   // The plane is rendered through K alone; a distorting lens would be silently dropped.

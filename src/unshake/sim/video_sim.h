@@ -44,8 +44,8 @@ Eigen::Vector3d WalkingPosition(const WalkingClipOptions& options, int64_t t_ns)
 // Renders the clip. `texture` (linear CV_32FC1/3) is the plane's pattern, mirrored to tile the
 // plane, one texel per pixel at the plane's depth; `rotation` gives R(t) on the camera clock
 // and must cover every exposure.
-std::vector<SimulatedFrame> SimulateWalkingClip(const cv::Mat& texture, const CameraMotion& rotation,
-                                                const Camera& camera,
+std::vector<SimulatedFrame> SimulateWalkingClip(const cv::Mat& texture,
+                                                const CameraMotion& rotation, const Camera& camera,
                                                 const WalkingClipOptions& options);
 
 }  // namespace unshake

@@ -167,7 +167,8 @@ WallSequence SimulateWallSequence(const cv::Mat& wall_in, const WallSequenceOpti
     const double yaw = o.yaw_deg + o.yaw_rate_deg_s * (t0 + w_half);
     cv::Mat blurred_fronto, sharp_fronto;
     if (exact) {
-      blurred_fronto = RenderRows(wall, row0, fw, fh, s, fine_runs(t0, o.shutter.OpenIntervalsNs()));
+      blurred_fronto =
+          RenderRows(wall, row0, fw, fh, s, fine_runs(t0, o.shutter.OpenIntervalsNs()));
       // The sharp view: one fine position at the middle of the window.
       const double um = s * (origin.x() - slack - o.velocity_px_s.x() * (t0 + w_half) - 0.5);
       const int64_t u = std::llround(um);

@@ -21,14 +21,14 @@ struct WallSequenceOptions {
   double frame_interval_s = 1.0 / 30;
   Eigen::Vector2d velocity_px_s{900, 0};  // of the image content (fronto-parallel view)
   ShutterTimeline shutter = ShutterTimeline::Plain(26'000'000);
-  double wall_scale = 1.0;        // the photo is resized by this before use
-  double noise_sigma = 0.002;     // Gaussian, linear light, before quantization
-  bool quantize = true;           // 8-bit sRGB round trip
+  double wall_scale = 1.0;     // the photo is resized by this before use
+  double noise_sigma = 0.002;  // Gaussian, linear light, before quantization
+  bool quantize = true;        // 8-bit sRGB round trip
   uint64_t seed = 1;
-  double max_step_px = 0.2;       // largest motion between sub-steps
-  double yaw_deg = 0;             // camera yaw relative to the wall
-  double yaw_rate_deg_s = 0;      // constant change of the yaw over the sequence
-  double focal_px = 0;            // for the yaw; 0: frame width (about 53° field of view)
+  double max_step_px = 0.2;   // largest motion between sub-steps
+  double yaw_deg = 0;         // camera yaw relative to the wall
+  double yaw_rate_deg_s = 0;  // constant change of the yaw over the sequence
+  double focal_px = 0;        // for the yaw; 0: frame width (about 53° field of view)
   void Validate() const;
 };
 

@@ -18,8 +18,8 @@ WallSequenceOptions Small(double speed_px_s, bool coded) {
   o.frames = 4;
   o.frame_interval_s = 1.0 / 30;
   o.velocity_px_s = {speed_px_s, 0};
-  o.shutter = coded ? ShutterTimeline::Coded(RaskarCode(), 1'000'000)
-                    : ShutterTimeline::Plain(26'000'000);
+  o.shutter =
+      coded ? ShutterTimeline::Coded(RaskarCode(), 1'000'000) : ShutterTimeline::Plain(26'000'000);
   return o;
 }
 

@@ -17,8 +17,9 @@ bool ReadBoundedLine(std::istream& in, std::string& line, const std::string& fil
     }
     if (c == '\n') return true;
     if (line.size() >= max_bytes) {
-      throw ParseError(file, line_number,
-                       "line longer than " + std::to_string(max_bytes) + " bytes (not a text table)");
+      throw ParseError(
+          file, line_number,
+          "line longer than " + std::to_string(max_bytes) + " bytes (not a text table)");
     }
     line.push_back(static_cast<char>(c));
   }

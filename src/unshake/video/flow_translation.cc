@@ -11,9 +11,11 @@ namespace unshake {
 
 void FlowTranslationOptions::Validate() const {
   Require(flow_downscale >= 1 && flow_downscale <= 8, "flow: downscale must be in [1, 8]");
-  Require(max_round_trip_px > 0 && max_round_trip_px < 100, "flow: round trip must be in (0, 100) px");
+  Require(max_round_trip_px > 0 && max_round_trip_px < 100,
+          "flow: round trip must be in (0, 100) px");
   Require(min_gradient >= 0 && min_gradient < 255, "flow: gradient threshold must be in [0, 255)");
-  Require(min_trusted_fraction >= 0 && min_trusted_fraction <= 1, "flow: trusted fraction must be in [0, 1]");
+  Require(min_trusted_fraction >= 0 && min_trusted_fraction <= 1,
+          "flow: trusted fraction must be in [0, 1]");
   Require(min_exposure_shift_px >= 0 && min_exposure_shift_px < 100,
           "flow: minimum shift must be in [0, 100) px");
 }
@@ -27,7 +29,8 @@ double TranslationField::MaxSpeedPxS() const {
 namespace {
 
 // Vectors whose round trip a -> b -> a returns within `max_px` (flow scale), where a has texture.
-cv::Mat TrustedVectors(const cv::Mat& there, const cv::Mat& back, const cv::Mat& texture, double max_px) {
+cv::Mat TrustedVectors(const cv::Mat& there, const cv::Mat& back, const cv::Mat& texture,
+                       double max_px) {
   cv::Mat map(there.size(), CV_32FC2);
   for (int y = 0; y < there.rows; ++y) {
     const cv::Vec2f* f = there.ptr<cv::Vec2f>(y);
@@ -35,7 +38,8 @@ cv::Mat TrustedVectors(const cv::Mat& there, const cv::Mat& back, const cv::Mat&
     for (int x = 0; x < there.cols; ++x) m[x] = cv::Vec2f(x + f[x][0], y + f[x][1]);
   }
   cv::Mat back_there;
-  cv::remap(back, back_there, map, cv::noArray(), cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(1e6, 1e6));
+  cv::remap(back, back_there, map, cv::noArray(), cv::INTER_LINEAR, cv::BORDER_CONSTANT,
+            cv::Scalar(1e6, 1e6));
   cv::Mat trusted(there.size(), CV_8U);
   const float max2 = static_cast<float>(max_px * max_px);
   for (int y = 0; y < there.rows; ++y) {
@@ -69,7 +73,8 @@ double Median(std::vector<double>& v) {
 
 }  // namespace
 
-PairFlow ComputePairFlow(const cv::Mat& grey_a, const cv::Mat& grey_b, const FlowTranslationOptions& options) {
+PairFlow ComputePairFlow(const cv::Mat& grey_a, const cv::Mat& grey_b,
+                         const FlowTranslationOptions& options) {
   options.Validate();
   Require(grey_a.type() == CV_8UC1 && grey_b.type() == CV_8UC1 && grey_a.size() == grey_b.size(),
           "flow needs two CV_8UC1 frames of one size");
@@ -77,7 +82,8 @@ PairFlow ComputePairFlow(const cv::Mat& grey_a, const cv::Mat& grey_b, const Flo
   pair.downscale = options.flow_downscale;
   cv::Mat a = grey_a, b = grey_b;
   if (pair.downscale > 1) {
-    const cv::Size small(std::max(1, grey_a.cols / pair.downscale), std::max(1, grey_a.rows / pair.downscale));
+    const cv::Size small(std::max(1, grey_a.cols / pair.downscale),
+                         std::max(1, grey_a.rows / pair.downscale));
     cv::resize(grey_a, a, small, 0, 0, cv::INTER_AREA);
     cv::resize(grey_b, b, small, 0, 0, cv::INTER_AREA);
   }
@@ -85,23 +91,29 @@ PairFlow ComputePairFlow(const cv::Mat& grey_a, const cv::Mat& grey_b, const Flo
   dis->calc(a, b, pair.forward);
   dis->calc(b, a, pair.backward);
   const double max_px = options.max_round_trip_px / pair.downscale;
-  pair.trusted_a = TrustedVectors(pair.forward, pair.backward, Textured(a, options.min_gradient), max_px);
-  pair.trusted_b = TrustedVectors(pair.backward, pair.forward, Textured(b, options.min_gradient), max_px);
+  pair.trusted_a =
+      TrustedVectors(pair.forward, pair.backward, Textured(a, options.min_gradient), max_px);
+  pair.trusted_b =
+      TrustedVectors(pair.backward, pair.forward, Textured(b, options.min_gradient), max_px);
   return pair;
 }
 
-TranslationField ResidualVelocity(const cv::Mat& to_neighbour, const cv::Mat& trusted, int downscale,
-                                  const CameraMotion& motion, const Camera& camera, const Exposure& self,
-                                  const Exposure& neighbour, int tiles_x, int tiles_y) {
+TranslationField ResidualVelocity(const cv::Mat& to_neighbour, const cv::Mat& trusted,
+                                  int downscale, const CameraMotion& motion, const Camera& camera,
+                                  const Exposure& self, const Exposure& neighbour, int tiles_x,
+                                  int tiles_y) {
   Require(tiles_x >= 1 && tiles_y >= 1, "flow: the tile grid must be at least 1x1");
   const Eigen::Matrix3d K = camera.K(), K_inv = K.inverse();
   const int h = camera.height;
   // A row's blurred image sits at the middle of its exposure (the kernel's centroid, for a
   // steady motion): the flow between blurred frames is the motion between those times.
-  auto row_time = [h](const Exposure& e, double y) { return e.RowStartNs(y, h) + e.duration_ns / 2; };
+  auto row_time = [h](const Exposure& e, double y) {
+    return e.RowStartNs(y, h) + e.duration_ns / 2;
+  };
   std::vector<Eigen::Matrix3d> neighbour_px_from_world(h);
   for (int y = 0; y < h; ++y) {
-    neighbour_px_from_world[y] = K * motion.WorldFromCam(row_time(neighbour, y)).toRotationMatrix().transpose();
+    neighbour_px_from_world[y] =
+        K * motion.WorldFromCam(row_time(neighbour, y)).toRotationMatrix().transpose();
   }
   // Through a distorting lens the rotation's flow goes pixel → ray → turned ray → pixel; the
   // pinhole keeps its plain matrix product.
@@ -156,7 +168,8 @@ TranslationField ResidualVelocity(const cv::Mat& to_neighbour, const cv::Mat& tr
     }
   }
   for (int i = 0; i < tiles_x * tiles_y; ++i) {
-    field.trusted_fraction.push_back(covered[i] ? static_cast<double>(vx[i].size()) / covered[i] : 0.0);
+    field.trusted_fraction.push_back(covered[i] ? static_cast<double>(vx[i].size()) / covered[i]
+                                                : 0.0);
     field.velocity_px_s.emplace_back(Median(vx[i]), Median(vy[i]));
   }
   field.median_px_s = Eigen::Vector2d(Median(all_x), Median(all_y));
@@ -172,7 +185,8 @@ TranslationField CombineVelocities(const std::vector<TranslationField>& fields, 
   const int n = out.tiles_x * out.tiles_y;
   Eigen::Vector2d median = Eigen::Vector2d::Zero();
   for (const auto& f : fields) {
-    Require(f.tiles_x == out.tiles_x && f.tiles_y == out.tiles_y, "flow: fields of different grids");
+    Require(f.tiles_x == out.tiles_x && f.tiles_y == out.tiles_y,
+            "flow: fields of different grids");
     median += f.median_px_s / static_cast<double>(fields.size());
   }
   out.median_px_s = median;

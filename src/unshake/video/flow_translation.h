@@ -46,8 +46,8 @@ PairFlow ComputePairFlow(const cv::Mat& grey_a, const cv::Mat& grey_b,
 // median of the trusted residual flow, divided by the time to the neighbour.
 struct TranslationField {
   int tiles_x = 0, tiles_y = 0;
-  std::vector<Eigen::Vector2d> velocity_px_s;  // row-major
-  std::vector<double> trusted_fraction;        // per tile, of the flow vectors it covers
+  std::vector<Eigen::Vector2d> velocity_px_s;             // row-major
+  std::vector<double> trusted_fraction;                   // per tile, of the flow vectors it covers
   Eigen::Vector2d median_px_s = Eigen::Vector2d::Zero();  // over all trusted vectors
 
   const Eigen::Vector2d& at(int tx, int ty) const { return velocity_px_s[ty * tiles_x + tx]; }
@@ -57,8 +57,8 @@ struct TranslationField {
 // The residual velocity field of the frame exposed over `self` from its flow `to_neighbour`
 // (self -> neighbour, with its trust mask) towards the frame exposed over `neighbour`.
 // `motion` must cover both exposures.
-TranslationField ResidualVelocity(const cv::Mat& to_neighbour, const cv::Mat& trusted, int downscale,
-                                  const CameraMotion& motion, const Camera& camera,
+TranslationField ResidualVelocity(const cv::Mat& to_neighbour, const cv::Mat& trusted,
+                                  int downscale, const CameraMotion& motion, const Camera& camera,
                                   const Exposure& self, const Exposure& neighbour, int tiles_x,
                                   int tiles_y);
 

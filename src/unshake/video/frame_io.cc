@@ -68,7 +68,8 @@ class PatternSink : public FrameSink {
     for (const auto& [temp, final_path] : written_) {
       std::error_code error;
       std::filesystem::rename(temp, final_path, error);
-      if (error) throw IoError(final_path.string(), "cannot move the frame into place: " + error.message());
+      if (error)
+        throw IoError(final_path.string(), "cannot move the frame into place: " + error.message());
     }
     committed_ = true;
   }
@@ -85,7 +86,8 @@ class PatternSink : public FrameSink {
 bool IsFramePattern(const std::string& path) { return std::regex_match(path, kPattern); }
 
 std::filesystem::path PatternPath(const std::string& pattern, int number) {
-  if (!IsFramePattern(pattern)) throw IoError(pattern, "not a frame pattern (one %d, e.g. frame%03d.png)");
+  if (!IsFramePattern(pattern))
+    throw IoError(pattern, "not a frame pattern (one %d, e.g. frame%03d.png)");
   std::vector<char> buffer(pattern.size() + 32);
   std::snprintf(buffer.data(), buffer.size(), pattern.c_str(), number);
   return std::filesystem::path(buffer.data());
@@ -101,17 +103,20 @@ int FirstPatternNumber(const std::string& pattern) {
 std::unique_ptr<FrameSource> OpenFramePattern(const std::string& pattern) {
   const int first = FirstPatternNumber(pattern);
   int count = 0;
-  while (count < kMaxFrames && std::filesystem::exists(PatternPath(pattern, first + count))) ++count;
+  while (count < kMaxFrames && std::filesystem::exists(PatternPath(pattern, first + count)))
+    ++count;
   const cv::Mat probe = ReadEncodedImage(PatternPath(pattern, first));
   return std::make_unique<PatternSource>(pattern, first, count, probe.size());
 }
 
 std::unique_ptr<FrameSink> CreatePatternSink(const std::string& pattern, int first_number) {
-  if (!IsFramePattern(pattern)) throw IoError(pattern, "not a frame pattern (one %d, e.g. out%03d.png)");
+  if (!IsFramePattern(pattern))
+    throw IoError(pattern, "not a frame pattern (one %d, e.g. out%03d.png)");
   const std::filesystem::path first = PatternPath(pattern, first_number);
   FormatFromExtension(first);
   const std::filesystem::path dir = first.parent_path().empty() ? "." : first.parent_path();
-  if (!std::filesystem::is_directory(dir)) throw IoError(first.string(), "its folder does not exist");
+  if (!std::filesystem::is_directory(dir))
+    throw IoError(first.string(), "its folder does not exist");
   return std::make_unique<PatternSink>(pattern, first_number);
 }
 
@@ -144,7 +149,8 @@ std::unique_ptr<FrameSource> MemoryFrameSource(std::vector<cv::Mat> linear_frame
 
 void MemoryFrameSink::Write(const VideoFrame& frame) {
   passed_through.push_back(frame.linear.empty());
-  frames.push_back(frame.linear.empty() ? EncodedToLinear(frame.encoded) : QuantizeLikeFile(frame.linear));
+  frames.push_back(frame.linear.empty() ? EncodedToLinear(frame.encoded)
+                                        : QuantizeLikeFile(frame.linear));
 }
 
 }  // namespace unshake

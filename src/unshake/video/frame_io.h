@@ -14,9 +14,9 @@
 namespace unshake {
 
 struct VideoFrame {
-  cv::Mat linear;     // CV_32FC3 (or C1), linear light
-  cv::Mat encoded;    // the frame as stored (8-bit sRGB, BGR or grey): the pass-through output
-  int index = 0;      // 0-based position in the input
+  cv::Mat linear;       // CV_32FC3 (or C1), linear light
+  cv::Mat encoded;      // the frame as stored (8-bit sRGB, BGR or grey): the pass-through output
+  int index = 0;        // 0-based position in the input
   int64_t pts_ns = -1;  // container time, < 0 where the input has none
 };
 

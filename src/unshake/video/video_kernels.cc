@@ -23,7 +23,8 @@ cv::Size VideoTileGrid(const CameraMotion& rotation, const Camera& camera, const
 
 std::vector<Trajectory> VideoTrajectories(const CameraMotion& rotation, const Camera& camera,
                                           const Exposure& exposure, cv::Size grid,
-                                          const TranslationField& translation, double max_extent_px) {
+                                          const TranslationField& translation,
+                                          double max_extent_px) {
   const bool translating = !translation.velocity_px_s.empty();
   Require(!translating || (translation.tiles_x == grid.width && translation.tiles_y == grid.height),
           "video: the translation field is not on the kernel grid");
@@ -55,7 +56,8 @@ std::vector<Trajectory> VideoTrajectories(const CameraMotion& rotation, const Ca
     const int64_t row_start = exposure.RowStartNs(p.y(), camera.height);
     for (int j = 0; j < samples; ++j) {
       const double t_s =
-          (row_start - t_ref + (j + 0.5) / samples * static_cast<double>(exposure.duration_ns)) * 1e-9;
+          (row_start - t_ref + (j + 0.5) / samples * static_cast<double>(exposure.duration_ns)) *
+          1e-9;
       t.displacement_px[j] += v * t_s;
     }
     trajectories[i] = std::move(t);
@@ -74,12 +76,13 @@ double MaxExtentPx(const std::vector<Trajectory>& trajectories) {
   return extent;
 }
 
-KernelField RasterizeVideoField(const Camera& camera, cv::Size grid, const std::vector<Trajectory>& trajectories,
-                                double max_extent_px) {
+KernelField RasterizeVideoField(const Camera& camera, cv::Size grid,
+                                const std::vector<Trajectory>& trajectories, double max_extent_px) {
   Require(static_cast<int>(trajectories.size()) == grid.area(), "video: one trajectory per tile");
   const double extent = MaxExtentPx(trajectories);
-  Require(extent <= max_extent_px, "video: a kernel reaches " + std::to_string(extent) + " px, beyond the " +
-                                       std::to_string(max_extent_px) + " px this frame can hold");
+  Require(extent <= max_extent_px, "video: a kernel reaches " + std::to_string(extent) +
+                                       " px, beyond the " + std::to_string(max_extent_px) +
+                                       " px this frame can hold");
   std::vector<cv::Mat> kernels(grid.area());
 #pragma omp parallel for schedule(dynamic)
   for (int i = 0; i < grid.area(); ++i) kernels[i] = RasterizePsf(trajectories[i]);
@@ -90,8 +93,9 @@ KernelField BuildVideoKernelField(const CameraMotion& rotation, const Camera& ca
                                   const Exposure& exposure, cv::Size grid,
                                   const TranslationField& translation) {
   const double max_extent_px = std::min(camera.width, camera.height);
-  return RasterizeVideoField(camera, grid, VideoTrajectories(rotation, camera, exposure, grid, translation, max_extent_px),
-                             max_extent_px);
+  return RasterizeVideoField(
+      camera, grid, VideoTrajectories(rotation, camera, exposure, grid, translation, max_extent_px),
+      max_extent_px);
 }
 
 }  // namespace unshake

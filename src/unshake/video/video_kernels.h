@@ -19,15 +19,16 @@ cv::Size VideoTileGrid(const CameraMotion& rotation, const Camera& camera, const
 // no memory.
 std::vector<Trajectory> VideoTrajectories(const CameraMotion& rotation, const Camera& camera,
                                           const Exposure& exposure, cv::Size grid,
-                                          const TranslationField& translation, double max_extent_px);
+                                          const TranslationField& translation,
+                                          double max_extent_px);
 
 // The largest displacement of any trajectory (+infinity where one is not finite).
 double MaxExtentPx(const std::vector<Trajectory>& trajectories);
 
 // The field of those trajectories. Throws std::invalid_argument where a displacement exceeds
 // `max_extent_px` (a kernel would not fit in memory or in the frame).
-KernelField RasterizeVideoField(const Camera& camera, cv::Size grid, const std::vector<Trajectory>& trajectories,
-                                double max_extent_px);
+KernelField RasterizeVideoField(const Camera& camera, cv::Size grid,
+                                const std::vector<Trajectory>& trajectories, double max_extent_px);
 
 // Both steps, with kernels up to the frame's smaller side.
 KernelField BuildVideoKernelField(const CameraMotion& rotation, const Camera& camera,

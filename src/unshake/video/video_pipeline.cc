@@ -40,7 +40,9 @@ GuardOptions VideoOptions::VideoGuard() {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double SecondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+double SecondsSince(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
 
 // A frame in the window, with what its neighbours need of it.
 struct WindowFrame {
@@ -61,7 +63,8 @@ Exposure FrameExposure(const FrameTime& t, const Camera& camera) {
 // The flow's input: the stored (sRGB) frame's luminance, 8-bit.
 cv::Mat GreyForFlow(const cv::Mat& encoded) {
   cv::Mat eight = encoded, grey;
-  if (encoded.depth() == CV_16U) encoded.convertTo(eight, CV_MAKETYPE(CV_8U, encoded.channels()), 1.0 / 257);
+  if (encoded.depth() == CV_16U)
+    encoded.convertTo(eight, CV_MAKETYPE(CV_8U, encoded.channels()), 1.0 / 257);
   if (eight.channels() == 3) {
     cv::cvtColor(eight, grey, cv::COLOR_BGR2GRAY);
   } else {
@@ -90,10 +93,12 @@ class FrameRestorer {
   // Restores `self` (its frame's `linear` becomes the output, or is emptied for a pass-through)
   // and returns the frame's report.
   nlohmann::json Restore(WindowFrame& self, const WindowFrame* previous, const WindowFrame* next,
-                         const PairFlow* from_previous, const PairFlow* to_next, VideoResult& totals) {
+                         const PairFlow* from_previous, const PairFlow* to_next,
+                         VideoResult& totals) {
     const Clock::time_point start = Clock::now();
     const Camera& camera = options_.camera;
-    if (!options_.Restores(self.frame.index)) return PassThrough(self, totals, start, "outside --frames");
+    if (!options_.Restores(self.frame.index))
+      return PassThrough(self, totals, start, "outside --frames");
     ++in_range_;
     // The log may start or end inside the clip (a GoPro's gyro starts a few ms after its first
     // frame): such frames use the neighbours it covers, or pass through.
@@ -101,8 +106,10 @@ class FrameRestorer {
       ++uncovered_;
       return PassThrough(self, totals, start, "the IMU log does not cover this frame's exposure");
     }
-    if (previous && !Covers(previous->exposure.start_ns, self.exposure.end_ns())) previous = nullptr, from_previous = nullptr;
-    if (next && !Covers(self.exposure.start_ns, next->exposure.end_ns())) next = nullptr, to_next = nullptr;
+    if (previous && !Covers(previous->exposure.start_ns, self.exposure.end_ns()))
+      previous = nullptr, from_previous = nullptr;
+    if (next && !Covers(self.exposure.start_ns, next->exposure.end_ns()))
+      next = nullptr, to_next = nullptr;
     const int64_t begin = previous ? previous->exposure.start_ns : self.exposure.start_ns;
     const int64_t end = next ? next->exposure.end_ns() : self.exposure.end_ns();
     GyroIntegrationOptions gyro = GyroIntegrationOptions::FromCamera(camera);
@@ -117,8 +124,9 @@ class FrameRestorer {
     const std::vector<Trajectory> trajectories =
         VideoTrajectories(motion, camera, self.exposure, grid, translation, max_extent_px);
     if (!(MaxExtentPx(trajectories) <= max_extent_px)) {
-      return PassThrough(self, totals, start, "the blur reaches beyond a quarter of the frame (" +
-                                                  std::to_string(static_cast<int>(max_extent_px)) + " px)");
+      return PassThrough(self, totals, start,
+                         "the blur reaches beyond a quarter of the frame (" +
+                             std::to_string(static_cast<int>(max_extent_px)) + " px)");
     }
     const KernelField field = RasterizeVideoField(camera, grid, trajectories, max_extent_px);
     nlohmann::json report = {{"frame", self.frame.index},
@@ -139,7 +147,8 @@ class FrameRestorer {
       return report;
     }
     DeconvOptions deconv = options_.deconv;
-    deconv.noise_sigma = deconv.noise_sigma >= 0 ? deconv.noise_sigma : EstimateNoiseSigma(self.frame.linear);
+    deconv.noise_sigma =
+        deconv.noise_sigma >= 0 ? deconv.noise_sigma : EstimateNoiseSigma(self.frame.linear);
     DeconvResult restored = DeconvolveField(self.frame.linear, field, deconv);
     self.frame.linear = std::move(restored.latent);
     ++totals.restored;
@@ -163,25 +172,30 @@ class FrameRestorer {
   }
 
   // The translation the flows towards the neighbours show (none without flows).
-  TranslationField Translation(const WindowFrame& self, const WindowFrame* previous, const WindowFrame* next,
-                               const PairFlow* from_previous, const PairFlow* to_next, const CameraMotion& motion,
+  TranslationField Translation(const WindowFrame& self, const WindowFrame* previous,
+                               const WindowFrame* next, const PairFlow* from_previous,
+                               const PairFlow* to_next, const CameraMotion& motion,
                                cv::Size grid) const {
     if (!options_.translation_from_flow || !(from_previous || to_next)) return {};
     const Camera& camera = options_.camera;
     std::vector<TranslationField> fields;
     if (from_previous) {
-      fields.push_back(ResidualVelocity(from_previous->backward, from_previous->trusted_b, from_previous->downscale,
-                                        motion, camera, self.exposure, previous->exposure, grid.width, grid.height));
+      fields.push_back(ResidualVelocity(from_previous->backward, from_previous->trusted_b,
+                                        from_previous->downscale, motion, camera, self.exposure,
+                                        previous->exposure, grid.width, grid.height));
     }
     if (to_next) {
-      fields.push_back(ResidualVelocity(to_next->forward, to_next->trusted_a, to_next->downscale, motion, camera,
-                                        self.exposure, next->exposure, grid.width, grid.height));
+      fields.push_back(ResidualVelocity(to_next->forward, to_next->trusted_a, to_next->downscale,
+                                        motion, camera, self.exposure, next->exposure, grid.width,
+                                        grid.height));
     }
     return CombineVelocities(fields, self.exposure.duration_ns, options_.flow);
   }
 
   // Whether the log covers [begin, end] of the camera clock.
-  bool Covers(int64_t begin_ns, int64_t end_ns) const { return log_begin_ns_ <= begin_ns && end_ns <= log_end_ns_; }
+  bool Covers(int64_t begin_ns, int64_t end_ns) const {
+    return log_begin_ns_ <= begin_ns && end_ns <= log_end_ns_;
+  }
 
   const ImuLog& log_;
   const VideoOptions& options_;
@@ -197,13 +211,15 @@ void CheckPhysicalSense(const ImuLog& log, const Camera& camera) {
   const SensorSeries& gyro = log.gyro_rad_s();
   for (std::size_t i = 0; i < gyro.size(); ++i) {
     Require(gyro.values[i].allFinite() && gyro.values[i].norm() <= kMaxRateRadS,
-            "video: gyro sample " + std::to_string(i) + " (t " + std::to_string(gyro.t_ns[i] * 1e-9) +
-                " s) turns faster than 100 rad/s");
+            "video: gyro sample " + std::to_string(i) + " (t " +
+                std::to_string(gyro.t_ns[i] * 1e-9) + " s) turns faster than 100 rad/s");
   }
   for (double f : {camera.fx, camera.fy}) {
     char what[160];
-    std::snprintf(what, sizeof what, "video: a focal length of %g px for a %d px wide frame is beyond any lens "
-                  "(0.04 to 60 widths)", f, camera.width);
+    std::snprintf(what, sizeof what,
+                  "video: a focal length of %g px for a %d px wide frame is beyond any lens "
+                  "(0.04 to 60 widths)",
+                  f, camera.width);
     Require(f >= 0.04 * camera.width && f <= 60.0 * camera.width, what);
   }
 }
@@ -213,8 +229,8 @@ void CheckPhysicalSense(const ImuLog& log, const Camera& camera) {
 FrameTiming TimingFromTable(std::vector<FrameTime> times) {
   return [times = std::move(times)](const VideoFrame& frame) {
     Require(frame.index >= 0 && frame.index < static_cast<int>(times.size()),
-            "video: no exposure time for frame " + std::to_string(frame.index) + " (the frame times have " +
-                std::to_string(times.size()) + ")");
+            "video: no exposure time for frame " + std::to_string(frame.index) +
+                " (the frame times have " + std::to_string(times.size()) + ")");
     return times[frame.index];
   };
 }
@@ -243,9 +259,10 @@ VideoResult DeblurVideo(FrameSource& source, const FrameTiming& timing, const Im
     w.exposure = FrameExposure(timing(w.frame), options.camera);
     // Frames outside --frames pass through: only their restored neighbours need their flow.
     if (!window.empty()) {
-      const bool needed =
-          options.translation_from_flow && (options.Restores(w.frame.index) || options.Restores(w.frame.index - 1));
-      flows.push_back(needed ? ComputePairFlow(window.back().grey, w.grey, options.flow) : PairFlow{});
+      const bool needed = options.translation_from_flow &&
+                          (options.Restores(w.frame.index) || options.Restores(w.frame.index - 1));
+      flows.push_back(needed ? ComputePairFlow(window.back().grey, w.grey, options.flow)
+                             : PairFlow{});
     }
     window.push_back(std::move(w));
     return true;
@@ -258,12 +275,15 @@ VideoResult DeblurVideo(FrameSource& source, const FrameTiming& timing, const Im
     WindowFrame& frame = window[self];
     const WindowFrame* previous = self > 0 ? &window[self - 1] : nullptr;
     const WindowFrame* next = self + 1 < window.size() ? &window[self + 1] : nullptr;
-    const PairFlow* from_previous = self > 0 && !flows[self - 1].forward.empty() ? &flows[self - 1] : nullptr;
+    const PairFlow* from_previous =
+        self > 0 && !flows[self - 1].forward.empty() ? &flows[self - 1] : nullptr;
     const PairFlow* to_next = next && !flows[self].forward.empty() ? &flows[self] : nullptr;
-    result.report["frames"].push_back(restorer.Restore(frame, previous, next, from_previous, to_next, result));
+    result.report["frames"].push_back(
+        restorer.Restore(frame, previous, next, from_previous, to_next, result));
     sink.Write(frame.frame);
     ++result.frames;
-    ReportProgress(options.progress, "frames", static_cast<double>(result.frames) / std::max(1, count));
+    ReportProgress(options.progress, "frames",
+                   static_cast<double>(result.frames) / std::max(1, count));
     // Slide: keep the restored frame's input only as long as its successor needs it as a
     // neighbour; its output has gone to the sink.
     if (self == 1) {
@@ -283,8 +303,8 @@ VideoResult DeblurVideo(FrameSource& source, const FrameTiming& timing, const Im
   // A log of another clock (or an offset typed wrong) covers no frame: that is an error, not a
   // clip passed through.
   Require(restorer.in_range() == 0 || restorer.uncovered() < restorer.in_range(),
-          "video: the IMU log (camera clock " + std::to_string(restorer.log_begin_ns() * 1e-9) + " to " +
-              std::to_string(restorer.log_end_ns() * 1e-9) +
+          "video: the IMU log (camera clock " + std::to_string(restorer.log_begin_ns() * 1e-9) +
+              " to " + std::to_string(restorer.log_end_ns() * 1e-9) +
               " s) covers none of the frames' exposures (a clock or time-offset mismatch?)");
   result.seconds = SecondsSince(start);
   result.report["summary"] = {{"frames", result.frames},

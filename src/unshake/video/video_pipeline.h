@@ -34,7 +34,9 @@ struct VideoOptions {
   ProgressCallback progress;
 
   // Whether frame `index` is in [first_frame, last_frame].
-  bool Restores(int index) const { return index >= first_frame && (last_frame < 0 || index <= last_frame); }
+  bool Restores(int index) const {
+    return index >= first_frame && (last_frame < 0 || index <= last_frame);
+  }
 
   // The restoration the video job uses by default: measured in docs/video.md.
   static DeconvOptions FastVideoDeconv();

@@ -1,6 +1,8 @@
 // The video job against the walking-clip simulator (sim/video_sim.h), which renders the scene
 // by ray casting and so checks the kernels' physics independently: the flow's translation, the
 // combined kernels, the gains, and the bit-exact pass-through of still frames.
+#include "unshake/video/video_pipeline.h"
+
 #include <gtest/gtest.h>
 
 #include <opencv2/imgproc.hpp>
@@ -11,7 +13,6 @@
 #include "unshake/sim/video_sim.h"
 #include "unshake/testing/cameras.h"
 #include "unshake/video/video_kernels.h"
-#include "unshake/video/video_pipeline.h"
 
 namespace unshake {
 namespace {
@@ -48,7 +49,8 @@ struct Clip {
   WalkingClipOptions options;
   std::vector<SimulatedFrame> frames;
   std::vector<FrameTime> times;
-  ImuLog log{SensorSeries{{0, 1}, {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()}}, {}, {}, "none"};
+  ImuLog log{
+      SensorSeries{{0, 1}, {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()}}, {}, {}, "none"};
 };
 
 Clip MakeClip(const Eigen::Vector3d& rate, double speed_m_s, int frames) {
@@ -61,7 +63,8 @@ Clip MakeClip(const Eigen::Vector3d& rate, double speed_m_s, int frames) {
   c.options.noise_sigma = 0.002;
   const CameraMotion motion = Turning(rate);
   c.frames = SimulateWalkingClip(Texture(), motion, c.camera, c.options);
-  for (const auto& f : c.frames) c.times.push_back({f.exposure.start_ns, f.exposure.duration_ns, f.exposure.readout_ns});
+  for (const auto& f : c.frames)
+    c.times.push_back({f.exposure.start_ns, f.exposure.duration_ns, f.exposure.readout_ns});
   // The same rotation as a gyro log (camera axes = IMU axes, one clock).
   SensorSeries gyro;
   for (int i = 0; i <= 200; ++i) {
@@ -111,8 +114,9 @@ TEST(FlowTranslation, RecoversTheWalkingSpeed) {
   };
   const PairFlow pair = ComputePairFlow(grey(c.frames[0].blurred), grey(c.frames[1].blurred), flow);
   const CameraMotion motion = CameraMotion::FromGyro(c.log, 0, 400000000, {});
-  const TranslationField field = ResidualVelocity(pair.forward, pair.trusted_a, pair.downscale, motion, c.camera,
-                                                  c.frames[0].exposure, c.frames[1].exposure, 5, 3);
+  const TranslationField field =
+      ResidualVelocity(pair.forward, pair.trusted_a, pair.downscale, motion, c.camera,
+                       c.frames[0].exposure, c.frames[1].exposure, 5, 3);
   // The plane at 2.75 m moves past at f·v/Z px/s, the other way.
   const double truth = -kFx * 1.5 / c.options.plane_depth_m;
   EXPECT_NEAR(field.median_px_s.x(), truth, 0.05 * std::fabs(truth));
@@ -130,9 +134,12 @@ TEST(VideoKernels, RotationPlusTranslationMatchTheSimulator) {
   truth.velocity_px_s.assign(grid.area(), Eigen::Vector2d(-kFx * 1.5 / c.options.plane_depth_m, 0));
   const cv::Rect inner(20, 20, 280, 140);  // away from the frame's replicated border
   const double combined =
-      Psnr(f.blurred(inner), ApplyKernelField(f.sharp, BuildVideoKernelField(motion, c.camera, f.exposure, grid, truth))(inner));
-  const double rotation_only =
-      Psnr(f.blurred(inner), ApplyKernelField(f.sharp, BuildVideoKernelField(motion, c.camera, f.exposure, grid))(inner));
+      Psnr(f.blurred(inner),
+           ApplyKernelField(
+               f.sharp, BuildVideoKernelField(motion, c.camera, f.exposure, grid, truth))(inner));
+  const double rotation_only = Psnr(
+      f.blurred(inner),
+      ApplyKernelField(f.sharp, BuildVideoKernelField(motion, c.camera, f.exposure, grid))(inner));
   EXPECT_GT(combined, 40);  // noise 0.002 alone allows ~54 dB
   EXPECT_LT(rotation_only, combined - 8);
 }
@@ -146,7 +153,8 @@ TEST(VideoPipeline, WalkingClipGainsOnEveryFrame) {
   ASSERT_EQ(result.frames, 5);
   double mean_gain = 0;
   for (int i = 0; i < 5; ++i) {
-    const double gain = Psnr(c.frames[i].sharp, sink.frames[i]) - Psnr(c.frames[i].sharp, QuantizeLikeFile(blurred[i]));
+    const double gain = Psnr(c.frames[i].sharp, sink.frames[i]) -
+                        Psnr(c.frames[i].sharp, QuantizeLikeFile(blurred[i]));
     EXPECT_GT(gain, 1.0) << "frame " << i << " " << result.report["frames"][i].dump();
     mean_gain += gain / 5;
   }
@@ -183,7 +191,8 @@ TEST(VideoPipeline, ALogOfAnotherClockIsAnError) {
   for (FrameTime& t : late) t.exposure_start_ns += SecondsToNs(1000);  // beyond the 1 s log
   auto source = MemoryFrameSource({c.frames[0].blurred, c.frames[1].blurred});
   MemoryFrameSink sink;
-  EXPECT_THROW(DeblurVideo(*source, TimingFromTable(late), c.log, Options(c.camera), sink), std::invalid_argument);
+  EXPECT_THROW(DeblurVideo(*source, TimingFromTable(late), c.log, Options(c.camera), sink),
+               std::invalid_argument);
 }
 
 TEST(VideoPipeline, ABlurBeyondAQuarterOfTheFramePassesThrough) {
@@ -206,12 +215,14 @@ TEST(VideoPipeline, NumbersBeyondPhysicalSenseAreErrors) {
   gyro.values[10] = Eigen::Vector3d(1e308, 0, 0);
   auto source = MemoryFrameSource(Blurred(c));
   MemoryFrameSink sink;
-  EXPECT_THROW(DeblurVideo(*source, TimingFromTable(c.times), ImuLog(gyro, {}, {}, "absurd"), Options(c.camera), sink),
+  EXPECT_THROW(DeblurVideo(*source, TimingFromTable(c.times), ImuLog(gyro, {}, {}, "absurd"),
+                           Options(c.camera), sink),
                std::invalid_argument);
   VideoOptions huge_focal = Options(c.camera);
   huge_focal.camera.fx = huge_focal.camera.fy = 1e308;
   auto again = MemoryFrameSource(Blurred(c));
-  EXPECT_THROW(DeblurVideo(*again, TimingFromTable(c.times), c.log, huge_focal, sink), std::invalid_argument);
+  EXPECT_THROW(DeblurVideo(*again, TimingFromTable(c.times), c.log, huge_focal, sink),
+               std::invalid_argument);
   EXPECT_TRUE(sink.frames.empty());
 }
 
