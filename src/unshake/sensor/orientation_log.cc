@@ -30,8 +30,10 @@ struct Layout {
 
 Layout FindColumns(const std::filesystem::path& path, const std::vector<std::string>& header) {
   Layout l{};
+  // Sensor Logger's Orientation.csv: `time` in ns beside its `seconds_elapsed`.
+  const bool sensor_logger = Column(header, {"seconds_elapsed"}).has_value();
   if (auto t = Column(header, {"t", "time", "t_s", "time_s"})) {
-    l.time = *t, l.seconds_per_unit = 1;
+    l.time = *t, l.seconds_per_unit = sensor_logger && header[*t] == "time" ? 1e-9 : 1;
   } else if (auto t = Column(header, {"timestamp", "t_ns", "timestamp [ns]", "timestamp_ns"})) {
     l.time = *t, l.seconds_per_unit = 1e-9;
   } else {
@@ -69,7 +71,8 @@ OrientationLog ReadOrientationLog(const std::filesystem::path& path) {
   for (const TableRow& row : table.rows) {
     if (row.values.size() < needed) throw ParseError(path.string(), row.line, "too few columns");
     const double t_s = row.values[l.time] * l.seconds_per_unit;
-    if (!(std::fabs(t_s) < 1e9)) throw ParseError(path.string(), row.line, "time beyond 1e9 s");
+    // Epoch times (1.7e9 s) fit; beyond ±9e9 s no int64 nanosecond holds the time.
+    if (!(std::fabs(t_s) < 9e9)) throw ParseError(path.string(), row.line, "time beyond 9e9 s");
     const int64_t t = SecondsToNs(t_s);
     if (!log.t_ns.empty() && t <= log.t_ns.back()) {
       throw ParseError(path.string(), row.line, "times must increase");

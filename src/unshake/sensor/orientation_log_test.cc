@@ -41,6 +41,19 @@ TEST(OrientationLog, ReadsSecondsAndScalarFirst) {
   EXPECT_GT(log.world_from_device[1].w(), 0);
 }
 
+// Sensor Logger's Orientation.csv: `time` in ns since the epoch, quaternion in any order.
+TEST(OrientationLog, ReadsSensorLoggerOrientation) {
+  const auto path = Write("unshake_orient_sl.csv",
+                          "time,seconds_elapsed,qz,qy,qx,qw,roll,pitch,yaw\n"
+                          "1700000000000000000,0.0,0,0,0,1,0,0,0\n"
+                          "1700000000010000000,0.01,0.5,0,0,0.8660254,0,0,0\n");
+  const OrientationLog log = ReadOrientationLog(path);
+  ASSERT_EQ(log.t_ns.size(), 2u);
+  // Epoch nanoseconds pass through a double (53 bits): ~0.1 µs of rounding at 1.7e18.
+  EXPECT_NEAR(log.t_ns[1] - log.t_ns[0], 10000000, 1000);
+  EXPECT_NEAR(log.world_from_device[1].z(), 0.5, 1e-6);  // 0.8660254 is rounded to 7 digits
+}
+
 TEST(OrientationLog, RefusesMalformedLogs) {
   EXPECT_THROW(ReadOrientationLog(Write("unshake_orient_a.csv", "t,qw,qx,qy\n0,1,0,0\n1,1,0,0\n")),
                ParseError);
