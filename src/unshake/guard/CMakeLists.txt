@@ -1,1 +1,1 @@
-unshake_add_stage(guard DEPS unshake_calib unshake_restore unshake_kernel)
+unshake_add_stage(guard DEPS unshake_calib)
