@@ -14,10 +14,13 @@ void GuardOptions::Validate() const {
           "guard: skip threshold must be in [0, 1000) px");
   Require(skip_max_shift_px >= 0, "guard: skip shift must not be negative");
   Require(log.tolerance >= 0 && log.tolerance < 10, "guard: log tolerance must be in [0, 10)");
-  Require(log.far_shift_ms > 0 && log.far_shift_ms < 1e5,
-          "guard: far shift must be in (0, 1e5) ms");
-  for (double s : log.shifts_ms)
-    Require(std::isfinite(s) && std::fabs(s) < 1e5, "guard: shifts must be within 100 s");
+  Require(log.far_shift_ms > 0 && log.far_span_ms < 1e5 && log.far_shift_ms <= log.far_span_ms,
+          "guard: other moments must lie in (0, 1e5) ms, the nearest first");
+  Require(log.far_step_ms >= 1 && (log.far_span_ms - log.far_shift_ms) / log.far_step_ms < 1000,
+          "guard: other moments must be at least 1 ms apart, and at most 1000 of them");
+  for (double s : log.near_shifts_ms)
+    Require(std::isfinite(s) && std::fabs(s) < log.far_shift_ms,
+            "guard: near shifts must be nearer than the other moments");
 }
 
 double KernelBlurPx(const cv::Mat& kernel) {

@@ -10,6 +10,15 @@
 
 namespace unshake {
 
+std::vector<double> LogConsistencyOptions::ShiftsMs() const {
+  std::vector<double> shifts = near_shifts_ms;
+  for (double s = far_shift_ms; s <= far_span_ms + 1e-9; s += far_step_ms) {
+    shifts.push_back(-s);
+    shifts.push_back(s);
+  }
+  return shifts;
+}
+
 LogConsistency CheckLogConsistency(const cv::Mat& blurred, const ImuLog& log, const Camera& camera,
                                    const Exposure& exposure, const Eigen::Vector3d& gyro_bias_rad_s,
                                    const LogConsistencyOptions& options) {
@@ -34,7 +43,7 @@ LogConsistency CheckLogConsistency(const cv::Mat& blurred, const ImuLog& log, co
   r.best_cost = r.worst_cost = r.cost_at_given;
   r.best_far_cost = std::numeric_limits<double>::infinity();
   std::vector<double> costs = {r.cost_at_given};
-  for (double shift_ms : options.shifts_ms) {
+  for (double shift_ms : options.ShiftsMs()) {
     MotionParameters q = p;
     q.time_offset_ns = p.time_offset_ns + static_cast<int64_t>(std::llround(shift_ms * 1e6));
     if (q.time_offset_ns < objective.MinOffsetNs() || q.time_offset_ns > objective.MaxOffsetNs())

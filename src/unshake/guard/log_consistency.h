@@ -15,16 +15,21 @@
 namespace unshake {
 
 struct LogConsistencyOptions {
-  // Offsets scored around the given one, ms (those the log covers): near ones, where the
-  // motion is similar, and far ones, other moments of the same log.
-  std::vector<double> shifts_ms = {-2000, -1000, -500, -250, -80, -40, -20,  -10,
-                                   10,    20,    40,   80,   250, 500, 1000, 2000};
-  // Shifts at least this far are other moments; nearer ones, where the motion is similar and a
-  // small calibration error can win, are only reported.
-  double far_shift_ms = 250;
+  // Near offsets, ms, where the motion is similar and a small calibration error can win: only
+  // reported.
+  std::vector<double> near_shifts_ms = {-80, -40, -20, -10, 10, 20, 40, 80};
+  // Other moments of the same log: every far_step_ms from far_shift_ms to far_span_ms either
+  // side (those the log covers). 44 of them: a log of another moment beats all of them by chance
+  // about 1 time in 45 (docs/guard.md measured 8 such cases in 200 with the 8 moments of ±0.25 …
+  // ±2 s; 2 in 200 with these).
+  double far_shift_ms = 250, far_span_ms = 3000, far_step_ms = 125;
   // The given offset is consistent unless another moment explains the photo better: its cost
-  // must be at most the best far one's plus this fraction of the median's distance above it.
-  double tolerance = 0.1;
+  // must be at most the best other moment's plus this fraction of the median's distance above
+  // it (0: strictly the best).
+  double tolerance = 0;
+
+  // The offsets scored, ms: the near ones, then the far ones.
+  std::vector<double> ShiftsMs() const;
 };
 
 struct LogConsistency {
