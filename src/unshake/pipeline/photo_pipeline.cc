@@ -246,23 +246,107 @@ PhotoResult DeblurCalibrated(const cv::Mat& blurred, const ImuLog& log,
 }
 }  // namespace
 
+namespace {
+// The bias from sensor fusion (motion/orientation_filter.h), then the photo deblurred with it.
+PhotoResult DeblurFused(const cv::Mat& blurred, const ImuLog& log, const PhotoOptions& options) {
+  PhotoOptions fused = options;
+  fused.fuse_gyro_bias = false;
+  const int64_t start_imu_ns = options.exposure.start_ns - options.camera.time_offset_ns;
+  const OrientationTrack track = FuseOrientation(log, options.fusion);
+  fused.gyro_bias_rad_s = track.BiasAt(start_imu_ns);
+  PhotoResult result = DeblurPhoto(blurred, log, fused);
+  const Eigen::Vector3d& b = fused.gyro_bias_rad_s;
+  result.report["gyro_bias"] = {{"source", "sensor fusion (complementary filter)"},
+                                {"rad_s", {b.x(), b.y(), b.z()}},
+                                {"accelerometer_corrections", track.corrected_samples},
+                                {"magnetometer", !log.mag_ut().empty()}};
+  return result;
+}
+
+// The kernels restored with, refined from the photo (calib/kernel_refinement.h). Refinement
+// never ends a job: where it fails the gyro's kernels stay, and a warning says why.
+nlohmann::json RefineRestorationField(const cv::Mat& blurred, const CameraMotion& motion,
+                                      const PhotoOptions& options, KernelField& restore_field,
+                                      std::vector<std::string>& warnings) {
+  try {
+    const KernelRefinementResult r = RefineKernelField(
+        blurred, motion, options.camera, options.exposure, restore_field, options.refinement);
+    restore_field = r.field;
+    return {{"tiles", r.summary.tiles},
+            {"refined", r.summary.refined},
+            {"regions", r.summary.regions},
+            {"weight_change", r.summary.weight_change},
+            {"mean_cost_change", r.summary.mean_cost_change}};
+  } catch (const std::bad_alloc&) {
+    throw;
+  } catch (const std::exception& e) {
+    warnings.push_back(std::string("refinement skipped (") + e.what() +
+                       "): restored with the gyro's kernels");
+    return {{"applied", false}, {"skipped", e.what()}};
+  }
+}
+
+// The guard's decision before restoring (guard/guard.h): a blur too small to restore, or a
+// log that does not explain the photo, leaves the input as it is. Returns the report's entry;
+// `restore` says whether to restore.
+nlohmann::json DecideGuard(const cv::Mat& blurred, const ImuLog& log, const PhotoOptions& options,
+                           const KernelField& field, StageTimer& timer, bool* restore) {
+  *restore = false;
+  if (GuardSkips(field, options.guard)) return SkippedReport(field, options.guard);
+  LogConsistency consistency;
+  if (options.guard.enabled && options.guard.check_log) {
+    timer.Start("guard");
+    consistency = CheckLogConsistency(blurred, log, options.camera, options.exposure,
+                                      options.gyro_bias_rad_s, options.guard.log);
+  }
+  if (consistency.measured && !consistency.consistent) return KeptInputReport(field, consistency);
+  *restore = true;
+  return DeblurredReport(field, consistency, options.guard);
+}
+
+struct Restoration {
+  nlohmann::json faces, low_light;  // the report's entries (null where not run)
+};
+
+// Restores `blurred` into result.latent: the deconvolution, then the faces (found in the
+// blurred photo while it restores, on the core the restoration leaves idle at times), then the
+// low-light denoising of what the deconvolution left.
+Restoration Restore(const cv::Mat& blurred, const KernelField& restore_field,
+                    const PhotoOptions& options, StageTimer& timer, PhotoResult& result) {
+  timer.Start("restore");
+  DeconvOptions deconv = options.deconv;
+  deconv.progress = options.progress;
+  std::future<std::vector<Face>> blurred_faces = std::async(std::launch::async, [&] {
+    return FacesNeeded(options.faces) ? DetectFaces(blurred, options.faces.detection)
+                                      : std::vector<Face>{};
+  });
+  DeconvResult restored = DeconvolveField(blurred, restore_field, deconv);
+  result.deconv = restored.summary;
+  result.latent = std::move(restored.latent);
+  Restoration r;
+  if (options.faces.enabled) {
+    timer.Start("faces");
+    FaceAdaptiveResult faces = AdaptFaces(blurred, result.latent, blurred_faces.get(),
+                                          restore_field, result.deconv.noise_sigma, options.faces);
+    result.latent = std::move(faces.latent);
+    r.faces = faces.Report();
+  }
+  timer.Start("low_light");
+  const LowLightResult low_light =
+      DenoiseResidual(result.latent, result.deconv.noise_sigma, options.low_light);
+  result.latent = low_light.latent;
+  r.low_light = {{"applied", low_light.applied},
+                 {"input_noise_sigma", result.deconv.noise_sigma},
+                 {"residual_noise_code_values", low_light.residual_noise},
+                 {"strength", low_light.strength}};
+  return r;
+}
+}  // namespace
+
 PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOptions& options) {
   Require(blurred.cols == options.camera.width && blurred.rows == options.camera.height,
           "photo size differs from the camera's (use CameraForImage)");
-  if (options.fuse_gyro_bias) {  // the bias from sensor fusion, then deblur with it
-    PhotoOptions fused = options;
-    fused.fuse_gyro_bias = false;
-    const int64_t start_imu_ns = options.exposure.start_ns - options.camera.time_offset_ns;
-    const OrientationTrack track = FuseOrientation(log, options.fusion);
-    fused.gyro_bias_rad_s = track.BiasAt(start_imu_ns);
-    PhotoResult result = DeblurPhoto(blurred, log, fused);
-    const Eigen::Vector3d& b = fused.gyro_bias_rad_s;
-    result.report["gyro_bias"] = {{"source", "sensor fusion (complementary filter)"},
-                                  {"rad_s", {b.x(), b.y(), b.z()}},
-                                  {"accelerometer_corrections", track.corrected_samples},
-                                  {"magnetometer", !log.mag_ut().empty()}};
-    return result;
-  }
+  if (options.fuse_gyro_bias) return DeblurFused(blurred, log, options);
   if (options.calibrate) return DeblurCalibrated(blurred, log, options);
   StageTimer timer;
   PhotoResult result;
@@ -275,75 +359,21 @@ PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOp
   ReportProgress(options.progress, "kernels", 1);
   result.warnings = log.Gaps();
   nlohmann::json refinement;
-  if (options.refine) {  // the kernels restored with, refined from the photo
-                         // (calib/kernel_refinement.h)
+  if (options.refine) {
     timer.Start("refinement");
-    try {
-      const KernelRefinementResult r = RefineKernelField(
-          blurred, motion, options.camera, options.exposure, restore_field, options.refinement);
-      restore_field = r.field;
-      refinement = {{"tiles", r.summary.tiles},
-                    {"refined", r.summary.refined},
-                    {"regions", r.summary.regions},
-                    {"weight_change", r.summary.weight_change},
-                    {"mean_cost_change", r.summary.mean_cost_change}};
-    } catch (const std::bad_alloc&) {
-      throw;
-    } catch (const std::exception& e) {  // refinement never ends a job: the gyro's kernels stay
-      refinement = {{"applied", false}, {"skipped", e.what()}};
-      result.warnings.push_back(std::string("refinement skipped (") + e.what() +
-                                "): restored with the gyro's kernels");
-    }
+    refinement = RefineRestorationField(blurred, motion, options, restore_field, result.warnings);
   }
-  // The guard decides before restoring (guard/guard.h): a blur too small to restore, or a log
-  // that does not explain the photo, leaves the input as it is.
-  nlohmann::json guard, faces_report, low_light_report;
-  LogConsistency consistency;
-  const bool skip = GuardSkips(result.field, options.guard);
-  if (!skip && options.guard.enabled && options.guard.check_log) {
-    timer.Start("guard");
-    consistency = CheckLogConsistency(blurred, log, options.camera, options.exposure,
-                                      options.gyro_bias_rad_s, options.guard.log);
-  }
-  if (skip) {
+  bool restore = false;
+  const nlohmann::json guard = DecideGuard(blurred, log, options, result.field, timer, &restore);
+  Restoration restoration;
+  if (restore)
+    restoration = Restore(blurred, restore_field, options, timer, result);
+  else
     result.latent = blurred.clone();
-    guard = SkippedReport(result.field, options.guard);
-  } else if (consistency.measured && !consistency.consistent) {
-    result.latent = blurred.clone();
-    guard = KeptInputReport(result.field, consistency);
-  } else {
-    timer.Start("restore");
-    DeconvOptions deconv = options.deconv;
-    deconv.progress = options.progress;
-    std::future<std::vector<Face>> blurred_faces = std::async(std::launch::async, [&] {
-      return FacesNeeded(options.faces) ? DetectFaces(blurred, options.faces.detection)
-                                        : std::vector<Face>{};
-    });
-    DeconvResult restored = DeconvolveField(blurred, restore_field, deconv);
-    result.deconv = restored.summary;
-    result.latent = std::move(restored.latent);
-    guard = DeblurredReport(result.field, consistency, options.guard);
-    if (options.faces.enabled) {
-      timer.Start("faces");
-      FaceAdaptiveResult faces =
-          AdaptFaces(blurred, result.latent, blurred_faces.get(), restore_field,
-                     result.deconv.noise_sigma, options.faces);
-      result.latent = std::move(faces.latent);
-      faces_report = faces.Report();
-    }
-    timer.Start("low_light");
-    const LowLightResult low_light =
-        DenoiseResidual(result.latent, result.deconv.noise_sigma, options.low_light);
-    result.latent = low_light.latent;
-    low_light_report = {{"applied", low_light.applied},
-                        {"input_noise_sigma", result.deconv.noise_sigma},
-                        {"residual_noise_code_values", low_light.residual_noise},
-                        {"strength", low_light.strength}};
-  }
   timer.Stop();
   const DeconvSummary& d = result.deconv;
   result.report = {{"kernels", DescribeKernelField(result.field)},
-                   {"method", guard["decision"] == "deblurred" ? MethodName(d.method) : "none"},
+                   {"method", restore ? MethodName(d.method) : "none"},
                    {"restore_grid", {restore_field.tiles_x(), restore_field.tiles_y()}},
                    {"parameters",
                     {{"noise_sigma", d.noise_sigma},
@@ -355,8 +385,8 @@ PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOp
                    {"warnings", result.warnings}};
   result.report["translation"] = DescribeTranslation(translation);
   if (options.refine) result.report["refinement"] = refinement;
-  if (!faces_report.is_null()) result.report["faces"] = faces_report;
-  if (!low_light_report.is_null()) result.report["low_light"] = low_light_report;
+  if (!restoration.faces.is_null()) result.report["faces"] = restoration.faces;
+  if (!restoration.low_light.is_null()) result.report["low_light"] = restoration.low_light;
   return result;
 }
 
