@@ -19,14 +19,15 @@ struct LogConsistencyOptions {
   // reported.
   std::vector<double> near_shifts_ms = {-80, -40, -20, -10, 10, 20, 40, 80};
   // Other moments of the same log: every far_step_ms from far_shift_ms to far_span_ms either
-  // side (those the log covers). 44 of them: a log of another moment beats all of them by chance
-  // about 1 time in 45 (docs/guard.md measured 8 such cases in 200 with the 8 moments of ±0.25 …
-  // ±2 s; 2 in 200 with these).
+  // side (those the log covers), 46 of them.
   double far_shift_ms = 250, far_span_ms = 3000, far_step_ms = 125;
   // The given offset is consistent unless another moment explains the photo better: its cost
   // must be at most the best other moment's plus this fraction of the median's distance above
-  // it (0: strictly the best).
-  double tolerance = 0;
+  // it. bench/log_check_bench on 55 right logs and 249 of other moments (docs/guard.md): 0
+  // rejected 5 right and accepted 5 wrong, 0.05 3 and 7, 0.1 2 and 13 (8 moments at 0.1, the
+  // rule before: 2 of 24 and 17 of 139). A right log refused costs a photo its whole gain, and
+  // photos outnumber the logs of other moments.
+  double tolerance = 0.1;
 
   // The offsets scored, ms: the near ones, then the far ones.
   std::vector<double> ShiftsMs() const;
