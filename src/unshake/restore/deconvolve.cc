@@ -175,6 +175,235 @@ void OpponentTransform(std::vector<cv::Mat>& ch, bool inverse) {
   }
 }
 
+// The automatic choices of one call, resolved for this image (the measured rules above).
+struct SolverSettings {
+  double hl_weight = 0;  // hl's data weight (1/λ)
+  double lambda = 0;     // λ of the quadratic priors
+  int cg_iterations = 0;
+  bool refill = false;  // hl refills the border data every step
+  int hl_steps = 0;
+};
+
+// The noise σ, the method, λ, the CG iterations and the hl steps: into `summary` and returned.
+SolverSettings ResolveSettings(const cv::Mat& blurred, const KernelField& field,
+                               const DeconvOptions& options, DeconvSummary& summary) {
+  SolverSettings set;
+  summary.noise_sigma =
+      options.noise_sigma >= 0 ? options.noise_sigma : EstimateNoiseSigma(blurred);
+  summary.method = options.method == DeconvMethod::kAuto ? ChooseMethod(field, summary.noise_sigma)
+                                                         : options.method;
+  const bool hl = summary.method == DeconvMethod::kHl;
+  set.hl_weight = options.regularization > 0 && hl
+                      ? 1.0 / options.regularization
+                      : AutoHyperLaplacianWeight(summary.noise_sigma, field);
+  set.lambda = options.regularization >= 0 && !hl
+                   ? options.regularization
+                   : AutoRegularization(hl ? DeconvMethod::kGauss : summary.method,
+                                        summary.noise_sigma, field);
+  summary.regularization = hl ? 1.0 / set.hl_weight : set.lambda;
+  const double pixels = static_cast<double>(field.width()) * field.height();
+  set.cg_iterations = options.cg_iterations >= 0 ? options.cg_iterations
+                      : pixels <= kRefillPixels  ? 8
+                      : pixels <= kFewCgPixels   ? 4
+                                                 : 2;
+  set.refill = options.hl_refill < 0 ? pixels <= kRefillPixels : options.hl_refill > 0;
+  // hl continuation steps (all ending at the same β): measured, refilling the border data
+  // needs the early steps (5 instead of 8 lose 0.2 dB on the issue-3 set), without refill 5
+  // steps from β = 22.6 match 8 from β = 1 (1080p: 32.82 vs 32.74 dB) at 5/8 of the FFTs.
+  set.hl_steps = hl ? (set.refill ? 8 : 5) : 0;
+  summary.iterations = options.iterations > 0 ? options.iterations : set.hl_steps;
+  return set;
+}
+
+// Clipped pixels: the brightest channel at or above the saturation level (a CV_8U mask).
+cv::Mat FindClipped(const cv::Mat& blurred, double saturation_level, DeconvSummary& summary) {
+  cv::Mat brightest = blurred.reshape(1, blurred.total());
+  cv::reduce(brightest, brightest, 1, cv::REDUCE_MAX);
+  cv::Mat clipped = brightest.reshape(1, blurred.rows) >= saturation_level;
+  summary.clipped_pixels = cv::countNonZero(clipped);
+  return clipped;
+}
+
+// Per-tile constants, shared by the tile's channels.
+struct TileConstants {
+  TileWindow win;
+  ComplexBuffer otf;
+  const PriorSpectra* prior = nullptr;
+  bool masked = false;  // solved with the masked (unknown-boundary) data term
+};
+
+// The tiled solve of one call: every tile's window solved per channel and blended into
+// `outputs`. Tiles are solved in chunks, in parallel over tiles × channels with no barrier
+// between neighbours; each window's result is kept and blended in afterwards in tile order, so
+// no two threads write one pixel and the output does not depend on the schedule.
+class TiledSolve {
+ public:
+  TiledSolve(const std::vector<cv::Mat>& channels, const cv::Mat& clipped, const KernelField& field,
+             const DeconvOptions& options, const SolverSettings& set, const DeconvSummary& summary)
+      : channels_(channels),
+        clipped_(clipped),
+        field_(field),
+        options_(options),
+        set_(set),
+        summary_(summary),
+        partition_(field),
+        nch_(static_cast<int>(channels.size())),
+        threads_(omp_get_max_threads()),
+        scratch_(threads_),
+        masks_(threads_),
+        stats_(field.size()),
+        masked_(field.size(), 0) {}
+
+  // Solves every tile into `outputs` (zeroed images of the frame's size, one per channel).
+  void Run(std::vector<cv::Mat>& outputs) {
+    constexpr int kChunkTiles = 48;
+    int done = 0;
+    for (int first = 0; first < field_.size(); first += kChunkTiles) {
+      std::vector<int> tiles;
+      for (int t = first; t < std::min(field_.size(), first + kChunkTiles); ++t) {
+        tiles.push_back(t);
+      }
+      const std::vector<TileConstants> constants = PrepareTiles(tiles);
+      SolveWindows(tiles, constants);
+      Blend(tiles, constants, outputs);
+      done += static_cast<int>(tiles.size());
+      ReportProgress(options_.progress, "restore", static_cast<double>(done) / field_.size());
+    }
+  }
+
+  // The window counts and the masked windows' worst CG statistics.
+  void Summarize(DeconvSummary& summary) const {
+    summary.windows = field_.size() * nch_;
+    for (int t = 0; t < field_.size(); ++t) {
+      if (!masked_[t]) continue;
+      summary.masked_windows += nch_;
+      summary.cg_iterations = std::max(summary.cg_iterations, stats_[t].cg_iterations);
+      summary.cg_residual = std::max(summary.cg_residual, stats_[t].cg_residual);
+    }
+  }
+
+ private:
+  // Each tile's window, kernel spectrum and prior, and whether it needs the masked solve.
+  std::vector<TileConstants> PrepareTiles(const std::vector<int>& tiles) const {
+    const cv::Rect frame(0, 0, field_.width(), field_.height());
+    std::vector<TileConstants> constants(tiles.size());
+    const int ntiles = static_cast<int>(tiles.size());
+#pragma omp parallel for schedule(dynamic) if (ntiles > 1)
+    for (int i = 0; i < ntiles; ++i) {
+      const int tx = tiles[i] % field_.tiles_x(), ty = tiles[i] / field_.tiles_x();
+      TileConstants& t = constants[i];
+      const cv::Mat& kernel = field_.kernel(tx, ty);
+      t.win = partition_.Window(tx, ty, kernel);
+      // Clipped pixels matter where their wrong data can blur into the tile's support; those
+      // further out in the margin only cost the expensive masked solve.
+      const cv::Rect reach =
+          cv::Rect(t.win.support.x - kernel.cols / 2, t.win.support.y - kernel.rows / 2,
+                   t.win.support.width + kernel.cols - 1, t.win.support.height + kernel.rows - 1) &
+          frame;
+      t.masked = options_.unknown_boundary &&
+                 ((t.win.window & frame) != t.win.window || cv::countNonZero(clipped_(reach)) > 0);
+      if (t.masked) t.win = partition_.Window(tx, ty, kernel, true);
+      const int rows = t.win.window.height, cols = t.win.window.width;
+      t.otf = KernelSpectrum(field_.kernel(tx, ty), rows, cols);
+      t.prior = &PriorSpectra::Get(rows, cols);
+    }
+    return constants;
+  }
+
+  // The solver's inputs for one channel of one tile.
+  WindowSetup Setup(const TileConstants& tc, int c, const RealFft2d& fft) const {
+    WindowSetup setup;
+    setup.fft = &fft;
+    setup.otf = &tc.otf;
+    setup.gradient_power = &tc.prior->gradient;
+    setup.curvature_power = &tc.prior->curvature;
+    const bool chroma = summary_.luma_chroma && c > 0;
+    // The chroma channels get a quadratic prior (rl could not take their negative values).
+    setup.method =
+        chroma && summary_.method != DeconvMethod::kWiener ? DeconvMethod::kGauss : summary_.method;
+    setup.regularization = set_.lambda * (chroma ? options_.chroma_regularization_scale : 1.0);
+    setup.hl_weight = set_.hl_weight;
+    setup.iterations = options_.iterations > 0 ? options_.iterations : set_.hl_steps;
+    setup.hl_alpha = options_.hl_alpha;
+    setup.cg_iterations = set_.cg_iterations;
+    setup.rl_tv = options_.rl_tv;
+    setup.hl_refill = set_.refill;
+    setup.hl_polish = options_.hl_polish;
+    setup.boundary_regularization_scale = options_.boundary_regularization_scale;
+    setup.rl_tv_weight = options_.rl_tv_weight;
+    return setup;
+  }
+
+  // Solves the windows of `tiles` × channels into results_ (item = tile index × nch + channel).
+  void SolveWindows(const std::vector<int>& tiles, const std::vector<TileConstants>& constants) {
+    const int items = static_cast<int>(tiles.size()) * nch_;
+    // Split single transforms across threads only when there are fewer items than threads
+    // and the windows are large: small multi-threaded FFTs are slower (and fragile under load).
+    const bool large = field_.width() * static_cast<double>(field_.height()) / field_.size() >= 1e6;
+    const int fft_threads = large ? std::max(1, threads_ / std::max(items, 1)) : 1;
+    while (static_cast<int>(results_.size()) < items) {
+      results_.push_back(std::make_unique<ScratchBuffer<float>>());
+    }
+#pragma omp parallel for schedule(dynamic) if (items > 1)
+    for (int item = 0; item < items; ++item) {
+      const int tile = tiles[item / nch_], c = item % nch_;
+      const int tx = tile % field_.tiles_x(), ty = tile / field_.tiles_x();
+      const cv::Mat& kernel = field_.kernel(tx, ty);
+      const TileConstants& tc = constants[item / nch_];
+      const TileWindow& win = tc.win;
+      const RealFft2d& fft = RealFft2d::Get(win.window.height, win.window.width, fft_threads);
+      WindowSetup setup = Setup(tc, c, fft);
+      const int thread = omp_get_thread_num();
+      WindowScratch& s = scratch_[thread];
+      const std::size_t npix = static_cast<std::size_t>(win.window.area());
+      s.Reserve(npix, fft.spectrum_size());
+      ScratchBuffer<float>& mask_buffer = masks_[thread];
+      mask_buffer.resize(npix);
+      float* mask = mask_buffer.data();
+      results_[item]->resize(npix);
+      float* data = results_[item]->data();
+      if (tc.masked) {
+        BuildMask(clipped_, win.window, std::max(kernel.cols / 2, win.taper),
+                  std::max(kernel.rows / 2, win.taper), mask);
+        setup.mask = mask;
+        masked_[tile] = 1;
+      }
+      ExtractReflected(channels_[c], win.window, data);
+      TaperToMean(data, win.window.height, win.window.width, win.taper);
+      const WindowStats st = SolveWindow(setup, data, s);
+      if (c == 0) stats_[tile] = st;
+    }
+  }
+
+  // Blends the chunk's window results into `outputs`, in tile order.
+  void Blend(const std::vector<int>& tiles, const std::vector<TileConstants>& constants,
+             std::vector<cv::Mat>& outputs) const {
+    const int ntiles = static_cast<int>(tiles.size());
+#pragma omp parallel for schedule(static) if (nch_ > 1)
+    for (int c = 0; c < nch_; ++c) {
+      for (int i = 0; i < ntiles; ++i) {
+        const int tx = tiles[i] % field_.tiles_x(), ty = tiles[i] / field_.tiles_x();
+        partition_.Accumulate(tx, ty, constants[i].win, results_[i * nch_ + c]->data(), outputs[c]);
+      }
+    }
+  }
+
+  const std::vector<cv::Mat>& channels_;
+  const cv::Mat& clipped_;
+  const KernelField& field_;
+  const DeconvOptions& options_;
+  const SolverSettings& set_;
+  const DeconvSummary& summary_;
+  const Partition partition_;
+  const int nch_;
+  const int threads_;
+  std::vector<WindowScratch> scratch_;
+  std::vector<ScratchBuffer<float>> masks_;
+  std::vector<WindowStats> stats_;
+  std::vector<char> masked_;
+  std::vector<std::unique_ptr<ScratchBuffer<float>>> results_;
+};
+
 }  // namespace
 
 DeconvResult DeconvolveField(const cv::Mat& blurred, const KernelField& field,
@@ -187,40 +416,8 @@ DeconvResult DeconvolveField(const cv::Mat& blurred, const KernelField& field,
   // NaN or infinity would spread through every FFT window (and past the windows' bounds).
   Require(cv::checkRange(blurred), "deconvolution: the image holds NaN or infinite values");
   DeconvSummary summary;
-  summary.noise_sigma =
-      options.noise_sigma >= 0 ? options.noise_sigma : EstimateNoiseSigma(blurred);
-  summary.method = options.method == DeconvMethod::kAuto ? ChooseMethod(field, summary.noise_sigma)
-                                                         : options.method;
-  const bool hl = summary.method == DeconvMethod::kHl;
-  const double hl_weight = options.regularization > 0 && hl
-                               ? 1.0 / options.regularization
-                               : AutoHyperLaplacianWeight(summary.noise_sigma, field);
-  const double lambda = options.regularization >= 0 && !hl
-                            ? options.regularization
-                            : AutoRegularization(hl ? DeconvMethod::kGauss : summary.method,
-                                                 summary.noise_sigma, field);
-  summary.regularization = hl ? 1.0 / hl_weight : lambda;
-  const double pixels = static_cast<double>(field.width()) * field.height();
-  const int cg_iterations = options.cg_iterations >= 0 ? options.cg_iterations
-                            : pixels <= kRefillPixels  ? 8
-                            : pixels <= kFewCgPixels   ? 4
-                                                       : 2;
-  const bool refill = options.hl_refill < 0 ? pixels <= kRefillPixels : options.hl_refill > 0;
-  // hl continuation steps (all ending at the same β): measured, refilling the border data
-  // needs the early steps (5 instead of 8 lose 0.2 dB on the issue-3 set), without refill 5
-  // steps from β = 22.6 match 8 from β = 1 (1080p: 32.82 vs 32.74 dB) at 5/8 of the FFTs.
-  const int hl_steps = hl ? (refill ? 8 : 5) : 0;
-  summary.iterations = options.iterations > 0 ? options.iterations : hl_steps;
-
-  // Clipped pixels: the brightest channel at or above the saturation level.
-  cv::Mat clipped;
-  {
-    cv::Mat brightest = blurred.reshape(1, blurred.total());
-    cv::reduce(brightest, brightest, 1, cv::REDUCE_MAX);
-    clipped = brightest.reshape(1, blurred.rows) >= options.saturation_level;
-    summary.clipped_pixels = cv::countNonZero(clipped);
-  }
-  const cv::Rect frame(0, 0, blurred.cols, blurred.rows);
+  const SolverSettings set = ResolveSettings(blurred, field, options, summary);
+  const cv::Mat clipped = FindClipped(blurred, options.saturation_level, summary);
 
   std::vector<cv::Mat> channels;
   cv::split(blurred, channels);
@@ -229,155 +426,18 @@ DeconvResult DeconvolveField(const cv::Mat& blurred, const KernelField& field,
   std::vector<cv::Mat> outputs(channels.size());
   for (auto& o : outputs) o = cv::Mat::zeros(blurred.size(), CV_32F);
 
-  const Partition partition(field);
-  const int nch = static_cast<int>(channels.size());
-  const int threads = omp_get_max_threads();
-  std::vector<WindowScratch> scratch(threads);
-  std::vector<ScratchBuffer<float>> masks(threads);
-  std::vector<WindowStats> stats(field.size());
-  std::vector<char> masked(field.size(), 0);
-  int done = 0;
-  // Tiles are solved in chunks, in parallel over tiles × channels with no barrier between
-  // neighbours; each window's result is kept and blended in afterwards in tile order, so no
-  // two threads write one pixel and the output does not depend on the schedule.
-  constexpr int kChunkTiles = 48;
-  std::vector<std::unique_ptr<ScratchBuffer<float>>> results;
-  for (int first = 0; first < field.size(); first += kChunkTiles) {
-    std::vector<int> tiles;
-    for (int t = first; t < std::min(field.size(), first + kChunkTiles); ++t) tiles.push_back(t);
-    const int items = static_cast<int>(tiles.size()) * nch;
-    // Split single transforms across threads only when there are fewer items than threads
-    // and the windows are large: small multi-threaded FFTs are slower (and fragile under load).
-    const bool large = field.width() * static_cast<double>(field.height()) / field.size() >= 1e6;
-    const int fft_threads = large ? std::max(1, threads / std::max(items, 1)) : 1;
-    // Per-tile constants, shared by the tile's channels.
-    struct TileConstants {
-      TileWindow win;
-      ComplexBuffer otf;
-      const PriorSpectra* prior = nullptr;
-      bool masked = false;  // solved with the masked (unknown-boundary) data term
-    };
-    std::vector<TileConstants> constants(tiles.size());
-    const int ntiles = static_cast<int>(tiles.size());
-    while (static_cast<int>(results.size()) < items) {
-      results.push_back(std::make_unique<ScratchBuffer<float>>());
-    }
-#pragma omp parallel for schedule(dynamic) if (ntiles > 1)
-    for (int i = 0; i < ntiles; ++i) {
-      const int tx = tiles[i] % field.tiles_x(), ty = tiles[i] / field.tiles_x();
-      TileConstants& t = constants[i];
-      const cv::Mat& kernel = field.kernel(tx, ty);
-      t.win = partition.Window(tx, ty, kernel);
-      // Clipped pixels matter where their wrong data can blur into the tile's support; those
-      // further out in the margin only cost the expensive masked solve.
-      const cv::Rect reach =
-          cv::Rect(t.win.support.x - kernel.cols / 2, t.win.support.y - kernel.rows / 2,
-                   t.win.support.width + kernel.cols - 1, t.win.support.height + kernel.rows - 1) &
-          frame;
-      t.masked = options.unknown_boundary &&
-                 ((t.win.window & frame) != t.win.window || cv::countNonZero(clipped(reach)) > 0);
-      if (t.masked) t.win = partition.Window(tx, ty, kernel, true);
-      const int rows = t.win.window.height, cols = t.win.window.width;
-      t.otf = KernelSpectrum(field.kernel(tx, ty), rows, cols);
-      t.prior = &PriorSpectra::Get(rows, cols);
-    }
-#pragma omp parallel for schedule(dynamic) if (items > 1)
-    for (int item = 0; item < items; ++item) {
-      const int tile = tiles[item / nch], c = item % nch;
-      const int tx = tile % field.tiles_x(), ty = tile / field.tiles_x();
-      const cv::Mat& kernel = field.kernel(tx, ty);
-      const TileConstants& tc = constants[item / nch];
-      const TileWindow& win = tc.win;
-      const RealFft2d& fft = RealFft2d::Get(win.window.height, win.window.width, fft_threads);
-      const ComplexBuffer& otf = tc.otf;
-      const RealBuffer& gradient = tc.prior->gradient;
-      const RealBuffer& curvature = tc.prior->curvature;
-      WindowSetup setup;
-      setup.fft = &fft;
-      setup.otf = &otf;
-      setup.gradient_power = &gradient;
-      setup.curvature_power = &curvature;
-      const bool chroma = summary.luma_chroma && c > 0;
-      // The chroma channels get a quadratic prior (rl could not take their negative values).
-      setup.method =
-          chroma && summary.method != DeconvMethod::kWiener ? DeconvMethod::kGauss : summary.method;
-      setup.regularization = lambda * (chroma ? options.chroma_regularization_scale : 1.0);
-      setup.hl_weight = hl_weight;
-      setup.iterations = options.iterations > 0 ? options.iterations : hl_steps;
-      setup.hl_alpha = options.hl_alpha;
-      setup.cg_iterations = cg_iterations;
-      setup.rl_tv = options.rl_tv;
-      setup.hl_refill = refill;
-      setup.hl_polish = options.hl_polish;
-      setup.boundary_regularization_scale = options.boundary_regularization_scale;
-      setup.rl_tv_weight = options.rl_tv_weight;
-      const int thread = omp_get_thread_num();
-      WindowScratch& s = scratch[thread];
-      const std::size_t npix = static_cast<std::size_t>(win.window.area());
-      s.Reserve(npix, fft.spectrum_size());
-      ScratchBuffer<float>& mask_buffer = masks[thread];
-      mask_buffer.resize(npix);
-      float* mask = mask_buffer.data();
-      results[item]->resize(npix);
-      float* data = results[item]->data();
-      if (tc.masked) {
-        BuildMask(clipped, win.window, std::max(kernel.cols / 2, win.taper),
-                  std::max(kernel.rows / 2, win.taper), mask);
-        setup.mask = mask;
-        masked[tile] = 1;
-      }
-      ExtractReflected(channels[c], win.window, data);
-      TaperToMean(data, win.window.height, win.window.width, win.taper);
-      const WindowStats st = SolveWindow(setup, data, s);
-      if (c == 0) stats[tile] = st;
-    }
-#pragma omp parallel for schedule(static) if (nch > 1)
-    for (int c = 0; c < nch; ++c) {
-      for (int i = 0; i < ntiles; ++i) {
-        const int tx = tiles[i] % field.tiles_x(), ty = tiles[i] / field.tiles_x();
-        partition.Accumulate(tx, ty, constants[i].win, results[i * nch + c]->data(), outputs[c]);
-      }
-    }
-    done += static_cast<int>(tiles.size());
-    ReportProgress(options.progress, "restore", static_cast<double>(done) / field.size());
-  }
-  summary.windows = field.size() * nch;
-  for (int t = 0; t < field.size(); ++t) {
-    if (!masked[t]) continue;
-    summary.masked_windows += nch;
-    summary.cg_iterations = std::max(summary.cg_iterations, stats[t].cg_iterations);
-    summary.cg_residual = std::max(summary.cg_residual, stats[t].cg_residual);
-  }
+  TiledSolve tiled(channels, clipped, field, options, set, summary);
+  tiled.Run(outputs);
+  tiled.Summarize(summary);
   // The exact forward model across tiles, warm-started from the blend (eff_solve.h).
   if (UseEffModel(options.forward_model, field, summary.method)) {
-    RefineOnEff(channels, clipped, field, options, lambda, hl_weight, summary, outputs);
+    RefineOnEff(channels, clipped, field, options, set.lambda, set.hl_weight, summary, outputs);
   }
   if (summary.luma_chroma) OpponentTransform(outputs, true);
   DeconvResult result;
   cv::merge(outputs, result.latent);
   result.summary = summary;
   return result;
-}
-
-DeconvResult Deconvolve(const cv::Mat& blurred, const cv::Mat& kernel,
-                        const DeconvOptions& options) {
-  // One window per channel leaves threads idle when the channels do not divide among them
-  // (3 on 2 cores: the third runs alone). A large image is split into side-by-side tiles of
-  // the same kernel so the windows share out evenly; the partition blends them seamlessly.
-  const int threads = omp_get_max_threads(), nch = blurred.channels();
-  int tiles = threads / std::gcd(threads, nch);
-  if (static_cast<double>(blurred.cols) * blurred.rows / tiles < 0.5e6 ||
-      blurred.cols / tiles < 4 * kernel.cols) {
-    tiles = 1;
-  }
-  if (tiles == 1) {
-    return DeconvolveField(blurred, KernelField::Uniform(blurred.cols, blurred.rows, kernel),
-                           options);
-  }
-  return DeconvolveField(
-      blurred,
-      KernelField(blurred.cols, blurred.rows, tiles, 1, std::vector<cv::Mat>(tiles, kernel)),
-      options);
 }
 
 }  // namespace unshake
