@@ -57,17 +57,12 @@ struct Candidate {
   double score;
 };
 
-}  // namespace
-
-PairDisplacement MatchFramePair(const cv::Mat& frame_a, const cv::Mat& frame_b,
-                                const TemplateMatchOptions& options) {
-  options.Validate();
-  Require(frame_a.size() == frame_b.size(), "template matching: frames differ in size");
-  const cv::Mat a = Gray(frame_a), b = Gray(frame_b);
+// The options.patches most textured of options.candidates random P×P patches of `a`, in the
+// middle of the frame and not overlapping each other much, most textured first.
+std::vector<Candidate> ChooseTexturedPatches(const cv::Mat& a,
+                                             const TemplateMatchOptions& options) {
   const int P = options.patch_size_px, W = a.cols, H = a.rows;
   const int r = options.vertical_search_px;
-  Require(W >= 2 * P && H >= P + 2 * r + 2, "template matching: frames too small for the patch");
-
   // Texture: summed Sobel gradient magnitude over each candidate, from an integral image.
   cv::Mat gx, gy, mag, integral;
   cv::Sobel(a, gx, CV_32F, 1, 0, 3);
@@ -100,103 +95,129 @@ PairDisplacement MatchFramePair(const cv::Mat& frame_a, const cv::Mat& frame_b,
     if (!near) chosen.push_back(c);
     if (static_cast<int>(chosen.size()) == options.patches) break;
   }
+  return chosen;
+}
 
-  PairDisplacement out;
-  const int max_shift = options.max_shift_px > 0 ? options.max_shift_px : W;
-  for (const Candidate& c : chosen) {
-    PatchMatch m;
-    m.origin_px = c.origin;
-    m.texture = c.score / (static_cast<double>(P) * P);
-    const cv::Mat templ = a(cv::Rect(c.origin.x, c.origin.y, P, P));
-    if (m.texture < options.min_texture) {
-      m.reason = "low texture";
-      out.matches.push_back(m);
-      continue;
+// Step 1 of a patch's match: the best horizontal shift along the template's rows of frame b.
+struct RowSearch {
+  int dx = 0;           // px, whole
+  double best_ncc = 0;  // its NCC
+  double second = -1;   // the best peak away from the main lobe (ambiguity)
+};
+
+RowSearch SearchAlongRows(const cv::Mat& b, const cv::Mat& templ, cv::Point origin, int max_shift) {
+  const int P = templ.cols, W = b.cols;
+  const int sx0 = std::max(0, origin.x - max_shift);
+  const int sx1 = std::min(W, origin.x + P + max_shift);
+  cv::Mat ncc_row;
+  cv::matchTemplate(b(cv::Rect(sx0, origin.y, sx1 - sx0, P)), templ, ncc_row, cv::TM_CCOEFF_NORMED);
+  RowSearch found;
+  cv::Point best;
+  cv::minMaxLoc(ncc_row, nullptr, &found.best_ncc, nullptr, &best);
+  // The best peak away from the main lobe measures ambiguity (repeated texture).
+  const float* row = ncc_row.ptr<float>(0);
+  for (int i = 1; i + 1 < ncc_row.cols; ++i) {
+    if (std::abs(i - best.x) <= P / 4) continue;
+    if (row[i] >= row[i - 1] && row[i] >= row[i + 1]) {
+      found.second = std::max(found.second, double(row[i]));
     }
-    // 1. Along the horizontal: the template's rows of frame b.
-    const int sx0 = std::max(0, c.origin.x - max_shift);
-    const int sx1 = std::min(W, c.origin.x + P + max_shift);
-    cv::Mat ncc_row;
-    cv::matchTemplate(b(cv::Rect(sx0, c.origin.y, sx1 - sx0, P)), templ, ncc_row,
-                      cv::TM_CCOEFF_NORMED);
-    cv::Point best;
-    double best_ncc = 0;
-    cv::minMaxLoc(ncc_row, nullptr, &best_ncc, nullptr, &best);
-    // The best peak away from the main lobe measures ambiguity (repeated texture).
-    double second = -1;
-    const float* row = ncc_row.ptr<float>(0);
-    for (int i = 1; i + 1 < ncc_row.cols; ++i) {
-      if (std::abs(i - best.x) <= P / 4) continue;
-      if (row[i] >= row[i - 1] && row[i] >= row[i + 1]) second = std::max(second, double(row[i]));
-    }
-    const int dx0 = sx0 + best.x - c.origin.x;
-    // 2. A local 2-D search around it.
-    const int lx0 = std::clamp(c.origin.x + dx0 - r, 0, W - P);
-    const int lx1 = std::clamp(c.origin.x + dx0 + r + P, lx0 + P, W);
-    const int ly0 = std::max(0, c.origin.y - r), ly1 = std::min(H, c.origin.y + P + r);
-    cv::Mat ncc;
-    cv::matchTemplate(b(cv::Rect(lx0, ly0, lx1 - lx0, ly1 - ly0)), templ, ncc,
-                      cv::TM_CCOEFF_NORMED);
-    cv::Point peak;
-    double peak_ncc = 0;
-    cv::minMaxLoc(ncc, nullptr, &peak_ncc, nullptr, &peak);
-    m.ncc = peak_ncc;
-    // Distinctiveness: how much further from a perfect match the runner-up is than the best
-    // (NCC values of blurred, smooth content crowd near 1, so a plain ratio of peaks cannot
-    // tell them apart). Repeated texture gives ≈ 1.
-    const double top = std::max(peak_ncc, best_ncc), eps = 0.01;
-    m.peak_ratio = (1 - std::max(second, -1.0) + eps) / (1 - top + eps);
-    // 3. Sub-pixel: a parabola through the peak and its neighbours, per axis.
-    double fx = 0, fy = 0;
-    if (peak.x > 0 && peak.x + 1 < ncc.cols) {
-      fx = ParabolaPeak(ncc.at<float>(peak.y, peak.x - 1), ncc.at<float>(peak),
-                        ncc.at<float>(peak.y, peak.x + 1));
-    }
-    if (peak.y > 0 && peak.y + 1 < ncc.rows) {
-      fy = ParabolaPeak(ncc.at<float>(peak.y - 1, peak.x), ncc.at<float>(peak),
-                        ncc.at<float>(peak.y + 1, peak.x));
-    }
-    m.displacement_px = {lx0 + peak.x + fx - c.origin.x, ly0 + peak.y + fy - c.origin.y};
-    if (peak_ncc < options.min_ncc) {
-      m.reason = "weak correlation";
-    } else if (m.peak_ratio < options.min_peak_ratio) {
-      m.reason = "ambiguous peak";
-    } else if (peak.x == 0 || peak.x + 1 == ncc.cols || peak.y == 0 || peak.y + 1 == ncc.rows) {
-      m.reason = "peak on the search border";
-    } else {
-      m.accepted = true;
-    }
-    // 4. Refinement by ECC alignment of the template (accurate to a few hundredths of a pixel).
-    if (m.accepted && options.refine) {
-      // A larger template than the search's, for precision: the patch grown by P/2 per side,
-      // kept where it (and its match) stay inside the frames.
-      const int g = P / 2;
-      const int dx = static_cast<int>(std::lround(m.displacement_px.x()));
-      const int dy = static_cast<int>(std::lround(m.displacement_px.y()));
-      const int x0 = std::max({0, c.origin.x - g, -dx + 2}),
-                y0 = std::max({0, c.origin.y - g, -dy + 2});
-      const int x1 = std::min({W, c.origin.x + P + g, W - dx - 2});
-      const int y1 = std::min({H, c.origin.y + P + g, H - dy - 2});
-      if (x1 - x0 >= P && y1 - y0 >= P) {
-        const cv::Mat big = a(cv::Rect(x0, y0, x1 - x0, y1 - y0));
-        cv::Mat warp = (cv::Mat_<float>(2, 3) << 1, 0, x0 + m.displacement_px.x(), 0, 1,
-                        y0 + m.displacement_px.y());
-        try {
-          cv::findTransformECC(big, b, warp, cv::MOTION_TRANSLATION,
-                               cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS,
-                                                options.refine_iterations, 1e-5),
-                               cv::noArray(), 1);
-          const Eigen::Vector2d refined(warp.at<float>(0, 2) - x0, warp.at<float>(1, 2) - y0);
-          // Keep the refinement only where it stayed near the NCC peak.
-          if ((refined - m.displacement_px).norm() < 1.5) m.displacement_px = refined;
-        } catch (const cv::Exception&) {
-          // ECC did not converge: keep the parabola fit.
-        }
-      }
-    }
-    out.matches.push_back(m);
   }
-  // The accepted matches that agree with the most others (within 1 px), averaged.
+  found.dx = sx0 + best.x - origin.x;
+  return found;
+}
+
+// Steps 2 and 3: a local 2-D search around the row search's shift, its peak to sub-pixel by a
+// parabola per axis, and the match's verdict (options' NCC, distinctiveness, border).
+void SearchLocally(const cv::Mat& b, const cv::Mat& templ, cv::Point origin, const RowSearch& row,
+                   const TemplateMatchOptions& options, PatchMatch& m) {
+  const int P = templ.cols, W = b.cols, H = b.rows;
+  const int r = options.vertical_search_px;
+  const int lx0 = std::clamp(origin.x + row.dx - r, 0, W - P);
+  const int lx1 = std::clamp(origin.x + row.dx + r + P, lx0 + P, W);
+  const int ly0 = std::max(0, origin.y - r), ly1 = std::min(H, origin.y + P + r);
+  cv::Mat ncc;
+  cv::matchTemplate(b(cv::Rect(lx0, ly0, lx1 - lx0, ly1 - ly0)), templ, ncc, cv::TM_CCOEFF_NORMED);
+  cv::Point peak;
+  double peak_ncc = 0;
+  cv::minMaxLoc(ncc, nullptr, &peak_ncc, nullptr, &peak);
+  m.ncc = peak_ncc;
+  // Distinctiveness: how much further from a perfect match the runner-up is than the best
+  // (NCC values of blurred, smooth content crowd near 1, so a plain ratio of peaks cannot
+  // tell them apart). Repeated texture gives ≈ 1.
+  const double top = std::max(peak_ncc, row.best_ncc), eps = 0.01;
+  m.peak_ratio = (1 - std::max(row.second, -1.0) + eps) / (1 - top + eps);
+  // 3. Sub-pixel: a parabola through the peak and its neighbours, per axis.
+  double fx = 0, fy = 0;
+  if (peak.x > 0 && peak.x + 1 < ncc.cols) {
+    fx = ParabolaPeak(ncc.at<float>(peak.y, peak.x - 1), ncc.at<float>(peak),
+                      ncc.at<float>(peak.y, peak.x + 1));
+  }
+  if (peak.y > 0 && peak.y + 1 < ncc.rows) {
+    fy = ParabolaPeak(ncc.at<float>(peak.y - 1, peak.x), ncc.at<float>(peak),
+                      ncc.at<float>(peak.y + 1, peak.x));
+  }
+  m.displacement_px = {lx0 + peak.x + fx - origin.x, ly0 + peak.y + fy - origin.y};
+  if (peak_ncc < options.min_ncc) {
+    m.reason = "weak correlation";
+  } else if (m.peak_ratio < options.min_peak_ratio) {
+    m.reason = "ambiguous peak";
+  } else if (peak.x == 0 || peak.x + 1 == ncc.cols || peak.y == 0 || peak.y + 1 == ncc.rows) {
+    m.reason = "peak on the search border";
+  } else {
+    m.accepted = true;
+  }
+}
+
+// Step 4: refinement by ECC alignment of the template (accurate to a few hundredths of a pixel).
+void RefineByEcc(const cv::Mat& a, const cv::Mat& b, cv::Point origin,
+                 const TemplateMatchOptions& options, PatchMatch& m) {
+  const int P = options.patch_size_px, W = a.cols, H = a.rows;
+  // A larger template than the search's, for precision: the patch grown by P/2 per side,
+  // kept where it (and its match) stay inside the frames.
+  const int g = P / 2;
+  const int dx = static_cast<int>(std::lround(m.displacement_px.x()));
+  const int dy = static_cast<int>(std::lround(m.displacement_px.y()));
+  const int x0 = std::max({0, origin.x - g, -dx + 2}), y0 = std::max({0, origin.y - g, -dy + 2});
+  const int x1 = std::min({W, origin.x + P + g, W - dx - 2});
+  const int y1 = std::min({H, origin.y + P + g, H - dy - 2});
+  if (x1 - x0 < P || y1 - y0 < P) return;
+  const cv::Mat big = a(cv::Rect(x0, y0, x1 - x0, y1 - y0));
+  cv::Mat warp =
+      (cv::Mat_<float>(2, 3) << 1, 0, x0 + m.displacement_px.x(), 0, 1, y0 + m.displacement_px.y());
+  try {
+    cv::findTransformECC(big, b, warp, cv::MOTION_TRANSLATION,
+                         cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS,
+                                          options.refine_iterations, 1e-5),
+                         cv::noArray(), 1);
+    const Eigen::Vector2d refined(warp.at<float>(0, 2) - x0, warp.at<float>(1, 2) - y0);
+    // Keep the refinement only where it stayed near the NCC peak.
+    if ((refined - m.displacement_px).norm() < 1.5) m.displacement_px = refined;
+  } catch (const cv::Exception&) {
+    // ECC did not converge: keep the parabola fit.
+  }
+}
+
+// One chosen patch of frame a found in frame b: texture gate, then steps 1 to 4.
+PatchMatch MatchPatch(const cv::Mat& a, const cv::Mat& b, const Candidate& c, int max_shift,
+                      const TemplateMatchOptions& options) {
+  const int P = options.patch_size_px;
+  PatchMatch m;
+  m.origin_px = c.origin;
+  m.texture = c.score / (static_cast<double>(P) * P);
+  if (m.texture < options.min_texture) {
+    m.reason = "low texture";
+    return m;
+  }
+  const cv::Mat templ = a(cv::Rect(c.origin.x, c.origin.y, P, P));
+  const RowSearch row = SearchAlongRows(b, templ, c.origin, max_shift);
+  SearchLocally(b, templ, c.origin, row, options, m);
+  if (m.accepted && options.refine) RefineByEcc(a, b, c.origin, options, m);
+  return m;
+}
+
+// The accepted matches that agree with the most others, averaged into out's displacement;
+// the accepted ones that disagree with it are rejected.
+void KeepConsensus(PairDisplacement& out) {
   std::vector<const PatchMatch*> accepted;
   for (const auto& m : out.matches) {
     if (m.accepted) accepted.push_back(&m);
@@ -233,6 +254,24 @@ PairDisplacement MatchFramePair(const cv::Mat& frame_a, const cv::Mat& frame_b,
   s << out.accepted << " of " << out.matches.size() << " patches agree on (" << best_mean.x()
     << ", " << best_mean.y() << ") px";
   out.summary = s.str();
+}
+
+}  // namespace
+
+PairDisplacement MatchFramePair(const cv::Mat& frame_a, const cv::Mat& frame_b,
+                                const TemplateMatchOptions& options) {
+  options.Validate();
+  Require(frame_a.size() == frame_b.size(), "template matching: frames differ in size");
+  const cv::Mat a = Gray(frame_a), b = Gray(frame_b);
+  const int P = options.patch_size_px, W = a.cols, H = a.rows;
+  const int r = options.vertical_search_px;
+  Require(W >= 2 * P && H >= P + 2 * r + 2, "template matching: frames too small for the patch");
+  PairDisplacement out;
+  const int max_shift = options.max_shift_px > 0 ? options.max_shift_px : W;
+  for (const Candidate& c : ChooseTexturedPatches(a, options)) {
+    out.matches.push_back(MatchPatch(a, b, c, max_shift, options));
+  }
+  KeepConsensus(out);
   return out;
 }
 
