@@ -226,6 +226,185 @@ Intrinsics ScanFocal(Intrinsics p, const std::vector<Match>& matches, double f_l
   return best;
 }
 
+// The pairs with at least options.min_matches matches (checked: they name existing photos and
+// the log covers them), counted into `s`; throws when fewer than options.min_pairs remain.
+std::vector<const PhotoPair*> UsablePairs(const std::vector<PhotoPair>& pairs,
+                                          const std::vector<int64_t>& times_ns, const ImuLog& log,
+                                          int64_t offset, const CameraCalibrationOptions& options,
+                                          CameraCalibrationSummary& s) {
+  const int n = static_cast<int>(times_ns.size());
+  std::vector<const PhotoPair*> used;
+  for (const PhotoPair& p : pairs) {
+    Require(
+        p.i >= 0 && p.i < n && p.j >= 0 && p.j < n && p.i != p.j && p.x_i.size() == p.x_j.size(),
+        "calibration: a photo pair names photos that do not exist or has unequal matches");
+    if (static_cast<int>(p.x_i.size()) >= options.min_matches) used.push_back(&p);
+  }
+  s.pairs_used = static_cast<int>(used.size());
+  Require(s.pairs_used >= options.min_pairs,
+          "calibration: only " + std::to_string(s.pairs_used) + " of " + std::to_string(s.pairs) +
+              " photo pairs have at least " + std::to_string(options.min_matches) +
+              " feature matches (need " + std::to_string(options.min_pairs) +
+              "): the photos must overlap and show texture");
+  for (const PhotoPair* p : used) {
+    const auto [a, b] = std::minmax(times_ns[p->i], times_ns[p->j]);
+    log.RequireCoverage(a - offset, b - offset);
+    s.matches += static_cast<int>(p->x_i.size());
+  }
+  return used;
+}
+
+// The pairs' rotation spread (RMS angle about the principal axes of their rotation vectors)
+// and largest rotation into `s`; throws unless the gyro turns about two axes: one axis leaves
+// the camera axes undetermined.
+void RequireRotationSpread(const std::vector<Eigen::Matrix3d>& imu_rotation,
+                           const CameraCalibrationOptions& options, CameraCalibrationSummary& s) {
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  for (const Eigen::Matrix3d& m : imu_rotation) {
+    const Eigen::AngleAxisd aa(m);
+    const Eigen::Vector3d v = aa.angle() * aa.axis();
+    scatter += v * v.transpose();
+    s.max_pair_rotation_deg = std::max(s.max_pair_rotation_deg, aa.angle() * 180 / M_PI);
+  }
+  scatter /= static_cast<double>(imu_rotation.size());
+  const Eigen::Vector3d spread =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter).eigenvalues();
+  for (int k = 0; k < 3; ++k)
+    s.rotation_spread_deg[k] = std::sqrt(std::max(0.0, spread[2 - k])) * 180 / M_PI;
+  char why[256];
+  std::snprintf(why, sizeof why,
+                "calibration: the gyro rotates too little between the photos (RMS %.2f and %.2f "
+                "deg about its two main axes; need %.2f about both): turn the camera about two "
+                "axes between shots",
+                s.rotation_spread_deg[0], s.rotation_spread_deg[1], options.min_rotation_deg);
+  Require(s.rotation_spread_deg[1] >= options.min_rotation_deg, why);
+}
+
+// What every fit of the call shares: the pairs, the photos' times, the fx range of the field of
+// view range, the starting intrinsics and the robust loss's scale.
+struct FitContext {
+  const std::vector<const PhotoPair*>& used;
+  const std::vector<int64_t>& times_ns;
+  const ImuLog& log;
+  const Camera& initial;
+  const CameraCalibrationOptions& options;
+  double scale = 0;           // px, the robust loss's
+  double f_lo = 0, f_hi = 0;  // px
+  Intrinsics start_p;
+  std::vector<Eigen::Matrix3d> permutations = SignedAxisPermutations();
+
+  FitContext(const std::vector<const PhotoPair*>& used_, const std::vector<int64_t>& times_ns_,
+             const ImuLog& log_, const Camera& initial_, const CameraCalibrationOptions& options_)
+      : used(used_), times_ns(times_ns_), log(log_), initial(initial_), options(options_) {
+    const double long_side = std::max(initial.width, initial.height);
+    scale = std::max(1.0, options.loss_scale * long_side);
+    auto fx_of_fov = [&](double fov_deg) {
+      return (initial.width / 2.0) / std::tan(fov_deg * M_PI / 360);
+    };
+    f_hi = fx_of_fov(options.min_fov_deg);
+    f_lo = fx_of_fov(options.max_fov_deg);
+    start_p = Intrinsics(f_lo, initial.fy / initial.fx, initial.cx, initial.cy);
+  }
+};
+
+// Coarse offset search: every offset of the grid in [o_lo, o_hi], every permutation, the fx
+// scan on a small sample; the median error curve into `s`. Returns the best offset and axes.
+std::pair<int64_t, const Eigen::Matrix3d*> ScanTimeOffset(const FitContext& fit, int64_t o_lo,
+                                                          int64_t o_hi, int64_t offset,
+                                                          CameraCalibrationSummary& s) {
+  const CameraCalibrationOptions& options = fit.options;
+  MatchSet coarse(fit.used, 1000);
+  int64_t best_offset = offset;
+  double best_median = INFINITY;
+  const Eigen::Matrix3d* best_axes = &fit.permutations[0];
+  for (int64_t o = o_lo; o <= o_hi; o += options.time_offset_step_ns) {
+    const std::vector<Eigen::Matrix3d> rot = GyroRotations(fit.log, fit.used, fit.times_ns, o);
+    double offset_median = INFINITY;
+    for (const Eigen::Matrix3d& a : fit.permutations) {
+      coarse.SetAxes(a, rot);
+      double median;
+      ScanFocal(fit.start_p, coarse.sample, fit.f_lo, fit.f_hi, options.fov_steps / 2, &median);
+      offset_median = std::min(offset_median, median);
+      if (median < best_median) best_median = median, best_offset = o, best_axes = &a;
+    }
+    s.time_offset_curve.emplace_back(o * 1e-9, offset_median);
+  }
+  return {best_offset, best_axes};
+}
+
+// Fine offset search: golden section over one grid step either side of the coarse best, fx
+// refined by Ceres at each offset (the cost is Ceres's final cost).
+int64_t PolishTimeOffset(const FitContext& fit, int64_t o_lo, int64_t o_hi, int64_t best_offset,
+                         const Eigen::Matrix3d& best_axes) {
+  const CameraCalibrationOptions& options = fit.options;
+  MatchSet fine(fit.used, 3000);
+  auto cost = [&](double o) {
+    fine.SetAxes(best_axes, GyroRotations(fit.log, fit.used, fit.times_ns, std::llround(o)));
+    double median, c = 0;
+    Intrinsics p =
+        ScanFocal(fit.start_p, fine.sample, fit.f_lo, fit.f_hi, options.fov_steps, &median);
+    Refine(p, fine.all, fit.scale, fit.f_lo, fit.f_hi, fit.initial.width, fit.initial.height,
+           options, &c);
+    return c;
+  };
+  double a = std::max<double>(o_lo, best_offset - options.time_offset_step_ns);
+  double b = std::min<double>(o_hi, best_offset + options.time_offset_step_ns);
+  const double g = (std::sqrt(5.0) - 1) / 2;
+  double c = b - g * (b - a), d = a + g * (b - a), fc = cost(c), fd = cost(d);
+  while (b - a > 2e5) {  // 0.2 ms
+    if (fc < fd) {
+      b = d, d = c, fd = fc, c = b - g * (b - a), fc = cost(c);
+    } else {
+      a = c, c = d, fc = fd, d = a + g * (b - a), fd = cost(d);
+    }
+  }
+  return std::llround((a + b) / 2);
+}
+
+// The time offset that best explains the matches, searched around `offset` where the log covers
+// every photo (coarse grid, then golden section); checked to cover every used pair.
+int64_t FitTimeOffset(const FitContext& fit, int64_t offset, CameraCalibrationSummary& s) {
+  const CameraCalibrationOptions& options = fit.options;
+  // Offsets where the log covers every photo, within the range around the given one.
+  const auto [t_lo, t_hi] = std::minmax_element(fit.times_ns.begin(), fit.times_ns.end());
+  const int64_t o_lo = std::max(offset - options.time_offset_range_ns, *t_hi - fit.log.end_ns());
+  const int64_t o_hi = std::min(offset + options.time_offset_range_ns, *t_lo - fit.log.begin_ns());
+  const auto [coarse_offset, axes] = ScanTimeOffset(fit, o_lo, o_hi, offset, s);
+  const int64_t best_offset = PolishTimeOffset(fit, o_lo, o_hi, coarse_offset, *axes);
+  for (const PhotoPair* p : fit.used) {
+    const auto [ta, tb] = std::minmax(fit.times_ns[p->i], fit.times_ns[p->j]);
+    fit.log.RequireCoverage(ta - best_offset, tb - best_offset);
+  }
+  return best_offset;
+}
+
+// The intrinsics fitted with axes `a` (fx scan, then Ceres) and their errors on all matches.
+AxisCandidate FitAxes(const FitContext& fit, const Eigen::Matrix3d& a,
+                      const std::vector<Eigen::Matrix3d>& imu_rotation, MatchSet& set) {
+  set.SetAxes(a, imu_rotation);
+  double median;
+  Intrinsics best =
+      ScanFocal(fit.start_p, set.sample, fit.f_lo, fit.f_hi, fit.options.fov_steps, &median);
+  AxisCandidate c;
+  c.cam_from_imu = a;
+  c.iterations = Refine(best, set.all, fit.scale, fit.f_lo, fit.f_hi, fit.initial.width,
+                        fit.initial.height, fit.options);
+  const std::vector<double> errors = Errors(best, set.all);
+  c.median_error_px = Median(errors);
+  double sum = 0;
+  int inliers = 0;
+  for (double e : errors) {
+    if (e < 3 * fit.scale) sum += e * e, ++inliers;
+  }
+  c.inlier_fraction = inliers / static_cast<double>(errors.size());
+  c.rms_inlier_error_px = inliers ? std::sqrt(sum / inliers) : 0;
+  c.fx = best[0];
+  c.fy = best[0] * best[1];
+  c.cx = best[2];
+  c.cy = best[3];
+  return c;
+}
+
 }  // namespace
 
 CameraCalibrationResult CalibrateCamera(const std::vector<PhotoPair>& pairs,
@@ -249,126 +428,20 @@ CameraCalibrationResult CalibrateCamera(const std::vector<PhotoPair>& pairs,
   CameraCalibrationSummary& s = result.summary;
   s.photos = n;
   s.pairs = static_cast<int>(pairs.size());
-  std::vector<const PhotoPair*> used;
-  for (const PhotoPair& p : pairs) {
-    Require(
-        p.i >= 0 && p.i < n && p.j >= 0 && p.j < n && p.i != p.j && p.x_i.size() == p.x_j.size(),
-        "calibration: a photo pair names photos that do not exist or has unequal matches");
-    if (static_cast<int>(p.x_i.size()) >= options.min_matches) used.push_back(&p);
-  }
-  s.pairs_used = static_cast<int>(used.size());
-  Require(s.pairs_used >= options.min_pairs,
-          "calibration: only " + std::to_string(s.pairs_used) + " of " + std::to_string(s.pairs) +
-              " photo pairs have at least " + std::to_string(options.min_matches) +
-              " feature matches (need " + std::to_string(options.min_pairs) +
-              "): the photos must overlap and show texture");
-  for (const PhotoPair* p : used) {
-    const auto [a, b] = std::minmax(times_ns[p->i], times_ns[p->j]);
-    log.RequireCoverage(a - offset, b - offset);
-    s.matches += static_cast<int>(p->x_i.size());
-  }
+  const std::vector<const PhotoPair*> used = UsablePairs(pairs, times_ns, log, offset, options, s);
   std::vector<Eigen::Matrix3d> imu_rotation = GyroRotations(log, used, times_ns, offset);
-  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
-  for (const Eigen::Matrix3d& m : imu_rotation) {
-    const Eigen::AngleAxisd aa(m);
-    const Eigen::Vector3d v = aa.angle() * aa.axis();
-    scatter += v * v.transpose();
-    s.max_pair_rotation_deg = std::max(s.max_pair_rotation_deg, aa.angle() * 180 / M_PI);
-  }
-  scatter /= static_cast<double>(used.size());
-  const Eigen::Vector3d spread =
-      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter).eigenvalues();
-  for (int k = 0; k < 3; ++k)
-    s.rotation_spread_deg[k] = std::sqrt(std::max(0.0, spread[2 - k])) * 180 / M_PI;
-  char why[256];
-  std::snprintf(why, sizeof why,
-                "calibration: the gyro rotates too little between the photos (RMS %.2f and %.2f "
-                "deg about its two main axes; need %.2f about both): turn the camera about two "
-                "axes between shots",
-                s.rotation_spread_deg[0], s.rotation_spread_deg[1], options.min_rotation_deg);
-  Require(s.rotation_spread_deg[1] >= options.min_rotation_deg, why);
+  RequireRotationSpread(imu_rotation, options, s);
 
-  const double long_side = std::max(initial.width, initial.height);
-  const double scale = std::max(1.0, options.loss_scale * long_side);
-  auto fx_of_fov = [&](double fov_deg) {
-    return (initial.width / 2.0) / std::tan(fov_deg * M_PI / 360);
-  };
-  const double f_hi = fx_of_fov(options.min_fov_deg), f_lo = fx_of_fov(options.max_fov_deg);
-  const Intrinsics start_p(f_lo, initial.fy / initial.fx, initial.cx, initial.cy);
-  const std::vector<Eigen::Matrix3d> permutations = SignedAxisPermutations();
-
+  const FitContext fit(used, times_ns, log, initial, options);
   int64_t best_offset = offset;
   if (options.fit_time_offset) {
-    // Offsets where the log covers every photo, within the range around the given one.
-    const auto [t_lo, t_hi] = std::minmax_element(times_ns.begin(), times_ns.end());
-    const int64_t o_lo = std::max(offset - options.time_offset_range_ns, *t_hi - log.end_ns());
-    const int64_t o_hi = std::min(offset + options.time_offset_range_ns, *t_lo - log.begin_ns());
-    // Coarse: every offset of the grid, every permutation, the fx scan on a small sample.
-    MatchSet coarse(used, 1000);
-    double best_median = INFINITY;
-    const Eigen::Matrix3d* best_axes = &permutations[0];
-    for (int64_t o = o_lo; o <= o_hi; o += options.time_offset_step_ns) {
-      const std::vector<Eigen::Matrix3d> rot = GyroRotations(log, used, times_ns, o);
-      double offset_median = INFINITY;
-      for (const Eigen::Matrix3d& a : permutations) {
-        coarse.SetAxes(a, rot);
-        double median;
-        ScanFocal(start_p, coarse.sample, f_lo, f_hi, options.fov_steps / 2, &median);
-        offset_median = std::min(offset_median, median);
-        if (median < best_median) best_median = median, best_offset = o, best_axes = &a;
-      }
-      s.time_offset_curve.emplace_back(o * 1e-9, offset_median);
-    }
-    // Fine: golden section over one grid step either side, fx refined by Ceres at each offset.
-    MatchSet fine(used, 3000);
-    auto cost = [&](double o) {
-      fine.SetAxes(*best_axes, GyroRotations(log, used, times_ns, std::llround(o)));
-      double median, c = 0;
-      Intrinsics p = ScanFocal(start_p, fine.sample, f_lo, f_hi, options.fov_steps, &median);
-      Refine(p, fine.all, scale, f_lo, f_hi, initial.width, initial.height, options, &c);
-      return c;
-    };
-    double a = std::max<double>(o_lo, best_offset - options.time_offset_step_ns);
-    double b = std::min<double>(o_hi, best_offset + options.time_offset_step_ns);
-    const double g = (std::sqrt(5.0) - 1) / 2;
-    double c = b - g * (b - a), d = a + g * (b - a), fc = cost(c), fd = cost(d);
-    while (b - a > 2e5) {  // 0.2 ms
-      if (fc < fd) {
-        b = d, d = c, fd = fc, c = b - g * (b - a), fc = cost(c);
-      } else {
-        a = c, c = d, fc = fd, d = a + g * (b - a), fd = cost(d);
-      }
-    }
-    best_offset = std::llround((a + b) / 2);
-    for (const PhotoPair* p : used) {
-      const auto [ta, tb] = std::minmax(times_ns[p->i], times_ns[p->j]);
-      log.RequireCoverage(ta - best_offset, tb - best_offset);
-    }
+    best_offset = FitTimeOffset(fit, offset, s);
     imu_rotation = GyroRotations(log, used, times_ns, best_offset);
   }
-
+  // Every axis permutation fitted; the best (smallest median error) first.
   MatchSet set(used, 3000);
-  for (const Eigen::Matrix3d& a : permutations) {
-    set.SetAxes(a, imu_rotation);
-    double median;
-    Intrinsics best = ScanFocal(start_p, set.sample, f_lo, f_hi, options.fov_steps, &median);
-    AxisCandidate c;
-    c.cam_from_imu = a;
-    c.iterations = Refine(best, set.all, scale, f_lo, f_hi, initial.width, initial.height, options);
-    const std::vector<double> errors = Errors(best, set.all);
-    c.median_error_px = Median(errors);
-    double sum = 0;
-    int inliers = 0;
-    for (double e : errors) {
-      if (e < 3 * scale) sum += e * e, ++inliers;
-    }
-    c.inlier_fraction = inliers / static_cast<double>(errors.size());
-    c.rms_inlier_error_px = inliers ? std::sqrt(sum / inliers) : 0;
-    c.fx = best[0];
-    c.fy = best[0] * best[1];
-    c.cx = best[2];
-    c.cy = best[3];
-    s.candidates.push_back(c);
+  for (const Eigen::Matrix3d& a : fit.permutations) {
+    s.candidates.push_back(FitAxes(fit, a, imu_rotation, set));
   }
   std::sort(s.candidates.begin(), s.candidates.end(),
             [](const AxisCandidate& x, const AxisCandidate& y) {
