@@ -186,73 +186,75 @@ YawTrial SearchYaw(const Context& ctx, int k, double predicted_deg) {
 
 nlohmann::json Vec(const Eigen::Vector2d& v) { return {v.x(), v.y()}; }
 
-}  // namespace
-
-SequenceResult DeblurSequence(const std::vector<cv::Mat>& frames, const SequenceOptions& options) {
-  options.Validate();
-  Require(frames.size() >= 2, "sequence: need at least two frames");
-  for (const cv::Mat& f : frames) {
-    Require(f.type() == CV_32FC1 || f.type() == CV_32FC3, "sequence: frames must be CV_32FC1/3");
-    Require(f.size() == frames[0].size() && f.type() == frames[0].type(),
-            "sequence: all frames must have one size and channel count");
-  }
-  StageTimer timer;
-  SequenceResult result;
-  Context ctx{&frames, &options, frames[0].size(),
-              options.focal_px > 0 ? options.focal_px : frames[0].cols, 0.0};
+// One noise level for the sequence: the given one, or the median of the frames' estimates.
+double SequenceNoiseSigma(const std::vector<cv::Mat>& frames, const SequenceOptions& options) {
+  if (options.deblur.noise_sigma >= 0) return options.deblur.noise_sigma;
   const int n = static_cast<int>(frames.size());
+  std::vector<double> s;
+  for (const cv::Mat& f : frames) s.push_back(EstimateNoiseSigma(f));
+  std::nth_element(s.begin(), s.begin() + n / 2, s.end());
+  return s[n / 2];
+}
 
-  timer.Start("noise");
-  if (options.deblur.noise_sigma >= 0) {
-    ctx.noise_sigma = options.deblur.noise_sigma;
-  } else {  // one level for the sequence: the median of the frames' estimates
-    std::vector<double> s;
-    for (const cv::Mat& f : frames) s.push_back(EstimateNoiseSigma(f));
-    std::nth_element(s.begin(), s.begin() + n / 2, s.end());
-    ctx.noise_sigma = s[n / 2];
+// Yaw per frame and the per-frame displacement in the rectified view.
+struct FrameMotion {
+  std::vector<double> yaw_deg;
+  std::vector<Eigen::Vector2d> u_px;
+};
+
+// YawMode::kAuto: each frame's yaw searched around the constant-angular-velocity prediction,
+// and the sequence's velocity the median of the frames' displacements (robust to a bad pair).
+FrameMotion TrackYaw(const Context& ctx, VelocityEstimate& velocity) {
+  const SequenceOptions& options = *ctx.options;
+  const int n = static_cast<int>(ctx.frames->size());
+  FrameMotion motion{std::vector<double>(n, options.yaw_deg), std::vector<Eigen::Vector2d>(n)};
+  std::vector<double>& yaw = motion.yaw_deg;
+  for (int k = 0; k < n; ++k) {
+    // Constant angular velocity from the two previous choices.
+    double predicted = options.yaw_deg;
+    if (k >= 2)
+      predicted = 2 * yaw[k - 1] - yaw[k - 2];
+    else if (k == 1)
+      predicted = yaw[0];
+    const YawTrial t = SearchYaw(ctx, k, predicted);
+    yaw[k] = t.yaw_deg;
+    motion.u_px[k] = t.u;
+    ReportProgress(options.progress, "motion", (k + 1.0) / n);
   }
-
-  // Yaw per frame and the per-frame displacement in the rectified view.
-  std::vector<double> yaw(n, options.yaw_deg);
-  std::vector<Eigen::Vector2d> u(n);
-  timer.Start("motion");
-  if (options.yaw_mode == YawMode::kAuto) {
-    for (int k = 0; k < n; ++k) {
-      // Constant angular velocity from the two previous choices.
-      double predicted = options.yaw_deg;
-      if (k >= 2)
-        predicted = 2 * yaw[k - 1] - yaw[k - 2];
-      else if (k == 1)
-        predicted = yaw[0];
-      const YawTrial t = SearchYaw(ctx, k, predicted);
-      yaw[k] = t.yaw_deg;
-      u[k] = t.u;
-      ReportProgress(options.progress, "motion", (k + 1.0) / n);
-    }
-    // The sequence's velocity: the median of the frames' (robust to a bad pair).
-    std::vector<double> ux, uy;
-    for (const auto& v : u) {
-      ux.push_back(v.x());
-      uy.push_back(v.y());
-    }
-    std::nth_element(ux.begin(), ux.begin() + n / 2, ux.end());
-    std::nth_element(uy.begin(), uy.begin() + n / 2, uy.end());
-    result.velocity.displacement_per_frame_px = {ux[n / 2], uy[n / 2]};
-    result.velocity.velocity_px_s =
-        result.velocity.displacement_per_frame_px / options.frame_interval_s;
-    result.velocity.summary = "per-frame matches in the rectified views (yaw auto)";
-  } else {
-    std::vector<cv::Mat> rect;
-    for (const cv::Mat& f : frames) rect.push_back(Rectify(f, options.yaw_deg, ctx));
-    result.velocity = EstimateSequenceVelocity(rect, options.frame_interval_s, options.velocity);
-    std::fill(u.begin(), u.end(), result.velocity.displacement_per_frame_px);
+  std::vector<double> ux, uy;
+  for (const auto& v : motion.u_px) {
+    ux.push_back(v.x());
+    uy.push_back(v.y());
   }
+  std::nth_element(ux.begin(), ux.begin() + n / 2, ux.end());
+  std::nth_element(uy.begin(), uy.begin() + n / 2, uy.end());
+  velocity.displacement_per_frame_px = {ux[n / 2], uy[n / 2]};
+  velocity.velocity_px_s = velocity.displacement_per_frame_px / options.frame_interval_s;
+  velocity.summary = "per-frame matches in the rectified views (yaw auto)";
+  return motion;
+}
 
-  timer.Start("kernel");
-  result.kernel = LinearKernel(result.velocity.velocity_px_s, options.shutter);
-  result.blur_length_px = LinearBlurLengthPx(result.velocity.velocity_px_s, options.shutter);
+// YawMode::kFixed: one yaw, and the constant velocity fitted to the rectified frames' pairs.
+FrameMotion FixedYawMotion(const Context& ctx, VelocityEstimate& velocity) {
+  const SequenceOptions& options = *ctx.options;
+  const int n = static_cast<int>(ctx.frames->size());
+  FrameMotion motion{std::vector<double>(n, options.yaw_deg), std::vector<Eigen::Vector2d>(n)};
+  std::vector<cv::Mat> rect;
+  for (const cv::Mat& f : *ctx.frames) rect.push_back(Rectify(f, options.yaw_deg, ctx));
+  velocity = EstimateSequenceVelocity(rect, options.frame_interval_s, options.velocity);
+  std::fill(motion.u_px.begin(), motion.u_px.end(), velocity.displacement_per_frame_px);
+  return motion;
+}
 
-  timer.Start("restore");
+// Every frame deblurred on its canvas (borders filled from its neighbours) and seen by the
+// camera again, into result.deblurred and result.frames. With a fixed yaw every frame shares one
+// deblurrer and one set of rectified frames; with yaw auto each frame has its own.
+void RestoreFrames(const Context& ctx, const FrameMotion& motion, SequenceResult& result) {
+  const std::vector<cv::Mat>& frames = *ctx.frames;
+  const SequenceOptions& options = *ctx.options;
+  const int n = static_cast<int>(frames.size());
+  const std::vector<double>& yaw = motion.yaw_deg;
+  const std::vector<Eigen::Vector2d>& u = motion.u_px;
   LinearDeblurOptions dopt = options.deblur;
   dopt.noise_sigma = ctx.noise_sigma;
   const bool uniform = options.yaw_mode == YawMode::kFixed;
@@ -293,16 +295,13 @@ SequenceResult DeblurSequence(const std::vector<cv::Mat>& frames, const Sequence
     fr.gradient_energy = GradientEnergy(result.deblurred[k]);
     ReportProgress(options.progress, "restore", (k + 1.0) / n);
   }
-  timer.Stop();
-  result.seconds = timer.seconds();
+}
 
-  std::ostringstream s;
-  s << n << " frames, " << result.velocity.summary << "; " << options.shutter.Describe()
-    << ", blur " << result.blur_length_px << " px";
-  result.summary = s.str();
-
-  nlohmann::json& j = result.report;
-  j["frames"] = n;
+// The JSON report of a finished sequence (docs/robot.md's fields).
+nlohmann::json SequenceReport(const SequenceResult& result, const Context& ctx) {
+  const SequenceOptions& options = *ctx.options;
+  nlohmann::json j;
+  j["frames"] = static_cast<int>(ctx.frames->size());
   j["frame_interval_s"] = options.frame_interval_s;
   j["velocity_px_s"] = Vec(result.velocity.velocity_px_s);
   j["displacement_per_frame_px"] = Vec(result.velocity.displacement_per_frame_px);
@@ -342,6 +341,44 @@ SequenceResult DeblurSequence(const std::vector<cv::Mat>& frames, const Sequence
   j["per_frame"] = per_frame;
   j["seconds"] = result.seconds;
   j["summary"] = result.summary;
+  return j;
+}
+
+}  // namespace
+
+SequenceResult DeblurSequence(const std::vector<cv::Mat>& frames, const SequenceOptions& options) {
+  options.Validate();
+  Require(frames.size() >= 2, "sequence: need at least two frames");
+  for (const cv::Mat& f : frames) {
+    Require(f.type() == CV_32FC1 || f.type() == CV_32FC3, "sequence: frames must be CV_32FC1/3");
+    Require(f.size() == frames[0].size() && f.type() == frames[0].type(),
+            "sequence: all frames must have one size and channel count");
+  }
+  StageTimer timer;
+  SequenceResult result;
+  Context ctx{&frames, &options, frames[0].size(),
+              options.focal_px > 0 ? options.focal_px : frames[0].cols, 0.0};
+  const int n = static_cast<int>(frames.size());
+
+  timer.Start("noise");
+  ctx.noise_sigma = SequenceNoiseSigma(frames, options);
+  timer.Start("motion");
+  const FrameMotion motion = options.yaw_mode == YawMode::kAuto
+                                 ? TrackYaw(ctx, result.velocity)
+                                 : FixedYawMotion(ctx, result.velocity);
+  timer.Start("kernel");
+  result.kernel = LinearKernel(result.velocity.velocity_px_s, options.shutter);
+  result.blur_length_px = LinearBlurLengthPx(result.velocity.velocity_px_s, options.shutter);
+  timer.Start("restore");
+  RestoreFrames(ctx, motion, result);
+  timer.Stop();
+  result.seconds = timer.seconds();
+
+  std::ostringstream s;
+  s << n << " frames, " << result.velocity.summary << "; " << options.shutter.Describe()
+    << ", blur " << result.blur_length_px << " px";
+  result.summary = s.str();
+  result.report = SequenceReport(result, ctx);
   return result;
 }
 
