@@ -440,4 +440,25 @@ DeconvResult DeconvolveField(const cv::Mat& blurred, const KernelField& field,
   return result;
 }
 
+DeconvResult Deconvolve(const cv::Mat& blurred, const cv::Mat& kernel,
+                        const DeconvOptions& options) {
+  // One window per channel leaves threads idle when the channels do not divide among them
+  // (3 on 2 cores: the third runs alone). A large image is split into side-by-side tiles of
+  // the same kernel so the windows share out evenly; the partition blends them seamlessly.
+  const int threads = omp_get_max_threads(), nch = blurred.channels();
+  int tiles = threads / std::gcd(threads, nch);
+  if (static_cast<double>(blurred.cols) * blurred.rows / tiles < 0.5e6 ||
+      blurred.cols / tiles < 4 * kernel.cols) {
+    tiles = 1;
+  }
+  if (tiles == 1) {
+    return DeconvolveField(blurred, KernelField::Uniform(blurred.cols, blurred.rows, kernel),
+                           options);
+  }
+  return DeconvolveField(
+      blurred,
+      KernelField(blurred.cols, blurred.rows, tiles, 1, std::vector<cv::Mat>(tiles, kernel)),
+      options);
+}
+
 }  // namespace unshake
