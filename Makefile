@@ -10,7 +10,7 @@ DEBIAN_PACKAGES := cmake g++ make pkg-config libopencv-dev libopencv-contrib-dev
   pybind11-dev python3-dev python3-numpy python3-pytest
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: deps build test demo bench format clean
+.PHONY: deps build test lint demo bench format clean
 
 deps:
 	@missing=$$(for p in $(DEBIAN_PACKAGES); do \
@@ -27,6 +27,10 @@ build: deps
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+# What CI checks before the tests: the layering (docs/architecture.md).
+lint: deps
+	python3 tools/layer_check.py
 
 demo: build
 	./demo/run.sh $(BUILD)/src/unshake/exe/unshake

@@ -1,1 +1,2 @@
-unshake_add_stage(guard DEPS unshake_calib)
+unshake_add_stage(guard DEPS unshake_util unshake_image unshake_sensor unshake_kernel
+                  unshake_calib)

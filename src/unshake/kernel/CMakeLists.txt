@@ -1,1 +1,1 @@
-unshake_add_stage(kernel DEPS unshake_motion TEST_DEPS opencv_calib3d)
+unshake_add_stage(kernel DEPS unshake_util unshake_image unshake_sensor unshake_motion TEST_DEPS opencv_calib3d)

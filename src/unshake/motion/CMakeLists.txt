@@ -1,1 +1,1 @@
-unshake_add_stage(motion DEPS unshake_sensor opencv_video TEST_DEPS opencv_imgcodecs)
+unshake_add_stage(motion DEPS unshake_util unshake_sensor opencv_video TEST_DEPS opencv_imgcodecs)

@@ -1,1 +1,1 @@
-unshake_add_stage(restore DEPS unshake_kernel opencv_photo)
+unshake_add_stage(restore DEPS unshake_util unshake_image unshake_kernel opencv_photo)

@@ -1,2 +1,2 @@
-unshake_add_stage(sensor DEPS unshake_image Eigen3::Eigen nlohmann_json::nlohmann_json
+unshake_add_stage(sensor DEPS unshake_util Eigen3::Eigen nlohmann_json::nlohmann_json
                   TEST_DEPS opencv_calib3d)

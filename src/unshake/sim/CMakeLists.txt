@@ -1,1 +1,2 @@
-unshake_add_stage(sim DEPS unshake_restore)
+unshake_add_stage(sim DEPS unshake_util unshake_image unshake_sensor unshake_motion unshake_kernel
+                  TEST_DEPS unshake_restore)
