@@ -7,10 +7,13 @@ DEBIAN_PACKAGES := cmake g++ make pkg-config libopencv-dev libopencv-contrib-dev
   libpng-dev libjpeg-dev libtiff-dev libdeflate-dev libexiv2-dev libdlib-dev \
   libavformat-dev libavcodec-dev libswscale-dev libavutil-dev \
   tesseract-ocr tesseract-ocr-eng \
-  pybind11-dev python3-dev python3-numpy python3-pytest
+  pybind11-dev python3-dev python3-numpy python3-pytest clang-format
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
 .PHONY: deps build test lint demo bench format clean
+
+# The C++ sources CI checks and `make format` rewrites.
+CXX_SOURCES = find src tests bench python -name '*.h' -o -name '*.cc'
 
 deps:
 	@missing=$$(for p in $(DEBIAN_PACKAGES); do \
@@ -28,8 +31,9 @@ build: deps
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
-# What CI checks before the tests: the layering (docs/architecture.md).
+# What CI checks before the tests: the format (.clang-format) and the layering (docs/architecture.md).
 lint: deps
+	$(CXX_SOURCES) | xargs clang-format --dry-run -Werror
 	python3 tools/layer_check.py
 
 demo: build
@@ -39,7 +43,7 @@ bench: build
 	./bench/run_all.sh $(BUILD)
 
 format:
-	find src tests bench -name '*.h' -o -name '*.cc' | xargs clang-format -i
+	$(CXX_SOURCES) | xargs clang-format -i
 
 clean:
 	rm -rf $(BUILD) demo/out
