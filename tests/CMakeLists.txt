@@ -13,3 +13,8 @@ target_compile_definitions(unshake_e2e_test PRIVATE UNSHAKE_VERSION="${PROJECT_V
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME layer_check
          COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/tools/layer_check.py ${PROJECT_SOURCE_DIR})
+
+# Every function over ~80 lines has its reason in docs/architecture.md ("Long functions").
+add_test(NAME long_functions
+         COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/tools/long_functions.py --check
+                 ${PROJECT_SOURCE_DIR}/src)
