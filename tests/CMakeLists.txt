@@ -18,3 +18,8 @@ add_test(NAME layer_check
 add_test(NAME long_functions
          COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/tools/long_functions.py --check
                  ${PROJECT_SOURCE_DIR}/src)
+
+# The shared data folder: skipped (loudly) when it is missing, failed if UNSHAKE_DATA_REQUIRED=1.
+add_test(NAME data_folder COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/data_folder.sh)
+set_tests_properties(data_folder PROPERTIES SKIP_RETURN_CODE 77
+                     ENVIRONMENT "UNSHAKE_DATA_DEFAULT=${UNSHAKE_DATA_DIR}")
