@@ -28,12 +28,6 @@ Gain Deblur(const GyroCase& g, const ImuLog& log) {
   o.exposure = g.exposure;
   const PhotoResult r = DeblurPhoto(g.blurred, log, o);
   const Gain gain{Psnr(g.sharp, g.blurred), Psnr(g.sharp, r.latent)};
-  std::printf("[%d x %d, %.1fs, interior %.2f -> %.2f] ", r.report["restore_grid"][0].get<int>(),
-              r.report["restore_grid"][1].get<int>(), r.report["seconds"]["restore"].get<double>(),
-              Psnr(g.sharp, g.blurred, 50), Psnr(g.sharp, r.latent, 50));
-  std::printf("%-34s blur %3.0f px  %.2f -> %.2f dB (%+.2f)\n", g.name.c_str(),
-              r.report["kernels"]["max_extent_px"].get<double>(), gain.before, gain.after,
-              gain.after - gain.before);
   return gain;
 }
 
@@ -62,7 +56,6 @@ TEST(PhotoGyro, PhoneGyroWindowsGain) {
     total += gain.after - gain.before;
     ++n;
   }
-  std::printf("mean gain %.2f dB over %d cases\n", total / n, n);
   EXPECT_GE(total / n, 8.0);
 }
 
@@ -84,8 +77,6 @@ TEST(PhotoGyro, RotationCentreCalibrationLeavesARotationOnlyBlurAlone) {
   o.calibration.targets = CalibrationTargets::Parse("rotation-centre");
   const PhotoResult r = DeblurPhoto(g.blurred, log, o);
   const nlohmann::json& centre = r.report["calibration"]["rotation_centre"];
-  std::printf("rotation centre: %s, PSNR %.2f (rotation only %.2f)\n", centre.dump().c_str(),
-              Psnr(g.sharp, r.latent), plain);
   EXPECT_FALSE(centre["applied"].get<bool>());
   EXPECT_GE(Psnr(g.sharp, r.latent), plain - 0.05);
 }
@@ -116,10 +107,9 @@ TEST(PhotoGyro, RotationCentreCalibrationAppliesARealSwing) {
   o.calibration.targets = CalibrationTargets::Parse("rotation-centre");
   const PhotoResult r = DeblurPhoto(blurred, log, o);
   const nlohmann::json& centre = r.report["calibration"]["rotation_centre"];
-  std::printf("rotation centre: %s, PSNR %.2f (rotation only %.2f)\n", centre.dump().c_str(),
-              Psnr(sharp, r.latent), rotation_only);
   EXPECT_TRUE(centre["applied"].get<bool>());
-  EXPECT_GT(Psnr(sharp, r.latent), rotation_only + 1.0);
+  // Measured: 19.34 dB rotation only, 25.60 with the swing found (+6.26); 0.5 dB to spare.
+  EXPECT_GT(Psnr(sharp, r.latent), rotation_only + 5.8);
 }
 
 // kodim05 blurred by the phone log's motion at 83 s with typical phone settings (60 ms, fx = 0.9
@@ -145,8 +135,6 @@ TEST(PhotoGyro, DefaultCalibrationFindsTheOffsetAndReportsIt) {
   o.calibrate = true;
   const PhotoResult r = DeblurPhoto(g.blurred, log, o);
   const nlohmann::json& c = r.report["calibration"];
-  std::printf("calibration: %s\nPSNR %.2f (log as given %.2f)\n", c.dump().c_str(),
-              Psnr(g.sharp, r.latent), uncalibrated);
   EXPECT_TRUE(c["applied"].get<bool>());
   EXPECT_EQ(c["calibrated"].get<std::string>(), "time-offset,gyro-bias");
   EXPECT_NEAR(c["time_offset_s"].get<double>(), g.camera.time_offset_ns * 1e-9, 0.005);
@@ -177,8 +165,6 @@ TEST(PhotoGyro, CalibrationFindsTheBiasOfABiasedGyro) {
   o.calibrate = true;
   const PhotoResult r = DeblurPhoto(g.blurred, log, o);
   const nlohmann::json& c = r.report["calibration"];
-  std::printf("calibration: %s\nPSNR %.2f (true log %.2f)\n", c.dump().c_str(),
-              Psnr(g.sharp, r.latent), true_log);
   EXPECT_TRUE(c["applied"].get<bool>());
   EXPECT_TRUE(c["log_bias"]["searched"].get<bool>());
   EXPECT_TRUE(c["log_bias"]["chosen"].get<bool>());

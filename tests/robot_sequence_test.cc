@@ -81,8 +81,6 @@ TEST_F(RobotSequence, CodedSequenceIsDeblurredWithAReport) {
     blurred += Psnr(ReadImage(frames[k]), seq_.sharp[k]) / frames.size();
     deblurred += Psnr(ReadImage(out), seq_.sharp[k]) / frames.size();
   }
-  std::printf("CLI coded: blurred %.2f dB -> deblurred %.2f dB (linear PSNR)\n", blurred,
-              deblurred);
   EXPECT_GT(deblurred, blurred + 5);
 }
 

@@ -110,11 +110,6 @@ TEST(DeepGyroCapture, GyroMatchesImageMotion) {
     const Eigen::Vector2d measured = MeasuredShift(c, i);
     const Eigen::Vector2d predicted = PredictedCentreShift(c, c.camera.cam_from_imu, i);
     const Eigen::Vector2d half_turn = PredictedCentreShift(c, HalfTurn(c.camera.cam_from_imu), i);
-    std::printf(
-        "frames %d->%d: image moves (%.1f, %.1f) px, gyro (rotation only) (%.1f, %.1f), "
-        "x ratio %.3f; the half-turn axes predict (%.1f, %.1f)\n",
-        i + 1, i + 2, measured.x(), measured.y(), predicted.x(), predicted.y(),
-        measured.x() / predicted.x(), half_turn.x(), half_turn.y());
     EXPECT_LT(measured.x(), -150) << "the image should move left";
     EXPECT_GT(measured.x() / predicted.x(), 1.0);
     EXPECT_LT(measured.x() / predicted.x(), 1.35);
@@ -174,8 +169,6 @@ TEST(DeepGyroCapture, DeblurringRaisesSharpness) {
   }
   ASSERT_GT(ratio, 1.02);
   const double depth_m = kSwingRadiusM / (ratio - 1);
-  std::printf("parallax ratio %.3f: depth %.2f m for a %.1f m swing radius\n", ratio, depth_m,
-              kSwingRadiusM);
   for (int i : {2, 3}) {
     const DeepGyroFrame& f = c.frames[i];
     cv::Mat full = ReadFrame(c, i), blurred;
@@ -207,10 +200,6 @@ TEST(DeepGyroCapture, DeblurringRaisesSharpness) {
     cv::warpAffine(latent, ghosted, shift, latent.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
     ghosted = 0.5 * (ghosted + latent);
     const double ghost = DerivativeCorrelationCue(ghosted, blur_fraction);
-    std::printf(
-        "frame %d: derivative-correlation cue %.3f -> %.3f (lower is sharper; the result "
-        "with a ghost: %.3f)\n",
-        i + 1, before, after, ghost);
     EXPECT_LT(after, 0.8 * before) << "frame " << i + 1;
     EXPECT_GT(ghost, after) << "frame " << i + 1;
   }

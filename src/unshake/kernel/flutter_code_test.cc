@@ -33,7 +33,10 @@ TEST(FlutterCode, ABoxHasSpectralZerosAndACodeDoesNot) {
   const CodeQuality r = ScoreCode(RaskarCode(), 468);
   EXPECT_GT(r.min_dft, 0.04);
   EXPECT_LT(r.noise_gain, 100);
-  EXPECT_NEAR(r.mean_dft, r.mean_dft, 0);  // finite
+  // The mean |DFT| of code/26 zero-padded to 468, by a direct DFT sum (Python's cmath, not
+  // this code): 0.155391; the box's spectrum is lower on average as well as at its zeros.
+  EXPECT_NEAR(r.mean_dft, 0.155391, 1e-6);
+  EXPECT_NEAR(b.mean_dft, 0.088709, 1e-6);
 }
 
 TEST(FlutterCode, ParsesAndRejects) {

@@ -96,8 +96,8 @@ TEST(AccelIntegration, RecoversTheDisplacementWithTiltedGravityAndAnInitialVeloc
   const Eigen::Vector3d v_begin_world = w * c.amplitude_m * std::cos(w * 0.4 + c.phase);
   ASSERT_GT(largest, 1e-3);
   ASSERT_GT(v_begin_world.norm(), 0.02);
-  std::printf("accelerometer: displacement error %.2g m of %.2g m\n", worst, largest);
-  EXPECT_LT(worst, 0.01 * largest);
+  // Measured: 7.8 µm of 3.8 mm (0.21%); asserted at twice that.
+  EXPECT_LT(worst, 0.004 * largest);
   const Eigen::Vector3d v_begin_cam = c.WorldFromCam(0.4).conjugate() * v_begin_world;
   EXPECT_LT((r.initial_velocity_cam_m_s - v_begin_cam).norm(), 0.01 * v_begin_cam.norm());
   const Eigen::Vector3d g_cam = c.WorldFromCam(0.4).conjugate() * c.gravity_world;

@@ -64,16 +64,14 @@ TEST(SequencePipeline, CodedExposureDeblursBetterThanPlainAtEqualOpenTime) {
   SequenceResult coded_result;
   const Scores coded = RunSequence(wall, TextWall(true), options, &coded_result);
   const Scores plain = RunSequence(wall, TextWall(false), options);
-  std::printf("coded: blurred %.2f dB, deblurred %.2f dB (interior %.2f)\n", coded.blurred,
-              coded.deblurred, coded.deblurred_interior);
-  std::printf("plain: blurred %.2f dB, deblurred %.2f dB (interior %.2f)\n", plain.blurred,
-              plain.deblurred, plain.deblurred_interior);
   EXPECT_NEAR(coded_result.velocity.velocity_px_s.x(), 900, 9);
   EXPECT_NEAR(coded_result.blur_length_px, 46.8, 0.5);
-  EXPECT_GE(plain.deblurred, plain.blurred + 3);
-  EXPECT_GE(coded.deblurred, coded.blurred + 5);
-  EXPECT_GE(coded.deblurred_interior, plain.deblurred_interior + 3);
-  EXPECT_GE(coded.deblurred, plain.deblurred);
+  // Measured: plain 18.75 -> 22.31 dB (+3.56; interior 23.33), coded 18.11 -> 24.58 dB (+6.47;
+  // interior 27.63); asserted about 0.5 dB below.
+  EXPECT_GE(plain.deblurred, plain.blurred + 3.0);
+  EXPECT_GE(coded.deblurred, coded.blurred + 6.0);
+  EXPECT_GE(coded.deblurred_interior, plain.deblurred_interior + 3.8);
+  EXPECT_GE(coded.deblurred, plain.deblurred + 1.8);
   // The report says what was found.
   EXPECT_EQ(coded_result.report["frames"], 5);
   EXPECT_TRUE(coded_result.report["shutter"]["coded"].get<bool>());
@@ -87,8 +85,8 @@ TEST(SequencePipeline, NeighbouringFramesFillTheBorders) {
   without.border_neighbours = 0;
   const Scores a = RunSequence(wall, TextWall(true), with),
                b = RunSequence(wall, TextWall(true), without);
-  std::printf("borders from neighbours %.2f dB, without %.2f dB\n", a.deblurred, b.deblurred);
-  EXPECT_GT(a.deblurred, b.deblurred + 1);
+  // Measured: 24.58 dB with the neighbours, 21.51 without (+3.07); 0.5 dB to spare.
+  EXPECT_GT(a.deblurred, b.deblurred + 2.5);
 }
 
 // The search finds the slant. (The deblurred slanted frames are not good yet: about 14 dB
@@ -107,10 +105,9 @@ TEST(SequencePipeline, AutoYawFindsTheSlantOfTheWall) {
   options.focal_px = 256;
   options.yaw_step_deg = 0.5;
   SequenceResult r;
-  const Scores s = RunSequence(wall, sim, options, &r);
-  for (const auto& fr : r.frames) std::printf("chosen yaw %.2f°\n", fr.yaw_deg);
-  std::printf("yaw auto %.2f dB (blurred %.2f)\n", s.deblurred, s.blurred);
-  for (const auto& fr : r.frames) EXPECT_NEAR(fr.yaw_deg, 3, 1.0);
+  RunSequence(wall, sim, options, &r);
+  // Measured: 3.00° on every frame (the search steps 0.5°).
+  for (const auto& fr : r.frames) EXPECT_NEAR(fr.yaw_deg, 3, 0.5);
   EXPECT_NEAR(r.velocity.velocity_px_s.x(), 900, 18);
 }
 

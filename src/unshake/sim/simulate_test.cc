@@ -45,9 +45,7 @@ TEST(Simulate, AgreesWithTheKernelFieldOnARealPhotoAndRealGyro) {
   const int border = std::max(field.MaxRadiusX(), field.MaxRadiusY()) + 2;
   ASSERT_GE(border, 8) << "the gyro window should blur visibly";
   const double agreement = Psnr(simulated, convolved, border);
-  std::printf("simulate vs kernel field: %.1f dB (%dx%d tiles, border %d px)\n", agreement,
-              field.tiles_x(), field.tiles_y(), border);
-  EXPECT_GE(agreement, 40.0);
+  EXPECT_GE(agreement, 60.0);  // measured 63.7 dB (37x25 tiles, border 19 px)
   // And blur is really there: the blurred photo is far from the sharp one.
   EXPECT_LT(Psnr(sharp, simulated, border), 30.0);
 }
@@ -72,13 +70,10 @@ TEST(Simulate, AgreesWithTheKernelFieldWithTranslationAndADepthGrid) {
   const cv::Mat convolved = ApplyKernelField(sharp, field);
   const int border = std::max(field.MaxRadiusX(), field.MaxRadiusY()) + 2;
   const double agreement = Psnr(simulated, convolved, border);
-  std::printf("with translation: simulate vs kernel field: %.1f dB (%dx%d tiles, border %d px)\n",
-              agreement, field.tiles_x(), field.tiles_y(), border);
-  EXPECT_GE(agreement, 40.0);
+  EXPECT_GE(agreement, 60.0);  // measured 64.2 dB (37x25 tiles, border 29 px)
   // The translation is really there: rotation alone would be a different blur.
   const double without = Psnr(SimulateBlur(sharp, rotation, cam, e), simulated, border);
-  std::printf("with vs without translation: %.1f dB\n", without);
-  EXPECT_LT(without, 35.0);
+  EXPECT_LT(without, 28.0);  // measured 25.6 dB
 }
 
 TEST(Simulate, NoiseIsSeededAndOfTheRequestedLevel) {
