@@ -1,7 +1,8 @@
 // Robot side camera: inter-frame velocity and deconvolution of one 640x480 frame (target:
 // <= 10 ms on one core for velocity + deconvolution), plus the evaluation helpers that
 // bench/robot_eval.sh uses:
-//   robot_bench --write-sequences=DIR   simulated wall sequences (sharp, plain, coded) as PNGs
+//   robot_bench --write-sequences=DIR [--walls=PATH:SCALE,...]
+//                                       simulated wall sequences (sharp, plain, coded) as PNGs
 //   robot_bench --sift A.png B.png      SIFT matches and RANSAC inliers between two frames
 // Without those flags it runs the benchmarks (OMP_NUM_THREADS=1 for one core).
 #include <benchmark/benchmark.h>
@@ -112,15 +113,32 @@ void BM_RobotDeblurBorderAwareGray(benchmark::State& state) {
 }
 BENCHMARK(BM_RobotDeblurBorderAwareGray)->Arg(20)->Arg(80)->Unit(benchmark::kMillisecond);
 
-int WriteSequences(const std::filesystem::path& dir) {
-  for (const char* name : {"text_01", "text_02", "text_03"}) {
-    const cv::Mat wall =
-        ReadImage(std::string(UNSHAKE_DATA_DIR) + "/lai2016/sharp_text/" + name + ".png");
+// `walls`: "PATH:SCALE" items, comma-separated (empty: the three lai2016 text walls); each
+// wall's sequences go to DIR/<file stem>/{sharp,plain,coded}.
+int WriteSequences(const std::filesystem::path& dir, const std::string& walls) {
+  std::vector<std::pair<std::string, double>> list;
+  const std::string lai = std::string(UNSHAKE_DATA_DIR) + "/lai2016/sharp_text/";
+  // text_02 and text_03 are smaller photos: scaled to give a 640x480 sequence too.
+  if (walls.empty())
+    list = {{lai + "text_01.png", 2.0}, {lai + "text_02.png", 2.4}, {lai + "text_03.png", 2.4}};
+  for (std::size_t at = 0; at < walls.size();) {
+    const std::size_t end = std::min(walls.find(',', at), walls.size());
+    const std::string item = walls.substr(at, end - at);
+    const std::size_t colon = item.rfind(':');
+    if (colon == std::string::npos) {
+      std::fprintf(stderr, "--walls: expected PATH:SCALE, got %s\n", item.c_str());
+      return 2;
+    }
+    list.emplace_back(item.substr(0, colon), std::stod(item.substr(colon + 1)));
+    at = end + 1;
+  }
+  for (const auto& [path, scale] : list) {
+    const cv::Mat wall = ReadImage(path);
+    const std::string name = std::filesystem::path(path).stem().string();
     for (const bool coded : {false, true}) {
       WallSequenceOptions o = JudgedLike(coded, 6);
       o.seed = coded ? 2 : 1;
-      // text_02 and text_03 are smaller photos: scale them to give a 640x480 sequence too.
-      o.wall_scale = std::string(name) == "text_01" ? 2.0 : 2.4;
+      o.wall_scale = scale;
       const WallSequence s = SimulateWallSequence(wall, o);
       const std::filesystem::path sub = dir / name / (coded ? "coded" : "plain");
       std::filesystem::create_directories(sub);
@@ -176,8 +194,14 @@ int Sift(const char* a_path, const char* b_path) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc >= 2 && std::strncmp(argv[1], "--write-sequences=", 18) == 0)
-    return WriteSequences(argv[1] + 18);
+  if (argc >= 2 && std::strncmp(argv[1], "--write-sequences=", 18) == 0) {
+    const bool walls = argc == 3 && std::strncmp(argv[2], "--walls=", 8) == 0;
+    if (argc > 2 && !walls) {
+      std::fprintf(stderr, "usage: robot_bench --write-sequences=DIR [--walls=PATH:SCALE,...]\n");
+      return 2;
+    }
+    return WriteSequences(argv[1] + 18, walls ? argv[2] + 8 : "");
+  }
   if (argc == 4 && std::strcmp(argv[1], "--sift") == 0) return Sift(argv[2], argv[3]);
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();

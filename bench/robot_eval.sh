@@ -1,32 +1,69 @@
 #!/bin/bash
-# Robot side-camera evaluation (docs/robot.md): simulated 640x480 sequences of the three
-# lai2016 text walls at 900 px/s, 30 fps, plain 26 ms vs Raskar's 52-chop code at 1 ms chops;
-# deblurred by `unshake sequence`; scored by PSNR (8-bit sRGB files), tesseract OCR against
-# what tesseract reads on the sharp frames, and SIFT inliers between consecutive frames.
-# usage: bench/robot_eval.sh [BUILD_DIR] [OUT_DIR]     (needs tesseract, python3 with numpy+PIL)
+# Robot side-camera evaluation (docs/robot.md): simulated 640x480 sequences of text walls at
+# 900 px/s, 30 fps, plain 26 ms vs Raskar's 52-chop code at 1 ms chops; deblurred by
+# `unshake sequence`; scored by PSNR (8-bit sRGB files), tesseract OCR against what tesseract
+# reads on the sharp frames, and SIFT inliers between consecutive frames.
+# usage: bench/robot_eval.sh [BUILD_DIR] [OUT_DIR] [options] [-- unshake sequence flags]
+#   --walls=PATH:SCALE,...  the walls (default: the three lai2016 text walls, x2, x2.4, x2.4)
+#   --shutters=plain,coded  which sequences to deblur and score (default both)
+#   --tag=NAME              deblurred frames go to <shutter>_deblurred<NAME>
+#   --reuse                 keep OUT_DIR's sequences and their OCR (compare decoders on them)
+#   --no-sift               skip the SIFT inlier counts
+# Needs tesseract and python3 with numpy and PIL (Debian: python3-numpy python3-pil).
 set -euo pipefail
-B=${1:-build}
-O=${2:-/tmp/unshake_robot_eval}
+B=build
+O=/tmp/unshake_robot_eval
+WALLS="" SHUTTERS="plain coded" TAG="" REUSE=0 SIFT=1
+positional=0
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --walls=*) WALLS=${1#--walls=} ;;
+    --shutters=*) SHUTTERS=${1#--shutters=}; SHUTTERS=${SHUTTERS//,/ } ;;
+    --tag=*) TAG=${1#--tag=} ;;
+    --reuse) REUSE=1 ;;
+    --no-sift) SIFT=0 ;;
+    --) shift; break ;;
+    -*) echo "robot_eval.sh: unknown option $1" >&2; exit 2 ;;
+    *) if [ $positional = 0 ]; then B=$1; else O=$1; fi; positional=$((positional + 1)) ;;
+  esac
+  shift
+done
 PY=${PYTHON:-/usr/bin/python3}
-rm -rf "$O"
-"$B/bench/robot_bench" --write-sequences="$O"
-for t in text_01 text_02 text_03; do
-  for m in plain coded; do
+if [ $REUSE = 0 ] || [ ! -d "$O" ]; then
+  rm -rf "$O"
+  if [ -n "$WALLS" ]; then
+    "$B/bench/robot_bench" --write-sequences="$O" --walls="$WALLS"
+  else
+    "$B/bench/robot_bench" --write-sequences="$O"
+  fi
+fi
+mapfile -t names < <(cd "$O" && ls -d */ | tr -d /)
+for t in "${names[@]}"; do
+  for m in $SHUTTERS; do
     if [ $m = plain ]; then shutter="--exposure 0.026"; else shutter="--code raskar --chop 0.001"; fi
-    /usr/bin/time -f "$t $m: %e s" "$B/src/unshake/exe/unshake" sequence "$O/$t/$m"/frame_*.png \
-      -o "$O/$t/${m}_deblurred" --frame-interval 0.0333333 $shutter >/dev/null
+    start=$(date +%s.%N)
+    "$B/src/unshake/exe/unshake" sequence "$O/$t/$m"/frame_*.png -o "$O/$t/${m}_deblurred$TAG" \
+      --frame-interval 0.0333333 $shutter "$@" >/dev/null
+    echo "$t $m: $(echo "$(date +%s.%N) - $start" | bc) s"
   done
 done
-for t in text_01 text_02 text_03; do
-  for v in sharp plain coded plain_deblurred coded_deblurred; do
-    for f in "$O/$t/$v"/frame_*.png; do tesseract "$f" "${f%.png}" >/dev/null 2>&1; done
+for t in "${names[@]}"; do
+  for v in sharp $SHUTTERS; do
+    for f in "$O/$t/$v"/frame_*.png; do
+      [ -f "${f%.png}.txt" ] || tesseract "$f" "${f%.png}" >/dev/null 2>&1
+    done
+  done
+  for m in $SHUTTERS; do
+    for f in "$O/$t/${m}_deblurred$TAG"/frame_*.png; do tesseract "$f" "${f%.png}" >/dev/null 2>&1; done
   done
 done
-"$PY" - "$O" "$B/bench/robot_bench" <<'PYEOF'
+variants=""
+for m in $SHUTTERS; do variants="$variants $m ${m}_deblurred$TAG"; done
+"$PY" - "$O" "$B/bench/robot_bench" "$SIFT" "${names[*]}" "$variants sharp" <<'PYEOF'
 import sys, glob, os, json, subprocess, difflib
 import numpy as np
 from PIL import Image
-out, bench = sys.argv[1], sys.argv[2]
+out, bench, sift, names, variants = sys.argv[1], sys.argv[2], sys.argv[3] == '1', sys.argv[4].split(), sys.argv[5].split()
 def psnr(a, b):
     a = np.asarray(Image.open(a).convert('RGB'), float); b = np.asarray(Image.open(b).convert('RGB'), float)
     return 10 * np.log10(255.0**2 / ((a - b)**2).mean())
@@ -40,10 +77,9 @@ def ocr_match(ref, got):
     return hit / max(len(ref), 1)
 def char_ratio(ref, got):
     return difflib.SequenceMatcher(None, ' '.join(ref), ' '.join(got)).ratio()
-variants = ['plain', 'plain_deblurred', 'coded', 'coded_deblurred', 'sharp']
 total = {v: {'psnr': [], 'ocr': [], 'chars': [], 'sift': [], 'ref_words': 0} for v in variants}
 print('| wall | frames | %s |' % ' | '.join(variants))
-for t in ['text_01', 'text_02', 'text_03']:
+for t in names:
     frames = sorted(glob.glob(f'{out}/{t}/sharp/frame_*.png'))
     row = {}
     for v in variants:
@@ -55,16 +91,17 @@ for t in ['text_01', 'text_02', 'text_03']:
             if ref:
                 oc.append(ocr_match(ref, got)); ch.append(char_ratio(ref, got))
             total[v]['ref_words'] += len(ref)
-            if k + 1 < len(frames):
+            if sift and k + 1 < len(frames):
                 g = frames[k + 1].replace('/sharp/', f'/{v}/')
                 si.append(json.loads(subprocess.check_output([bench, '--sift', f, g]))['inliers'])
         for key, vals in [('psnr', ps), ('ocr', oc), ('chars', ch), ('sift', si)]:
             total[v][key] += vals
-        row[v] = (np.mean(ps), np.mean(oc) if oc else float('nan'), np.mean(ch) if ch else float('nan'), np.mean(si))
+        row[v] = (np.mean(ps), np.mean(oc) if oc else float('nan'), np.mean(ch) if ch else float('nan'), np.mean(si) if si else float('nan'))
     print(f'| {t} | {len(frames)} | ' + ' | '.join('%.2f dB, OCR %.0f%% (chars %.0f%%), SIFT %.0f' % (p, 100*o, 100*c, s) for p, o, c, s in row.values()) + ' |')
 print()
 for v in variants:
     d = total[v]
-    print('%-16s PSNR %.2f dB  OCR word match %.0f%%  char similarity %.0f%%  SIFT inliers %.0f' % (
-        v, np.mean(d['psnr']), 100*np.mean(d['ocr']), 100*np.mean(d['chars']), np.mean(d['sift'])))
+    print('%-24s PSNR %.2f dB  OCR word match %.1f%%  char similarity %.1f%%  SIFT inliers %.0f' % (
+        v, np.mean(d['psnr']), 100*np.mean(d['ocr']) if d['ocr'] else float('nan'),
+        100*np.mean(d['chars']) if d['chars'] else float('nan'), np.mean(d['sift']) if d['sift'] else float('nan')))
 PYEOF

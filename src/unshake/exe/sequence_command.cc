@@ -25,6 +25,8 @@ struct SequenceArgs {
   std::string output, report, code, yaw = "0";
   double interval_s = NAN, exposure_s = NAN, chop_s = NAN, focal_px = 0, noise = -1;
   int iterations = 80;
+  int sparse_steps = 0, sparse_iterations = 1;
+  double sparse_weight = -1, sparse_alpha = 2.0 / 3.0;
   bool linear = false;
 };
 
@@ -69,6 +71,10 @@ void RunSequence(const SequenceArgs& a) {
   options.focal_px = a.focal_px;
   options.deblur.noise_sigma = a.noise;
   options.deblur.iterations = a.iterations;
+  options.deblur.sparse_steps = a.sparse_steps;
+  options.deblur.sparse_iterations = a.sparse_iterations;
+  options.deblur.sparse_weight = a.sparse_weight;
+  options.deblur.sparse_alpha = a.sparse_alpha;
   options.Validate();
 
   // Outputs: DIR/<input file name>, never an input, never two frames onto one name.
@@ -171,6 +177,14 @@ void AddSequenceCommand(CLI::App& app) {
   cmd->add_option("--noise", args->noise, "noise sigma in linear light (default: estimated)");
   cmd->add_option("--iterations", args->iterations,
                   "conjugate-gradient refinements of the border-aware solve (0: direct only)");
+  cmd->add_option("--sparse-steps", args->sparse_steps,
+                  "hyper-Laplacian refinement after the Gaussian solve: beta steps (0: none)");
+  cmd->add_option("--sparse-iterations", args->sparse_iterations,
+                  "rounds per beta step of the hyper-Laplacian refinement");
+  cmd->add_option("--sparse-weight", args->sparse_weight,
+                  "data weight of the hyper-Laplacian refinement (default: from the noise)");
+  cmd->add_option("--sparse-alpha", args->sparse_alpha,
+                  "exponent of the hyper-Laplacian prior (1: total variation)");
   cmd->add_option("--report", args->report, "report JSON (default DIR/sequence_report.json)");
   cmd->add_flag("--linear", args->linear, "the images hold linear values, not sRGB");
   AddProgressOption(*cmd);

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "unshake/image/convolve.h"
+#include "unshake/restore/linear_sparse.h"
 #include "unshake/restore/noise.h"
 #include "unshake/restore/window_solvers.h"
 #include "unshake/util/errors.h"
@@ -20,6 +21,11 @@ void LinearDeblurOptions::Validate() const {
   Require(second_order_weight >= 0, "linear deblur: second-order weight must be >= 0");
   Require(taper_px >= 1 && margin_px >= 0, "linear deblur: taper >= 1 px, margin >= 0 px");
   Require(iterations >= 0 && iterations <= 500, "linear deblur: iterations must be in [0, 500]");
+  Require(
+      sparse_steps >= 0 && sparse_steps <= 20 && sparse_iterations >= 1 && sparse_iterations <= 20,
+      "linear deblur: sparse steps in [0, 20], sparse iterations in [1, 20]");
+  Require(sparse_alpha > 0 && sparse_alpha <= 1, "linear deblur: sparse alpha must be in (0, 1]");
+  Require(!std::isnan(sparse_weight), "linear deblur: sparse weight is NaN");
 }
 
 double LinearDeblurRegularization(double noise_sigma) {
@@ -63,8 +69,10 @@ LinearDeblurrer::LinearDeblurrer(cv::Size frame_size, const cv::Mat& kernel,
                  (canvas_size_.height - frame_size.height) / 2, frame_size.width,
                  frame_size.height};
   fft_ = &RealFft2d::Get(canvas_size_.height, canvas_size_.width);
-  const ComplexBuffer otf = KernelSpectrum(kernel, canvas_size_.height, canvas_size_.width);
-  const RealBuffer g = GradientPower(canvas_size_.height, canvas_size_.width);
+  otf_ = KernelSpectrum(kernel, canvas_size_.height, canvas_size_.width);
+  const ComplexBuffer& otf = otf_;
+  gradient_power_ = GradientPower(canvas_size_.height, canvas_size_.width);
+  const RealBuffer& g = gradient_power_;
   const RealBuffer c = CurvaturePower(canvas_size_.height, canvas_size_.width);
   otf_conj_.resize(otf.size());
   otf_power_.resize(otf.size());
@@ -228,9 +236,30 @@ LinearDeblurResult LinearDeblurrer::Solve(cv::Mat canvas, const cv::Mat& observe
   // The direct solve sees the reflected fill of unobserved pixels; the refinement does not, nor
   // the faded band (so that nothing observed wraps around the periodic canvas).
   cv::Mat data_mask = cv::Mat::zeros(canvas_size_, CV_8U);
-  if (options_.iterations > 0) {
+  const bool sparse = options_.sparse_steps > 0;
+  if (options_.iterations > 0 || sparse) {
     const cv::Rect inner(taper, taper, cols - 2 * taper, rows - 2 * taper);
     observed(inner).copyTo(data_mask(inner));
+  }
+  std::vector<float> sparse_mask;
+  SparseCanvasSetup sparse_setup;
+  if (sparse) {
+    sparse_mask.resize(data.size());
+    for (int y = 0; y < rows; ++y) {
+      const uint8_t* m = data_mask.ptr<uint8_t>(y);
+      for (int x = 0; x < cols; ++x)
+        sparse_mask[static_cast<std::size_t>(y) * cols + x] = m[x] ? 1 : 0;
+    }
+    s.sparse_weight =
+        options_.sparse_weight > 0 ? options_.sparse_weight : SparseCanvasWeight(s.noise_sigma);
+    sparse_setup = {.fft = fft_,
+                    .otf = &otf_,
+                    .gradient_power = &gradient_power_,
+                    .observed = sparse_mask.data(),
+                    .data_weight = s.sparse_weight,
+                    .alpha = options_.sparse_alpha,
+                    .steps = options_.sparse_steps,
+                    .iterations_per_step = options_.sparse_iterations};
   }
   for (int c = 0; c < nch; ++c) {
     const cv::Scalar mean_s = cv::mean(channels[c]);
@@ -255,6 +284,7 @@ LinearDeblurResult LinearDeblurrer::Solve(cv::Mat canvas, const cv::Mat& observe
     }
     for (std::size_t i = 0; i < n; ++i) spectrum[i] *= scale;
     fft_->Inverse(spectrum.data(), data.data());
+    if (sparse) SparseCanvasRefine(sparse_setup, channels[c].ptr<float>(), data.data());
     out[c].create(frame_size_, CV_32F);
     for (int y = 0; y < frame_size_.height; ++y) {
       const float* src =
@@ -269,6 +299,11 @@ LinearDeblurResult LinearDeblurrer::Solve(cv::Mat canvas, const cv::Mat& observe
        << "% of the border seen by other frames";
   if (options_.iterations > 0) {
     note << ", " << s.iterations << " CG iterations (residual " << s.relative_residual << ")";
+  }
+  if (sparse) {
+    note << ", hyper-Laplacian refinement (alpha " << options_.sparse_alpha << ", weight "
+         << s.sparse_weight << ", " << options_.sparse_steps << "x" << options_.sparse_iterations
+         << " rounds)";
   }
   s.note = note.str();
   return result;

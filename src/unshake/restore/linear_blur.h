@@ -23,6 +23,14 @@ struct LinearDeblurOptions {
   // neighbours saw), so unseen surroundings are left to the prior instead of ringing into the
   // frame; preconditioned by the direct solve, 2 FFTs per iteration and channel.
   int iterations = 0;
+  // Sparse-gradient refinement after that (restore/linear_sparse.h): half-quadratic splitting
+  // with a hyper-Laplacian prior, the unobserved canvas refilled from the latent; `sparse_steps`
+  // β steps (0: none) of `sparse_iterations` rounds, 4 FFTs per round and channel. It removes
+  // the faint echoes the Gaussian prior leaves a code-length beside strong edges.
+  int sparse_steps = 0;
+  int sparse_iterations = 1;
+  double sparse_alpha = 2.0 / 3.0;
+  double sparse_weight = -1;  // w of w/2 ‖M(k⊛x − y)‖² + Σ |∇x|^α; < 0: from the noise
   void Validate() const;
 };
 
@@ -32,6 +40,7 @@ struct LinearDeblurSummary {
   cv::Size canvas;
   double observed_border_fraction = 0;  // of the canvas outside the frame, seen by other frames
   int iterations = 0;                   // conjugate-gradient iterations run (per channel, max)
+  double sparse_weight = 0;             // of the sparse refinement (0: none ran)
   double relative_residual = 0;         // of the last channel's normal equations, after them
   std::string note;
 };
@@ -74,9 +83,11 @@ class LinearDeblurrer {
   cv::Rect frame_rect_;
   LinearDeblurOptions options_;
   const RealFft2d* fft_ = nullptr;
-  ComplexBuffer otf_conj_;  // conj(K)
-  RealBuffer otf_power_;    // |K|²
-  RealBuffer prior_power_;  // |Dx|²+|Dy|² + w (|Dxx|²+|Dyy|²+2|Dxy|²)
+  ComplexBuffer otf_;          // K
+  ComplexBuffer otf_conj_;     // conj(K)
+  RealBuffer gradient_power_;  // |Dx|²+|Dy|²
+  RealBuffer otf_power_;       // |K|²
+  RealBuffer prior_power_;     // |Dx|²+|Dy|² + w (|Dxx|²+|Dyy|²+2|Dxy|²)
 };
 
 }  // namespace unshake
