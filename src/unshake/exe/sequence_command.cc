@@ -25,8 +25,8 @@ struct SequenceArgs {
   std::string output, report, code, yaw = "0";
   double interval_s = NAN, exposure_s = NAN, chop_s = NAN, focal_px = 0, noise = -1;
   int iterations = 80;
-  int sparse_steps = 0, sparse_iterations = 1;
-  double sparse_weight = -1, sparse_alpha = 2.0 / 3.0;
+  int sparse_steps = 6, sparse_iterations = 1;  // total variation: docs/robot.md
+  double sparse_weight = -1, sparse_alpha = 1;
   bool linear = false;
 };
 
@@ -177,14 +177,15 @@ void AddSequenceCommand(CLI::App& app) {
   cmd->add_option("--noise", args->noise, "noise sigma in linear light (default: estimated)");
   cmd->add_option("--iterations", args->iterations,
                   "conjugate-gradient refinements of the border-aware solve (0: direct only)");
-  cmd->add_option("--sparse-steps", args->sparse_steps,
-                  "hyper-Laplacian refinement after the Gaussian solve: beta steps (0: none)");
+  cmd->add_option(
+      "--sparse-steps", args->sparse_steps,
+      "sparse-prior refinement after the Gaussian solve: beta steps (default 6; 0: none)");
   cmd->add_option("--sparse-iterations", args->sparse_iterations,
-                  "rounds per beta step of the hyper-Laplacian refinement");
+                  "rounds per beta step of the sparse refinement (default 1)");
   cmd->add_option("--sparse-weight", args->sparse_weight,
-                  "data weight of the hyper-Laplacian refinement (default: from the noise)");
+                  "data weight of the sparse refinement (default: from the noise)");
   cmd->add_option("--sparse-alpha", args->sparse_alpha,
-                  "exponent of the hyper-Laplacian prior (1: total variation)");
+                  "exponent of the sparse prior |grad|^alpha (default 1: total variation)");
   cmd->add_option("--report", args->report, "report JSON (default DIR/sequence_report.json)");
   cmd->add_flag("--linear", args->linear, "the images hold linear values, not sRGB");
   AddProgressOption(*cmd);

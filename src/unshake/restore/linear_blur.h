@@ -29,7 +29,7 @@ struct LinearDeblurOptions {
   // the faint echoes the Gaussian prior leaves a code-length beside strong edges.
   int sparse_steps = 0;
   int sparse_iterations = 1;
-  double sparse_alpha = 2.0 / 3.0;
+  double sparse_alpha = 1;    // 1: total variation (measured best, docs/robot.md)
   double sparse_weight = -1;  // w of w/2 ‖M(k⊛x − y)‖² + Σ |∇x|^α; < 0: from the noise
   void Validate() const;
 };

@@ -10,7 +10,7 @@
 namespace unshake {
 
 double SparseCanvasWeight(double noise_sigma) {
-  return 1.0 / (15.0 * noise_sigma * noise_sigma + 2.5e-5);
+  return 1.0 / (30.0 * noise_sigma * noise_sigma + 5e-5);
 }
 
 namespace {

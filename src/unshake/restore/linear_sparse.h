@@ -16,7 +16,7 @@ struct SparseCanvasSetup {
   const RealBuffer* gradient_power = nullptr;  // |Dx|² + |Dy|² on the half spectrum
   const float* observed = nullptr;             // rows x cols, 1 where the canvas holds data, else 0
   double data_weight = 0;                      // w of  w/2 ‖M(k⊛x − y)‖² + Σ |∇x|^α
-  double alpha = 2.0 / 3.0;
+  double alpha = 1;                            // 1: total variation; < 1: hyper-Laplacian
   int steps = 6;                // β continuation steps, ending at β = (2√2)⁷ ≈ 1448
   int iterations_per_step = 1;  // (refill, shrink, solve) rounds at each β
 };

@@ -95,15 +95,15 @@ TEST(LinearSparse, RemovesTheCodesEchoesBesideStrokes) {
       EchoLevel(g.DeblurCanvas(s.blurred, observed).latent, s, g.frame_rect());
   const double echo_sparse =
       EchoLevel(h.DeblurCanvas(s.blurred, observed).latent, s, h.frame_rect());
-  // Measured: 0.0224 (Gaussian prior) and 0.0030 (sparse).
-  EXPECT_LT(echo_sparse, 0.0045);
-  EXPECT_LT(echo_sparse, echo_gauss / 4);
-  // The strokes themselves come back too (measured 0.141 and 0.015).
-  EXPECT_LT(StrokeError(h.DeblurCanvas(s.blurred, observed).latent, s, h.frame_rect()), 0.025);
+  // Measured: 0.0224 (Gaussian prior) and 0.0075 (total variation, the default).
+  EXPECT_LT(echo_sparse, 0.011);
+  EXPECT_LT(echo_sparse, echo_gauss / 2);
+  // The strokes themselves come back too (measured 0.141 and 0.044).
+  EXPECT_LT(StrokeError(h.DeblurCanvas(s.blurred, observed).latent, s, h.frame_rect()), 0.065);
 }
 
 // With nothing observed around the frame (reflected surroundings) the refill keeps the
-// borders from ringing: RMS error over the whole frame, measured 0.0129 (Gaussian) and 0.0019.
+// borders from ringing: RMS error over the whole frame, measured 0.0129 (Gaussian) and 0.0046.
 TEST(LinearSparse, ReflectedBordersStayClean) {
   const cv::Mat kernel = LinearKernel({900, 0}, ShutterTimeline::Coded(RaskarCode(), 1'000'000));
   LinearDeblurOptions options;
@@ -119,8 +119,8 @@ TEST(LinearSparse, ReflectedBordersStayClean) {
     return std::sqrt(cv::mean(e.mul(e))[0]);
   };
   const double gauss = rms(g), sparse = rms(h);
-  EXPECT_LT(sparse, 0.003);
-  EXPECT_LT(sparse, gauss / 3);
+  EXPECT_LT(sparse, 0.0069);
+  EXPECT_LT(sparse, gauss / 2);
 }
 
 TEST(LinearSparse, RejectsBadOptions) {
