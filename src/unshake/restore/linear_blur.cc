@@ -284,7 +284,9 @@ LinearDeblurResult LinearDeblurrer::Solve(cv::Mat canvas, const cv::Mat& observe
     }
     for (std::size_t i = 0; i < n; ++i) spectrum[i] *= scale;
     fft_->Inverse(spectrum.data(), data.data());
-    if (sparse) SparseCanvasRefine(sparse_setup, channels[c].ptr<float>(), data.data());
+    if (sparse) {  // (split channels are continuous canvas-sized images)
+      SparseCanvasRefine(sparse_setup, channels[c].ptr<float>(), data.data());
+    }
     out[c].create(frame_size_, CV_32F);
     for (int y = 0; y < frame_size_.height; ++y) {
       const float* src =
@@ -301,7 +303,7 @@ LinearDeblurResult LinearDeblurrer::Solve(cv::Mat canvas, const cv::Mat& observe
     note << ", " << s.iterations << " CG iterations (residual " << s.relative_residual << ")";
   }
   if (sparse) {
-    note << ", hyper-Laplacian refinement (alpha " << options_.sparse_alpha << ", weight "
+    note << ", sparse-gradient refinement (alpha " << options_.sparse_alpha << ", weight "
          << s.sparse_weight << ", " << options_.sparse_steps << "x" << options_.sparse_iterations
          << " rounds)";
   }
