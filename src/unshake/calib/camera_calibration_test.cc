@@ -6,7 +6,6 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
 #include <random>
 
@@ -89,7 +88,6 @@ TEST(CameraCalibration, ExactMatchesGiveFocalAndAxes) {
   ASSERT_EQ(r.summary.candidates.size(), 24u);
   EXPECT_LT(r.summary.candidates[0].median_error_px, 0.6);
   EXPECT_GT(r.summary.margin, 5);
-  std::printf("exact matches: %s\n", r.summary.BriefReport().c_str());
 }
 
 TEST(CameraCalibration, FitsFyAndPrincipalPointWhenAsked) {
@@ -110,7 +108,6 @@ TEST(CameraCalibration, FitsFyAndPrincipalPointWhenAsked) {
   EXPECT_NEAR(r.camera.cx, 335, 4);
   EXPECT_NEAR(r.camera.cy, 228, 4);
   EXPECT_TRUE(r.camera.cam_from_imu.isApprox(truth.cam_from_imu));
-  std::printf("fy and principal point: %s\n", r.summary.BriefReport().c_str());
 }
 
 TEST(CameraCalibration, FindsTheTimeOffsetWhenAsked) {
@@ -134,8 +131,6 @@ TEST(CameraCalibration, FindsTheTimeOffsetWhenAsked) {
             2 * r.summary.candidates[0].median_error_px)
       << fixed.summary.BriefReport();
   EXPECT_EQ(r.summary.time_offset_curve.size(), 51u);  // ±100 ms in 4 ms steps
-  std::printf("offset search: %s (given offset: median %.3f px)\n", r.summary.BriefReport().c_str(),
-              fixed.summary.candidates[0].median_error_px);
 }
 
 TEST(CameraCalibration, RefusesRotationAboutOneAxis) {
@@ -190,8 +185,6 @@ TEST(CameraCalibration, SimulatedPhotoSeriesRecoversFocalAndAxes) {
     ASSERT_LT(views.max_angle_deg, 14) << "the views leave the world picture";
     const CameraCalibrationResult r = CalibrateCameraFromPhotos(
         [&](int k) { return views.photos[k]; }, times, log, CentredCamera(240, 180, 400));
-    std::printf("simulated series at %.0f s: %s; max turn %.1f deg; %.2f s\n", start_s,
-                r.summary.BriefReport().c_str(), views.max_angle_deg, r.summary.seconds);
     EXPECT_NEAR(r.camera.fx, 250, 250 * 0.02) << r.summary.BriefReport();
     EXPECT_TRUE(r.camera.cam_from_imu.isApprox(truth.cam_from_imu)) << r.camera.cam_from_imu << "\n"
                                                                     << r.summary.BriefReport();

@@ -5,7 +5,6 @@
 
 #include <gtest/gtest.h>
 
-#include <cstdio>
 #include <cstdlib>
 #include <random>
 
@@ -63,11 +62,6 @@ Outcome RunCase(const char* photo, double at_s, double gyro_noise, uint64_t seed
   const KernelRefinementResult r = RefineKernelField(blurred, sensed, camera, exposure, field, ro);
   Outcome o{DeblurredPsnr(sharp, blurred, field), DeblurredPsnr(sharp, blurred, r.field),
             DeblurredPsnr(sharp, blurred, BuildKernelField(truth, camera, exposure)), r.summary};
-  std::printf(
-      "%s: PSNR sensor %.2f, refined %.2f, true kernels %.2f dB; %d of %d tiles refined, "
-      "weights changed %.2f, %d regions, scale %.2f, %.1f s\n",
-      photo, o.sensor, o.refined, o.truth, r.summary.refined, r.summary.tiles,
-      r.summary.weight_change, r.summary.regions, r.summary.scale, r.summary.seconds);
   return o;
 }
 
@@ -77,7 +71,9 @@ TEST(KernelRefinement, RaisesPsnrWhenTheGyroIsNoisy) {
   UNSHAKE_REQUIRE_DATA(photo, "kodak24/kodim05.png");
   const Outcome o = RunCase("kodak24/kodim05.png", 83.0, 0.3, 5);
   EXPECT_GT(o.summary.refined, 0);
-  EXPECT_GE(o.refined, o.sensor + 0.5);
+  EXPECT_GE(o.refined, o.sensor + 0.5)
+      << "PSNR sensor " << o.sensor << ", refined " << o.refined << ", true kernels " << o.truth
+      << " dB; " << o.summary.refined << " of " << o.summary.tiles << " tiles refined";
 }
 
 TEST(KernelRefinement, RejectsBadOptions) {

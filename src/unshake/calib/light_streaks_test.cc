@@ -5,7 +5,6 @@
 
 #include <gtest/gtest.h>
 
-#include <cstdio>
 #include <cstdlib>
 #include <ctime>
 #include <limits>
@@ -214,12 +213,11 @@ TEST(LightStreaks, OnlineCalibrationFindsTheOffsetOfANightPhoto) {
     OnlineCalibrationOptions o;
     o.targets.gyro_bias = false;
     const OnlineCalibrationResult r = CalibrateOnline(c.blurred, log, given, c.exposure, c.bias, o);
-    std::printf("%s: %s, offset %.2f ms (true %.2f), confidence %.2f, %d streaks\n", w.photo,
-                r.summary.decision.c_str(), r.camera.time_offset_ns * 1e-6,
-                c.truth.time_offset_ns * 1e-6, r.confidence, r.summary.light_streaks);
-    EXPECT_TRUE(r.applied) << w.photo << ": " << r.summary.decision;
+    EXPECT_EQ(r.summary.outcome, CalibrationDecision::kAppliedLightStreaks)
+        << w.photo << ": " << r.summary.decision;
+    EXPECT_TRUE(r.applied) << w.photo;
     EXPECT_NEAR(r.camera.time_offset_ns * 1e-6, c.truth.time_offset_ns * 1e-6, 3.0) << w.photo;
-    EXPECT_GE(r.summary.streak_confidence, o.min_streak_confidence) << w.photo;
+    EXPECT_GE(r.summary.streak_confidence, o.gates.min_streak_confidence) << w.photo;
   }
 }
 

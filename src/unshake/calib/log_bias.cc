@@ -4,8 +4,8 @@
 
 namespace unshake {
 
-LogBias EstimateLogBias(const ImuLog& log, double min_span_s) {
-  Require(min_span_s >= 0, "log bias: the minimum span must not be negative");
+LogBias EstimateLogBias(const ImuLog& log, int64_t min_span_ns) {
+  Require(min_span_ns >= 0, "log bias: the minimum span must not be negative");
   const SensorSeries& g = log.gyro_rad_s();
   LogBias out;
   out.span_s = (log.end_ns() - log.begin_ns()) * 1e-9;
@@ -15,7 +15,7 @@ LogBias EstimateLogBias(const ImuLog& log, double min_span_s) {
     integral += 0.5 * (g.values[i] + g.values[i - 1]) * ((g.t_ns[i] - g.t_ns[i - 1]) * 1e-9);
   }
   out.bias_rad_s = integral / out.span_s;
-  out.usable = out.span_s >= min_span_s;
+  out.usable = log.end_ns() - log.begin_ns() >= min_span_ns;
   return out;
 }
 

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 
 #include "unshake/sensor/imu_log.h"
 
@@ -20,7 +21,7 @@ struct LogBias {
 };
 
 // The time-weighted (trapezoid) mean of the gyro over the whole log; usable when the log spans
-// at least `min_span_s`. Gaps count at their length, as the integrated rotation does.
-LogBias EstimateLogBias(const ImuLog& log, double min_span_s = 20.0);
+// at least `min_span_ns`. Gaps count at their length, as the integrated rotation does.
+LogBias EstimateLogBias(const ImuLog& log, int64_t min_span_ns = 20'000'000'000);
 
 }  // namespace unshake

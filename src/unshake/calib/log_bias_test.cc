@@ -41,17 +41,21 @@ TEST(LogBias, AShortLogIsNotUsable) {
   EXPECT_THROW(EstimateLogBias(SwingingLog(5, Eigen::Vector3d::Zero()), -1), std::invalid_argument);
 }
 
-// A gap counts at its length: a log at rate 1 rad/s for 10 s, then a 10 s gap at 3 rad/s.
+// A gap counts at its length: 1 rad/s sampled each second for 9 s, 3 rad/s from 10 s on, and no
+// sample between 10 and 20 s. The gap weighs its 10 s at 3 rad/s (30 rad), not its one sample:
+// (9 × 1 + 2 for the 9-10 s step + 30) / 20 s = 2.05 rad/s, where the samples' own mean is 1.33.
 TEST(LogBias, WeighsSamplesByTime) {
   SensorSeries gyro;
-  for (int i = 0; i <= 10; ++i) {
+  for (int i = 0; i <= 9; ++i) {
     gyro.t_ns.push_back(i * 1'000'000'000LL);
     gyro.values.push_back(Eigen::Vector3d::Constant(1.0));
   }
-  gyro.t_ns.push_back(20'000'000'000LL);
-  gyro.values.push_back(Eigen::Vector3d::Constant(1.0));
+  for (int64_t t_ns : {10'000'000'000LL, 20'000'000'000LL}) {
+    gyro.t_ns.push_back(t_ns);
+    gyro.values.push_back(Eigen::Vector3d::Constant(3.0));
+  }
   const LogBias b = EstimateLogBias(ImuLog(gyro), 0);
-  EXPECT_NEAR(b.bias_rad_s.x(), 1.0, 1e-12);
+  EXPECT_NEAR(b.bias_rad_s.x(), 2.05, 1e-12);
   EXPECT_NEAR(b.span_s, 20, 1e-12);
 }
 

@@ -73,7 +73,7 @@ std::vector<double> NelderMead(const std::function<double(const std::vector<doub
   for (std::size_t i = 1; i <= n; ++i)
     if (value[i] < value[best]) best = i;
   *best_value = value[best];
-  *evaluations += used;
+  if (evaluations) *evaluations += used;
   return simplex[best];
 }
 

@@ -9,7 +9,7 @@ namespace unshake {
 
 // Minimizes f from x0 with a first simplex of x0 + step[i]·e_i (standard coefficients), for at
 // most `max_evaluations` calls of f. Returns the best point; its value goes to *best_value and
-// the calls made are added to *evaluations.
+// the calls made are added to *evaluations (where not null).
 std::vector<double> NelderMead(const std::function<double(const std::vector<double>&)>& f,
                                std::vector<double> x0, const std::vector<double>& step,
                                int max_evaluations, double* best_value, int* evaluations);

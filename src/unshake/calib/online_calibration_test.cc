@@ -196,6 +196,7 @@ struct TypicalOutcome {
   std::string photo;
   double offset_ms, true_offset_ms, psnr_true, psnr_cal, psnr_none;
   bool applied;
+  double measured_gain_db;  // calibrated over uncalibrated, as measured (Wiener)
 };
 
 std::vector<TypicalOutcome> RunTypicalCasesOnce() {
@@ -208,12 +209,15 @@ std::vector<TypicalOutcome> RunTypicalCasesOnce() {
     double at_s;
     double offset_ms;
     Eigen::Vector3d bias;
+    double measured_gain_db;
   };
+  // kodim09 ends 4.9 ms off along the offset-bias valley (docs/calibration.md), hence its
+  // smaller gain.
   const std::vector<Setup> setups = {
-      {"kodak24/kodim03.png", 47.0, 35.0, {0.03, -0.02, 0.01}},
-      {"kodak24/kodim07.png", 121.0, -52.0, {-0.02, 0.03, 0.02}},
-      {"kodak24/kodim09.png", 12.0, 78.0, {0.01, 0.02, -0.03}},
-      {"demo_images/chelsea.png", 100.0, -27.0, {0.025, 0.01, 0.0}},
+      {"kodak24/kodim03.png", 47.0, 35.0, {0.03, -0.02, 0.01}, 16.44},
+      {"kodak24/kodim07.png", 121.0, -52.0, {-0.02, 0.03, 0.02}, 17.92},
+      {"kodak24/kodim09.png", 12.0, 78.0, {0.01, 0.02, -0.03}, 4.67},
+      {"demo_images/chelsea.png", 100.0, -27.0, {0.025, 0.01, 0.0}, 8.54},
   };
   int seed = 10;
   for (const Setup& s : setups) {
@@ -234,7 +238,8 @@ std::vector<TypicalOutcome> RunTypicalCasesOnce() {
                      DeblurredPsnr(c, log, c.truth.time_offset_ns, c.bias),
                      DeblurredPsnr(c, log, r.camera.time_offset_ns, r.gyro_bias_rad_s),
                      DeblurredPsnr(c, log, 0, Eigen::Vector3d::Zero()),
-                     r.applied};
+                     r.applied,
+                     s.measured_gain_db};
     out.push_back(o);
   }
   return out;
@@ -246,18 +251,20 @@ const std::vector<TypicalOutcome>& RunTypicalCases() {
   return outcomes;
 }
 
-// What holds on every case: calibrating never loses to the uncalibrated log, and gains >= 3 dB
-// on average.
+// The gain of calibrating over the uncalibrated log, near what was measured on each case
+// (+4.7 to +17.9 dB, mean +11.9) less a margin of 1 dB per case and 0.5 dB on the mean.
 TEST(OnlineCalibration, TypicalPhotosGainOverTheUncalibratedLog) {
   UNSHAKE_REQUIRE_DATA(gyro, "phone_gyro/gyro_train.txt");
   const std::vector<TypicalOutcome> outcomes = RunTypicalCases();
-  ASSERT_FALSE(outcomes.empty());
-  double gain = 0;
+  ASSERT_EQ(outcomes.size(), 4u);
+  double gain = 0, measured = 0;
   for (const TypicalOutcome& o : outcomes) {
-    EXPECT_GE(o.psnr_cal, o.psnr_none) << o.photo;
+    EXPECT_TRUE(o.applied) << o.photo;
+    EXPECT_GE(o.psnr_cal - o.psnr_none, o.measured_gain_db - 1.0) << o.photo;
     gain += (o.psnr_cal - o.psnr_none) / outcomes.size();
+    measured += o.measured_gain_db / outcomes.size();
   }
-  EXPECT_GE(gain, 3.0);
+  EXPECT_GE(gain, measured - 0.5);
 }
 
 // The full bar on the same cases: offset within 3 ms and within 1 dB of the true log.
@@ -363,22 +370,18 @@ TEST(OnlineCalibration, DeepGyroCaptureOffsetAndAxes) {
   Camera c = cam;
   c.cam_from_imu = axes[best_axes];
   c.time_offset_ns = stated_ns;
-  std::printf("axes [%g %g %g; %g %g %g; %g %g %g] (spectral rank %d)\n", c.cam_from_imu(0, 0),
-              c.cam_from_imu(0, 1), c.cam_from_imu(0, 2), c.cam_from_imu(1, 0),
-              c.cam_from_imu(1, 1), c.cam_from_imu(1, 2), c.cam_from_imu(2, 0),
-              c.cam_from_imu(2, 1), c.cam_from_imu(2, 2),
-              static_cast<int>(std::find(order.begin(), order.end(), best_axes) - order.begin()));
-  std::vector<int64_t> found;
-  for (const FrameData& f : data) {
+  // Measured (docs/calibration.md, "The real DeepGyro capture"): the blur measures do not locate
+  // the offset on this capture (the candidates' fine costs differ by 1-3%), and the calibration
+  // ends 40-45 ms from the stated 17.55 ms: 62.22 ms (confidence 0.67) on frame 3 and 57.36 ms
+  // (0.33) on frame 4. Asserted within 1.5 ms of those, so that a change of the method shows here.
+  const double measured_ms[] = {62.22, 57.36};
+  for (std::size_t k = 0; k < data.size(); ++k) {
     OnlineCalibrationOptions options;
-    options.offset_range_ns = 45'000'000;
-    const OnlineCalibrationResult r =
-        CalibrateOnline(f.blurred, log, c, f.exposure, Eigen::Vector3d::Zero(), options);
-    std::printf("%s: offset %.2f ms (stated %.2f ms), bias [%.4f %.4f %.4f], confidence %.2f, %s\n",
-                f.name.c_str(), r.estimated_time_offset_ns * 1e-6, stated_ns * 1e-6,
-                r.estimated_gyro_bias_rad_s.x(), r.estimated_gyro_bias_rad_s.y(),
-                r.estimated_gyro_bias_rad_s.z(), r.confidence, r.summary.decision.c_str());
-    found.push_back(r.estimated_time_offset_ns);
+    options.search.offset_range_ns = 45'000'000;
+    const OnlineCalibrationResult r = CalibrateOnline(data[k].blurred, log, c, data[k].exposure,
+                                                      Eigen::Vector3d::Zero(), options);
+    EXPECT_NEAR(r.estimated_time_offset_ns * 1e-6, measured_ms[k], 1.5)
+        << data[k].name << ": " << r.summary.decision << ", stated " << stated_ns * 1e-6 << " ms";
   }
   // A proper rotation agreeing with the stated reflection on the x/y swap. Blur alone cannot
   // choose between it and its half turn about z (the sparsity measure picks the half turn
@@ -386,7 +389,6 @@ TEST(OnlineCalibration, DeepGyroCaptureOffsetAndAxes) {
   // [[0,-1,0],[-1,0,0],[0,0,-1]] (tests/shield_tablet_capture_test.cc).
   EXPECT_NEAR(std::fabs(c.cam_from_imu(0, 1)), 1.0, 1e-12);
   EXPECT_NEAR(std::fabs(c.cam_from_imu(1, 0)), 1.0, 1e-12);
-  // The per-frame offsets are printed, not asserted: they do not agree yet (docs/calibration.md).
 }
 
 }  // namespace
@@ -418,7 +420,7 @@ TEST(ReblurFit, StaysAtTheTrueOffsetAndMovesTowardIt) {
     const ReblurFitResult r = FitByReblur(c.blurred, log, given, c.exposure, start, o);
     const double error_ms = (r.parameters.time_offset_ns - truth.time_offset_ns) * 1e-6;
     EXPECT_LE(r.cost_end, r.cost_start);
-    EXPECT_EQ(r.parameters.gyro_bias_rad_s, c.bias);  // fit_bias is off by default
+    EXPECT_EQ(r.parameters.gyro_bias_rad_s, c.bias);  // the bias is kept
     if (start_error_ms == 0) {
       EXPECT_LT(std::fabs(error_ms), 0.1);
     } else {

@@ -22,8 +22,7 @@ void ReblurFitOptions::Validate() const {
   Require(alternations >= 1, "reblur fit: alternations must be at least 1");
   Require(latent_prior_scale > 0, "reblur fit: latent_prior_scale must be positive");
   Require(evaluations >= 5, "reblur fit: evaluations must be at least 5");
-  Require(max_offset_change_ms >= 0 && max_bias_change_rad_s >= 0,
-          "reblur fit: the search ranges must not be negative");
+  Require(max_offset_change_ns >= 0, "reblur fit: max_offset_change_ns must not be negative");
 }
 
 namespace {
@@ -157,38 +156,17 @@ ReblurFitResult FitByReblur(const cv::Mat& blurred, const ImuLog& log, const Cam
     return sum / (patches.size() * sigma * sigma);
   };
 
-  // x = [offset change (ms), bias change (rad/s) ×3], both relative to `start`.
+  // x = [offset change (ms)], relative to `start`.
+  const double max_offset_change_ms = options.max_offset_change_ns / 1e6;
   auto unpack = [&](const std::vector<double>& x) {
     MotionParameters p = start;
-    std::size_t j = 0;
-    if (options.fit_offset) p.time_offset_ns += std::llround(x[j++] * 1e6);
-    if (options.fit_bias) {
-      for (int a = 0; a < 3; ++a) p.gyro_bias_rad_s[a] += x[j++];
-    }
+    p.time_offset_ns += std::llround(x[0] * 1e6);
     return p;
   };
   auto in_range = [&](const std::vector<double>& x) {
-    std::size_t j = 0;
-    if (options.fit_offset && std::fabs(x[j++]) > options.max_offset_change_ms) return false;
-    if (options.fit_bias) {
-      for (int a = 0; a < 3; ++a) {
-        if (std::fabs(x[j++]) > options.max_bias_change_rad_s) return false;
-      }
-    }
-    return true;
+    return !(std::fabs(x[0]) > max_offset_change_ms);
   };
-  std::vector<double> x, step;
-  if (options.fit_offset) {
-    x.push_back(0);
-    step.push_back(0.5);
-  }
-  if (options.fit_bias) {
-    for (int a = 0; a < 3; ++a) {
-      x.push_back(0);
-      step.push_back(0.003);
-    }
-  }
-  if (x.empty()) return result;
+  std::vector<double> x = {0}, step = {0.5};
   for (int a = 0; a < options.alternations; ++a) {
     deblur_patches(unpack(x));
     double value = 0;

@@ -1,13 +1,15 @@
-// The last step of the online calibration: the time offset (optionally the gyro bias) fitted to the
+// The last step of the online calibration: the time offset fitted to the
 // photo's pixels, not to a statistic of them (Joshi et al., "Image deblurring using inertial
 // measurement sensors", 2010, fit the drift of their sensors the same way). On edge-rich patches it
 // alternates a latent step (each patch deconvolved with its current kernel, hyper-Laplacian
 // prior: edges come out sharp, ringing is suppressed) and a parameter step (Nelder–Mead over
-// the offset, and optionally the bias, on ‖∇(k(θ) ⊛ x − B)‖², the latents fixed). The blur
+// the offset on ‖∇(k(θ) ⊛ x − B)‖², the latents fixed). The blur
 // measures of calib/blur_objective.h locate the basin; this corrects the offset by small
 // amounts: a latent deconvolved with the current kernel absorbs part of that kernel's error, so
 // each alternation moves only part of the way. docs/calibration.md ("Reblur fit") measures it.
 #pragma once
+
+#include <cstdint>
 
 #include "unshake/calib/blur_objective.h"
 #include "unshake/sensor/camera.h"
@@ -25,13 +27,11 @@ struct ReblurFitOptions {
   // Measured on the seven simulated cases (docs/calibration.md): 10 / 30 / 100 gave
   // -5.29 / -4.75 / -5.61 dB summed over the four typical ones (from -6.85 without the fit).
   double latent_prior_scale = 30;
-  int evaluations = 40;                 // Nelder–Mead calls per parameter step
-  double max_offset_change_ms = 3;      // around the start
-  double max_bias_change_rad_s = 0.05;  // per component, around the start
-  bool fit_offset = true;
-  // Off by default: fitting the bias as well moved it further from the truth (0.05 rad/s errors)
-  // and summed -8.18 dB over the four typical cases, against -4.75 for the offset alone.
-  bool fit_bias = false;
+  int evaluations = 40;                      // Nelder–Mead calls per parameter step
+  int64_t max_offset_change_ns = 3'000'000;  // around the start
+  // The offset alone is fitted: fitting the bias as well moved it further from the truth
+  // (0.05 rad/s errors) and summed -8.18 dB over the four typical cases, against -4.75 for the
+  // offset alone (docs/calibration.md, "Reblur fit").
 
   void Validate() const;
 };
@@ -46,7 +46,7 @@ struct ReblurFitResult {
 };
 
 // `blurred`: the linear photo of `camera`'s size; `start`: the parameters to refine (their
-// readout and axes are kept).
+// bias, readout and axes are kept).
 ReblurFitResult FitByReblur(const cv::Mat& blurred, const ImuLog& log, const Camera& camera,
                             const Exposure& exposure, const MotionParameters& start,
                             const ReblurFitOptions& options = {});

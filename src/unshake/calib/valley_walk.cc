@@ -10,8 +10,8 @@
 namespace unshake {
 
 void ValleyWalkOptions::Validate() const {
-  Require(reach_ms >= 0 && std::isfinite(reach_ms), "valley walk: reach_ms must be >= 0");
-  Require(step_ms > 0 && std::isfinite(step_ms), "valley walk: step_ms must be > 0");
+  Require(reach_ns >= 0, "valley walk: reach_ns must be >= 0");
+  Require(step_ns > 0, "valley walk: step_ns must be > 0");
   Require(bias_evaluations >= 0, "valley walk: bias_evaluations must be >= 0");
   Require(bias_step_rad_s > 0, "valley walk: bias_step_rad_s must be > 0");
   Require(basin_steps >= 1, "valley walk: basin_steps must be >= 1");
@@ -31,16 +31,17 @@ ValleyWalkResult WalkOffsetValley(const std::function<double(const MotionParamet
   result.profile.push_back(
       {start.time_offset_ns, start.gyro_bias_rad_s, fit_cost(start), result.judge_start});
   ++result.evaluations;
-  const int steps = static_cast<int>(std::floor(options.reach_ms / options.step_ms + 1e-9));
+  const double reach_ms = options.reach_ns / 1e6, step_ms = options.step_ns / 1e6;
+  const int steps = static_cast<int>(std::floor(reach_ms / step_ms + 1e-9));
   // Outward from the start in each direction, each point from its neighbour's bias: the valley
   // bends, and a fresh fit from the start's bias would fall out of it.
   for (int direction : {-1, 1}) {
     MotionParameters previous = start;
     for (int k = 1; k <= steps; ++k) {
-      const double offset_ms = direction * k * options.step_ms;
+      const double offset_ms = direction * k * step_ms;
       MotionParameters p = previous;
       p.time_offset_ns = start.time_offset_ns + std::llround(offset_ms * 1e6);
-      p.gyro_bias_rad_s += options.bias_per_ms * (direction * options.step_ms);
+      p.gyro_bias_rad_s += options.bias_per_ms * (direction * step_ms);
       auto f = [&](const std::vector<double>& x) {
         MotionParameters q = p;
         for (int a = 0; a < 3; ++a) q.gyro_bias_rad_s[a] += x[a];
@@ -85,6 +86,61 @@ ValleyWalkResult WalkOffsetValley(const std::function<double(const MotionParamet
     }
   }
   return result;
+}
+
+void CalibrationValleyOptions::Validate() const {
+  Require(judge_patches >= 1, "valley_judge_patches must be at least 1");
+  walk.Validate();
+}
+
+namespace {
+
+// The least-squares slope of the raw gyro over [begin, end] (IMU time), rad/s².
+Eigen::Vector3d MeanAngularAcceleration(const ImuLog& log, int64_t begin_ns, int64_t end_ns) {
+  const SensorSeries& g = log.gyro_rad_s();
+  double st = 0, stt = 0;
+  Eigen::Vector3d sw = Eigen::Vector3d::Zero(), stw = Eigen::Vector3d::Zero();
+  int count = 0;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    if (g.t_ns[i] < begin_ns || g.t_ns[i] > end_ns) continue;
+    const double t = (g.t_ns[i] - begin_ns) * 1e-9;
+    st += t;
+    stt += t * t;
+    sw += g.values[i];
+    stw += t * g.values[i];
+    ++count;
+  }
+  const double denominator = count * stt - st * st;
+  if (count < 3 || denominator <= 0) return Eigen::Vector3d::Zero();
+  return (count * stw - st * sw) / denominator;
+}
+
+}  // namespace
+
+CalibrationValleyResult WalkCalibrationValley(
+    const CountedObjective& fine, const CountedObjective& judge,
+    const CountedObjective& autocorrelation, const SearchSpace& space,
+    const Eigen::Vector3d& bias_centre_rad_s, const ImuLog& log, const Exposure& exposure,
+    const MotionParameters& start, const CalibrationValleyOptions& options) {
+  auto fit_cost = [&](const MotionParameters& p) {
+    if (!space.BiasWithinBound(p) || !space.OffsetWithinRange(p))
+      return std::numeric_limits<double>::infinity();
+    return fine.Cost(p) + space.BiasPriorCost(p, bias_centre_rad_s);
+  };
+  ValleyWalkOptions o = options.walk;
+  o.bias_per_ms = -1e-3 * MeanAngularAcceleration(log, exposure.start_ns - start.time_offset_ns,
+                                                  exposure.end_ns() - start.time_offset_ns);
+  const ValleyWalkResult walk = WalkOffsetValley(
+      fit_cost, [&](const MotionParameters& p) { return judge.Cost(p); }, start, o);
+  CalibrationValleyResult out;
+  out.parameters = start;
+  out.profile = walk.profile;
+  if (walk.parameters.time_offset_ns != start.time_offset_ns &&
+      (!options.gate || autocorrelation.Cost(walk.parameters) <= autocorrelation.Cost(start))) {
+    out.shift_ms = (walk.parameters.time_offset_ns - start.time_offset_ns) * 1e-6;
+    out.parameters = walk.parameters;
+  }
+  return out;
 }
 
 }  // namespace unshake

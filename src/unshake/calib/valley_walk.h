@@ -14,12 +14,15 @@
 #include <vector>
 
 #include "unshake/calib/blur_objective.h"
+#include "unshake/calib/calibration_objectives.h"
+#include "unshake/calib/search_space.h"
+#include "unshake/sensor/imu_log.h"
 
 namespace unshake {
 
 struct ValleyWalkOptions {
-  double reach_ms = 10;  // offsets from ± reach around the start
-  double step_ms = 1;
+  int64_t reach_ns = 10'000'000;  // offsets from ± reach around the start
+  int64_t step_ns = 1'000'000;
   int bias_evaluations = 30;       // Nelder–Mead over the bias at each offset
   double bias_step_rad_s = 0.003;  // its first simplex step per component
   int basin_steps = 2;             // a basin's point is the fit's lowest within ± this many steps
@@ -51,5 +54,32 @@ ValleyWalkResult WalkOffsetValley(const std::function<double(const MotionParamet
                                   const std::function<double(const MotionParameters&)>& judge_cost,
                                   const MotionParameters& start,
                                   const ValleyWalkOptions& options = {});
+
+// The walk as the online calibration runs it, after the basin vote, from the chosen point: the
+// bias fitted on the fine measure plus the search space's bias prior (centred at
+// `bias_centre_rad_s`), the points judged by `judge`, each point's bias started from its
+// neighbour's moved by −α per ms (α the log's mean angular acceleration over the exposure).
+struct CalibrationValleyOptions {
+  bool enabled = true;  // needs both the offset and the bias calibrated
+  // The walk's move is kept only where the autocorrelation cue is not worse there (the sparsity
+  // judge alone was confidently wrong on one photo in 24: docs/calibration.md, "Valley walk").
+  bool gate = true;
+  int judge_patches = 24;  // the sparsity judge's patches (also the log-bias offset scan's)
+  ValleyWalkOptions walk;  // its bias_per_ms is set from the log
+
+  void Validate() const;
+};
+
+struct CalibrationValleyResult {
+  MotionParameters parameters;  // the start where the walk did not move (or its gate refused)
+  double shift_ms = 0;          // how far it moved the offset
+  std::vector<ValleyWalkResult::Point> profile;
+};
+
+CalibrationValleyResult WalkCalibrationValley(
+    const CountedObjective& fine, const CountedObjective& judge,
+    const CountedObjective& autocorrelation, const SearchSpace& space,
+    const Eigen::Vector3d& bias_centre_rad_s, const ImuLog& log, const Exposure& exposure,
+    const MotionParameters& start, const CalibrationValleyOptions& options);
 
 }  // namespace unshake

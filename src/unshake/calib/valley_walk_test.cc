@@ -81,7 +81,7 @@ TEST(ValleyWalk, StopsAtTheEndOfTheLog) {
 
 TEST(ValleyWalk, RejectsBadOptions) {
   ValleyWalkOptions o;
-  o.step_ms = 0;
+  o.step_ns = 0;
   EXPECT_THROW(WalkOffsetValley(Fit, Fit, Start(), o), std::invalid_argument);
 }
 
