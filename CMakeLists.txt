@@ -15,8 +15,14 @@ option(UNSHAKE_NATIVE "Tune for this machine's CPU (-march=native)" OFF)
 option(UNSHAKE_BUILD_TESTS "Build the tests" ON)
 option(UNSHAKE_BUILD_BENCH "Build the benchmarks" ON)
 option(UNSHAKE_BUILD_PYTHON "Build the Python module when pybind11 is found" ON)
+# On: libFuzzer targets for every file reader (fuzz/, docs/reliability.md), with the reader
+# stages and their unit tests under ASan + UBSan. Needs clang; builds nothing else.
+option(UNSHAKE_FUZZ "Build the fuzz targets and the reader stages under ASan/UBSan (clang)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wno-deprecated-enum-enum-conversion)
+if(UNSHAKE_FUZZ)
+  include(cmake/unshakeFuzz.cmake)
+endif()
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
   add_compile_options(-O3)
   if(UNSHAKE_NATIVE)
@@ -78,6 +84,10 @@ function(unshake_add_stage name)
 endfunction()
 
 add_subdirectory(src/unshake)
+if(UNSHAKE_FUZZ)
+  add_subdirectory(fuzz)
+  return()  # the reader stages only: no install, Python module, end-to-end tests or benchmarks
+endif()
 include(cmake/unshakeInstall.cmake)  # cmake --install: find_package(unshake), unshake.pc
 if(UNSHAKE_BUILD_PYTHON)
   add_subdirectory(python)  # import unshake

@@ -8,18 +8,31 @@ DEBIAN_PACKAGES := cmake g++ make pkg-config libopencv-dev libopencv-contrib-dev
   libavformat-dev libavcodec-dev libswscale-dev libavutil-dev \
   tesseract-ocr tesseract-ocr-eng \
   pybind11-dev python3-dev python3-numpy python3-pytest
+# What `make fuzz` adds: clang with its sanitizer and libFuzzer runtimes, and LLVM's OpenMP.
+FUZZ_PACKAGES := clang libclang-rt-dev libomp-dev
+FUZZ_BUILD ?= build-fuzz
+FUZZ_SECONDS ?= 60
+FUZZ_JOBS ?= 1
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: deps build test demo bench format clean
+.PHONY: deps fuzz-deps build test demo bench format clean fuzz-configure fuzz sanitize-test
 
-deps:
-	@missing=$$(for p in $(DEBIAN_PACKAGES); do \
+# Installs those of the Debian packages given that are missing.
+define install_missing
+	@missing=$$(for p in $(1); do \
 	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q "ok installed" || echo $$p; done); \
 	if [ -n "$$missing" ]; then \
 	  echo "installing:" $$missing; \
 	  $(SUDO) apt-get update -qq && \
 	  DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq --no-install-recommends $$missing; \
 	fi
+endef
+
+deps:
+	$(call install_missing,$(DEBIAN_PACKAGES))
+
+fuzz-deps: deps
+	$(call install_missing,$(FUZZ_PACKAGES))
 
 build: deps
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
@@ -33,6 +46,22 @@ demo: build
 
 bench: build
 	./bench/run_all.sh $(BUILD)
+
+# The readers' fuzz targets and the reader stages' unit tests, under ASan + UBSan, in their own
+# build folder (docs/reliability.md, "Fuzzing").
+fuzz-configure: fuzz-deps
+	CC=clang CXX=clang++ cmake -S . -B $(FUZZ_BUILD) -DUNSHAKE_FUZZ=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo
+
+# Every fuzz target for FUZZ_SECONDS (FUZZ_JOBS at once, FUZZ_TARGETS to pick some).
+fuzz: fuzz-configure
+	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target fuzzers
+	FUZZ_JOBS=$(FUZZ_JOBS) fuzz/run.sh $(FUZZ_BUILD) $(FUZZ_SECONDS) $(FUZZ_TARGETS)
+
+# The reader stages' unit tests (image, sensor, kernel) under ASan + UBSan.
+sanitize-test: fuzz-configure
+	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target unshake_image_test unshake_sensor_test \
+	  unshake_kernel_test
+	fuzz/sanitize_tests.sh $(FUZZ_BUILD)
 
 format:
 	find src tests bench -name '*.h' -o -name '*.cc' | xargs clang-format -i

@@ -3,6 +3,7 @@
 // no output file and its inputs unchanged, where it used to crash, abort, exhaust memory or
 // leave a partial output.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -136,14 +137,15 @@ TEST_F(HostileInputs, AbsurdMotionIsRefusedBeforeAnyKernel) {
   }
   const std::string photo = "photo " + photo_ + " -o " + Out();
   ExpectRefused(photo + Motion(Write("huge.csv", huge)), "non-finite", {Out()});
-  ExpectRefused(photo + Motion(Write("fast.csv", fast)), "over the limit", {Out()});
+  // 1e5 rad/s is no gyro's reading: refused by the log's rate limit, with the range.
+  ExpectRefused(photo + Motion(Write("fast.csv", fast)), "outside [-100, 100] rad/s", {Out()});
   const std::string fx = Write("fx.json", R"({"width": 64, "height": 48, "fx": 1e12})");
   ExpectRefused(photo + Motion("", fx), "px", {Out()});
   ExpectRefused(photo + Motion() + " --gyro-bias 1e3,0,0", "over the limit", {Out()});
   ExpectRefused(photo + Motion() + " --depth 1 --rotation-centre 1e6,0,0", "px", {Out()});
   const fs::path kernels = dir_ / "k.png";
   ExpectRefused("kernels -o " + kernels.string() + Motion(Write("fast2.csv", fast)),
-                "over the limit", {kernels});
+                "outside [-100, 100] rad/s", {kernels});
 }
 
 // A nanosecond time typed as seconds (DeepGyro's 767767659000) overflowed the clock arithmetic
@@ -257,6 +259,31 @@ TEST_F(HostileInputs, CalibrationThatCannotRunKeepsTheGivenValues) {
   EXPECT_TRUE(fs::exists(Out()));
   EXPECT_NE(r.err.find("calibration skipped"), std::string::npos) << r.err;
   EXPECT_NE(Slurp(report).find("\"skipped\""), std::string::npos) << Slurp(report);
+}
+
+// An output that is a device, a FIFO or a socket is refused before any work: the staged output's
+// rename would replace it (as root, /dev/null itself), and a FIFO would block the writer.
+TEST_F(HostileInputs, OutputsThatAreNoFilesAreRefused) {
+  const fs::path fifo = dir_ / "fifo.png";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  ExpectRefused("photo " + photo_ + " -o " + fifo.string() + Motion(), "device, pipe or socket", {},
+                {photo_});
+  ExpectRefused("photo " + photo_ + " -o " + Out() + Motion() + " --report " + fifo.string(),
+                "device, pipe or socket", {Out()});
+  ExpectRefused("deconvolve " + photo_ + " --kernel " + kernel_ + " -o " + fifo.string(),
+                "device, pipe or socket", {});
+  EXPECT_TRUE(fs::is_fifo(fifo));
+}
+
+// Every allocation from input is refused over the memory budget, which --memory-budget sets:
+// a 5 MP photo is over the 4 MP that 0.25 GB decodes.
+TEST_F(HostileInputs, MemoryBudgetIsSettable) {
+  ExpectRefused("photo " + photo_ + " -o " + Out() + Motion() + " --memory-budget 0",
+                "outside [0.25, 1000] GB", {Out()});
+  const std::string big = Write("big.pgm", "P5 2500 2000 255\n" + std::string(2500 * 2000, '@'));
+  ExpectRefused(
+      "deconvolve " + big + " --kernel " + kernel_ + " -o " + Out() + " --memory-budget 0.25",
+      "over the limit of 4 MP", {Out()}, {big});
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include "unshake/sensor/time_values.h"
 #include "unshake/util/atomic_file.h"
 #include "unshake/util/errors.h"
+#include "unshake/util/memory_budget.h"
 
 namespace unshake::cli {
 
@@ -31,6 +32,13 @@ void AddProgressOption(CLI::App& app) {
 }
 
 ProgressMode CurrentProgressMode() { return progress_mode; }
+
+void AddMemoryBudgetOption(CLI::App& app) {
+  app.add_option_function<double>(
+      "--memory-budget", [](double gb) { SetMemoryBudgetBytes(gb * 1e9); },
+      "GB the input may make this run allocate (decoded images, kernels), refused above it "
+      "before any work (default: half the RAM, at most 4)");
+}
 
 // One JSON object a line, flushed, written only when the whole percent changes (a script reads
 // a few hundred lines, not one per tile).

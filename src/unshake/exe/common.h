@@ -20,6 +20,8 @@ namespace unshake::cli {
 enum class ProgressMode { kAuto, kAlways, kNever, kJson };
 // Adds --progress to a command; the choice holds for the whole run.
 void AddProgressOption(CLI::App& app);
+// --memory-budget GB (util/memory_budget.h): what a run may allocate from its input.
+void AddMemoryBudgetOption(CLI::App& app);
 ProgressMode CurrentProgressMode();
 // Draws or writes progress as --progress says.
 ProgressCallback TerminalProgress();

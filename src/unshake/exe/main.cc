@@ -44,6 +44,9 @@ int main(int argc, char** argv) {
   unshake::cli::AddCalibrateCommand(app);
   unshake::cli::AddVideoCommand(app);
   unshake::cli::AddBatchCommand(app);
+  for (CLI::App* command : app.get_subcommands([](const CLI::App*) { return true; })) {
+    unshake::cli::AddMemoryBudgetOption(*command);
+  }
   // CLI11 would report a missing subcommand; name the unknown word instead.
   if (argc > 1 && argv[1][0] != '-' && !IsCommand(app, argv[1])) {
     std::fprintf(stderr, "unshake: error: unknown command \"%s\" (see unshake --help)\n",

@@ -16,7 +16,7 @@ void CheckOutputPath(const fs::path& output, std::initializer_list<fs::path> inp
   }
   const fs::path parent = output.has_parent_path() ? output.parent_path() : fs::path(".");
   if (!fs::is_directory(parent)) throw IoError(output.string(), "folder does not exist");
-  if (fs::is_directory(output)) throw IoError(output.string(), "is a folder, not a file");
+  RequireReplaceableOutput(output);  // a folder, a device (/dev/full), a FIFO
 }
 
 void CheckImageOutputPath(const fs::path& output, std::initializer_list<fs::path> inputs) {

@@ -13,24 +13,29 @@
 #include <vector>
 
 #include "unshake/util/errors.h"
+#include "unshake/util/memory_budget.h"
 
 namespace unshake {
 
 namespace {
 
-// The largest image decoded, checked from the header before any pixel is allocated: restoring
-// takes ~40 bytes a pixel, so 64 MP is what fits the 4 GB a run may use (and above any phone
-// or camera photo that unshake restores). A forged header (a 30k x 30k PNG, a 1-bit TIFF bomb)
-// would otherwise take gigabytes before its data is found missing.
-constexpr uint64_t kMaxDecodedPixels = 64'000'000;
+// The largest image decoded (MaxImagePixels), checked from the header before any pixel is
+// allocated: a forged header (a 30k x 30k PNG, a 1-bit TIFF bomb) would otherwise take gigabytes
+// before its data is found missing.
 
 // False if a w x h image may be decoded, else true with why in `why` (a plain buffer: the
 // decoders' setjmp functions may hold no C++ objects).
 bool Oversize(uint64_t w, uint64_t h, char* why, std::size_t why_size) {
-  if (w * h <= kMaxDecodedPixels && w <= (1u << 20) && h <= (1u << 20)) return false;
-  std::snprintf(why, why_size, "%llu x %llu px is over the limit of %llu MP",
+  const double max_pixels = MaxImagePixels();
+  if (static_cast<double>(w) * static_cast<double>(h) <= max_pixels && w <= (1u << 20) &&
+      h <= (1u << 20)) {
+    return false;
+  }
+  std::snprintf(why, why_size,
+                "%llu x %llu px is over the limit of %.0f MP (%.1f GB memory budget, "
+                "--memory-budget)",
                 static_cast<unsigned long long>(w), static_cast<unsigned long long>(h),
-                static_cast<unsigned long long>(kMaxDecodedPixels / 1'000'000));
+                max_pixels / 1e6, MemoryBudgetBytes() / 1e9);
   return true;
 }
 
@@ -293,6 +298,11 @@ cv::Mat ReadPnm(std::FILE* f, const std::string& path) {
   if (kind < 2 || kind > 6 || kind == 4 || width <= 0 || height <= 0 || maxval <= 0 ||
       maxval > 65535 || width > (1 << 16) || height > (1 << 16)) {
     throw IoError(path, "not a readable PNM (P2, P3, P5 or P6)");
+  }
+  char oversize[160];
+  if (Oversize(static_cast<uint64_t>(width), static_cast<uint64_t>(height), oversize,
+               sizeof oversize)) {
+    throw IoError(path, oversize);
   }
   const int channels = kind == 3 || kind == 6 ? 3 : 1;
   const bool wide = maxval > 255;

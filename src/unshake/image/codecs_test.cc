@@ -5,11 +5,14 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "unshake/util/errors.h"
+#include "unshake/util/memory_budget.h"
 
 namespace unshake {
 namespace {
@@ -113,6 +116,40 @@ TEST(CodecsTest, BadFilesAreIoErrors) {
   }
   EXPECT_THROW(ReadEncodedImage(text), IoError);
   EXPECT_THROW(FormatFromExtension("a.bmp"), IoError);
+}
+
+// The decoders' pixel limit follows the memory budget (--memory-budget): a 16.8 MP photo reads
+// under the default and is refused from its header under 1 GB (16 MP), naming the budget.
+TEST(Codecs, PixelLimitFollowsTheMemoryBudget) {
+  const auto path = Temp("budget.png");
+  WriteEncodedImage(path, cv::Mat(4100, 4100, CV_8UC1, cv::Scalar(9)), ImageFormat::kPng);
+  const double default_budget = MemoryBudgetBytes();
+  ASSERT_GE(default_budget, 1.1e9);  // half the RAM of any machine that builds unshake
+  EXPECT_EQ(ReadEncodedImage(path).rows, 4100);
+  SetMemoryBudgetBytes(1e9);
+  try {
+    ReadEncodedImage(path);
+    ADD_FAILURE() << "read a 16.8 MP image under a 1 GB budget";
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("over the limit of 16 MP (1.0 GB memory budget"),
+              std::string::npos)
+        << e.what();
+  }
+  SetMemoryBudgetBytes(default_budget);
+  // A PNM header of 65536 x 65536 (the format's own bound) was allocated before its data was
+  // found missing: 4.3 GB for a 30-byte file.
+  const auto pnm = Temp("huge.pgm");
+  std::ofstream(pnm, std::ios::binary) << "P5\n65536 65536\n255\n" << std::string(64, '\0');
+  try {
+    ReadEncodedImage(pnm);
+    ADD_FAILURE() << "read a 4.3 GP PNM header";
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("65536 x 65536 px is over the limit"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(SetMemoryBudgetBytes(1e6), std::invalid_argument);
+  EXPECT_THROW(SetMemoryBudgetBytes(std::nan("")), std::invalid_argument);
+  EXPECT_EQ(MemoryBudgetBytes(), default_budget);
 }
 
 }  // namespace

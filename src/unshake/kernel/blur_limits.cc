@@ -4,6 +4,7 @@
 #include <string>
 
 #include "unshake/util/errors.h"
+#include "unshake/util/memory_budget.h"
 
 namespace unshake {
 
@@ -34,10 +35,11 @@ void RequireBlurWithinLimits(const Trajectory& trajectory) {
 void RequireKernelFieldWithinBudget(int tiles, double extent_px) {
   const double side = 2 * (std::ceil(extent_px) + 1) + 1;
   const double bytes = static_cast<double>(tiles) * side * side * sizeof(float);
-  Require(bytes <= static_cast<double>(kKernelFieldBudgetBytes),
-          "the kernel field would take " + Px(bytes / (1 << 20)) + " MB (" + std::to_string(tiles) +
-              " tiles of " + Px(extent_px) + " px blur), over its " +
-              Px(kKernelFieldBudgetBytes >> 20) + " MB budget");
+  const double budget = kKernelFieldBudgetShare * MemoryBudgetBytes();
+  Require(bytes <= budget, "the kernel field would take " + Px(bytes / (1 << 20)) + " MB (" +
+                               std::to_string(tiles) + " tiles of " + Px(extent_px) +
+                               " px blur), over its " + Px(budget / (1 << 20)) +
+                               " MB share of the " + MemoryBudgetText());
 }
 
 }  // namespace unshake

@@ -9,6 +9,8 @@
 #include <random>
 #include <sstream>
 
+#include "unshake/sensor/text_table.h"
+#include "unshake/util/bounded_line.h"
 #include "unshake/util/errors.h"
 
 namespace unshake {
@@ -106,8 +108,7 @@ std::vector<StoredCode> ReadBestSeq(const std::filesystem::path& path, std::istr
   std::vector<StoredCode> out;
   std::string line;
   int line_no = 0;
-  while (std::getline(in, line)) {
-    ++line_no;
+  while (ReadBoundedLine(in, line, path.string(), ++line_no)) {
     std::istringstream fields(line);
     int n = 0, k = 0;
     double min_fft = 0, decimal = 0;
@@ -168,12 +169,13 @@ std::vector<StoredCode> ReadJeweler(const std::filesystem::path& path, std::istr
 }  // namespace
 
 std::vector<StoredCode> ReadFlutterCodes(const std::filesystem::path& path) {
+  RequireRegularFileOfAtMost(path, 16 << 20);  // the jeweler catalog's files are < 10 kB
   std::ifstream in(path);
   if (!in) throw IoError(path.string(), "cannot open");
   if (path.extension() == ".json") return ReadJeweler(path, in);
   if (path.filename().string().starts_with("BestSeq")) return ReadBestSeq(path, in);
   std::string line, bits;
-  while (std::getline(in, line)) {
+  for (int line_no = 1; ReadBoundedLine(in, line, path.string(), line_no); ++line_no) {
     if (line.empty() || line[0] == '#') continue;
     bits += line;
   }

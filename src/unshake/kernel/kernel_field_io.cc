@@ -6,8 +6,11 @@
 #include <fstream>
 #include <iterator>
 
+#include "unshake/kernel/blur_limits.h"
 #include "unshake/util/atomic_file.h"
+#include "unshake/util/bounded_line.h"
 #include "unshake/util/errors.h"
+#include "unshake/util/memory_budget.h"
 
 namespace unshake {
 
@@ -54,7 +57,9 @@ int RequireInt(const std::string& path, const nlohmann::json& header, const char
 
 nlohmann::json ReadHeader(const std::string& path, std::ifstream& in) {
   std::string line;
-  if (!std::getline(in, line)) throw ParseError(path, 1, "empty file, no JSON header line");
+  // The header lists every tile (~100 bytes each): 16 MB holds 160 000 tiles.
+  if (!ReadBoundedLine(in, line, path, 1, 16 << 20))
+    throw ParseError(path, 1, "empty file, no JSON header line");
   nlohmann::json header = nlohmann::json::parse(line, nullptr, false);
   if (header.is_discarded() || !header.is_object())
     throw ParseError(path, 1, "line 1 must be a JSON object (the header)");
@@ -90,17 +95,29 @@ std::vector<cv::Size> KernelSizes(const std::string& path, const nlohmann::json&
   return sizes;
 }
 
-std::vector<float> ReadData(const std::string& path, std::ifstream& in, std::size_t count) {
-  std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (bytes.size() != count * sizeof(float)) {
-    throw ParseError(path, 0,
-                     "data hold " + std::to_string(bytes.size()) +
-                         " bytes after the header, the "
-                         "header's shape needs " +
-                         std::to_string(count * sizeof(float)));
+// The header's shape is checked against the memory budget and the bytes the file holds after
+// the header before anything is allocated (a 200-byte header may claim 2^96 floats).
+std::vector<float> ReadData(const std::string& path, std::ifstream& in, double tiles,
+                            cv::Size slot) {
+  const double need = tiles * slot.width * slot.height * sizeof(float);
+  const double budget = kKernelFieldBudgetShare * MemoryBudgetBytes();
+  if (need > budget) {
+    throw ParseError(path, 1,
+                     "the header's shape needs " + std::to_string(need / 1e6) +
+                         " MB, over the kernel field's share of the " + MemoryBudgetText());
   }
-  std::vector<float> data(count);
-  std::memcpy(data.data(), bytes.data(), bytes.size());
+  std::error_code error;
+  const auto header_end = static_cast<double>(in.tellg());
+  const auto file_bytes = static_cast<double>(std::filesystem::file_size(path, error));
+  if (error || header_end < 0 || file_bytes - header_end != need) {
+    throw ParseError(path, 0,
+                     "data hold " + std::to_string(static_cast<int64_t>(file_bytes - header_end)) +
+                         " bytes after the header, the header's shape needs " +
+                         std::to_string(static_cast<int64_t>(need)));
+  }
+  std::vector<float> data(static_cast<std::size_t>(need) / sizeof(float));
+  in.read(reinterpret_cast<char*>(data.data()), static_cast<std::streamsize>(need));
+  if (!in) throw ParseError(path, 0, "could not read the kernels after the header");
   return data;
 }
 
@@ -210,9 +227,9 @@ KernelField ReadKernelField(const std::filesystem::path& path) {
   if (slot.width % 2 == 0 || slot.height % 2 == 0)
     throw ParseError(name, 1, "kernel_width and kernel_height must be odd");
   if (tiles_x > width || tiles_y > height) throw ParseError(name, 1, "more tiles than pixels");
+  const std::vector<float> data = ReadData(name, in, static_cast<double>(tiles_x) * tiles_y, slot);
   const std::vector<cv::Size> sizes = KernelSizes(name, header, tiles_x * tiles_y, slot);
-  const std::size_t per_kernel = slot.area();
-  const std::vector<float> data = ReadData(name, in, per_kernel * tiles_x * tiles_y);
+  const std::size_t per_kernel = static_cast<std::size_t>(slot.width) * slot.height;
   std::vector<cv::Mat> kernels;
   for (int i = 0; i < tiles_x * tiles_y; ++i)
     kernels.push_back(TileKernel(name, data.data() + i * per_kernel, slot, sizes[i], i));

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <fstream>
 
+#include "unshake/kernel/kernel_io.h"
 #include "unshake/testing/test_files.h"
 #include "unshake/util/errors.h"
 
@@ -114,6 +115,35 @@ TEST(KernelFieldIo, RefusesBadFiles) {
   ExpectParseError(read, WriteBytes("negative.ukf", header.dump() + "\n" + negative), 0,
                    "negative");
   EXPECT_THROW(ReadKernelField(kDir / "missing.ukf"), IoError);
+}
+
+// A forged header's shape (2^24 x 2^24 tiles of 16777215 px kernels: 2^96 floats) overflowed
+// int and was allocated before the data were counted; it is checked against the memory budget
+// first. A header line with no end is refused at 16 MB, not read whole.
+TEST(KernelFieldIo, ForgedShapesAreRefusedBeforeAllocating) {
+  std::filesystem::create_directories(kDir);
+  nlohmann::json h = {{"format", "unshake-kernel-field"},
+                      {"version", 1},
+                      {"width", 16777216},
+                      {"height", 16777216},
+                      {"tiles_x", 16777216},
+                      {"tiles_y", 16777216},
+                      {"kernel_width", 16777215},
+                      {"kernel_height", 16777215}};
+  const auto read = [](const std::filesystem::path& p) { ReadKernelField(p); };
+  testing::ExpectParseError(read, WriteBytes("huge.ukf", h.dump() + "\n" + std::string(36, '\0')),
+                            1, "over the kernel field's share of the");
+  testing::ExpectParseError(read, WriteBytes("endless.ukf", "{" + std::string(17 << 20, ' ')), 1,
+                            "longer than");
+}
+
+// A kernel file wider than the longest blur unshake restores (1000 px from the centre) would ask
+// the deconvolution for windows of gigabytes: refused when it is read.
+TEST(KernelIo, KernelsOverTheLongestBlurAreRefused) {
+  std::string row = "1";
+  for (int i = 1; i < 2003; ++i) row += ",1";
+  testing::ExpectParseError([](const std::filesystem::path& p) { ReadKernel(p); },
+                            WriteBytes("wide.csv", row + "\n"), 0, "is over 2001 px a side");
 }
 
 }  // namespace

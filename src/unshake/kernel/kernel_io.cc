@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "unshake/image/codecs.h"
+#include "unshake/kernel/blur_limits.h"
 #include "unshake/sensor/text_table.h"
 #include "unshake/util/atomic_file.h"
 #include "unshake/util/errors.h"
@@ -13,6 +14,15 @@
 namespace unshake {
 
 static cv::Mat Normalize(const std::filesystem::path& path, cv::Mat k) {
+  // The longest blur unshake restores is kMaxBlurExtentPx from the centre: a 64 MP "kernel"
+  // image would ask the deconvolution for windows of gigabytes.
+  const int max_side = 2 * static_cast<int>(kMaxBlurExtentPx) + 1;
+  if (k.rows > max_side || k.cols > max_side) {
+    throw ParseError(path.string(), 0,
+                     "kernel size " + std::to_string(k.cols) + "x" + std::to_string(k.rows) +
+                         " is over " + std::to_string(max_side) + " px a side (a blur of " +
+                         std::to_string(static_cast<int>(kMaxBlurExtentPx)) + " px)");
+  }
   if (k.rows % 2 == 0 || k.cols % 2 == 0) {
     throw ParseError(path.string(), 0,
                      "kernel size " + std::to_string(k.cols) + "x" + std::to_string(k.rows) +

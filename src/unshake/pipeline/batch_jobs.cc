@@ -6,6 +6,7 @@
 #include <map>
 #include <set>
 
+#include "unshake/util/bounded_line.h"
 #include "unshake/util/errors.h"
 
 namespace unshake {
@@ -145,7 +146,7 @@ std::vector<Cells> ReadRows(const fs::path& path) {
   if (!in) throw IoError(path.string(), "cannot open");
   std::vector<Cells> rows;
   std::string text;
-  for (int line = 1; std::getline(in, text); ++line) {
+  for (int line = 1; ReadBoundedLine(in, text, path.string(), line); ++line) {
     const std::string trimmed = Trim(text);
     if (trimmed.empty() || trimmed[0] == '#') continue;
     rows.push_back({line, SplitCsv(path.string(), line, text)});

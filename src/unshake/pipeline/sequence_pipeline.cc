@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
@@ -16,6 +17,18 @@ void SequenceOptions::Validate() const {
   Require(std::isfinite(frame_interval_s) && frame_interval_s > 0,
           "sequence: the frame interval must be positive");
   shutter.Validate();
+  // The blur is the frame-to-frame motion times window / interval: a window of many intervals is
+  // a unit mix-up (ms typed as s), and its kernels would outgrow any frame. The robot captures
+  // use up to 3.1 intervals (Raskar's 52 ms code at 60 fps).
+  const double window_intervals = shutter.window_ns() * 1e-9 / frame_interval_s;
+  if (!(window_intervals <= kMaxExposureWindowIntervals)) {
+    char what[200];
+    std::snprintf(what, sizeof what,
+                  "sequence: the exposure window (%s) is %.3g frame intervals long; it must be at "
+                  "most %.0f",
+                  shutter.Describe().c_str(), window_intervals, kMaxExposureWindowIntervals);
+    throw std::invalid_argument(what);
+  }
   Require(std::isfinite(yaw_deg) && std::abs(yaw_deg) < 45, "sequence: yaw must be within ±45°");
   Require(yaw_search_deg >= 0 && yaw_search_deg <= 20, "sequence: yaw search must be in [0, 20]°");
   Require(yaw_step_deg > 0 && yaw_step_deg <= 5, "sequence: yaw step must be in (0, 5]°");

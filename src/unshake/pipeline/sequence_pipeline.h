@@ -25,6 +25,9 @@ enum class YawMode {
            // of the deblurred frame
 };
 
+// The longest exposure window, in frame intervals (SequenceOptions::Validate).
+constexpr double kMaxExposureWindowIntervals = 10;
+
 struct SequenceOptions {
   double frame_interval_s = 0;
   ShutterTimeline shutter = ShutterTimeline::Plain(1);

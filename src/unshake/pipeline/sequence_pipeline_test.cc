@@ -123,6 +123,17 @@ TEST(SequencePipeline, RejectsBadInput) {
   EXPECT_THROW(DeblurSequence({f, cv::Mat(32, 32, CV_32F)}, o), std::invalid_argument);
   o.frame_interval_s = -1;
   EXPECT_THROW(DeblurSequence({f, f}, o), std::invalid_argument);
+  // An exposure of 500 frame intervals (ms typed as s) is refused before any kernel.
+  o.frame_interval_s = 0.03;
+  o.shutter = ShutterTimeline::Plain(15'000'000'000);
+  try {
+    DeblurSequence({f, f}, o);
+    ADD_FAILURE() << "accepted an exposure of 500 frame intervals";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("500 frame intervals long; it must be at most 10"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

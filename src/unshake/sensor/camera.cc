@@ -7,7 +7,9 @@
 #include <iterator>
 #include <nlohmann/json.hpp>
 
+#include "unshake/sensor/camera_limits.h"
 #include "unshake/sensor/lens_profile.h"
+#include "unshake/sensor/text_table.h"
 #include "unshake/util/atomic_file.h"
 #include "unshake/util/errors.h"
 
@@ -61,6 +63,7 @@ void Camera::Validate() const {
       "camera: imu_to_camera must be a proper rotation (orthonormal, determinant +1)");
   Require(readout_ns >= 0, "camera: readout_s must not be negative");
   lens.Validate();
+  RequireCameraInRange(*this);
   if (!lens.is_pinhole()) RequireLensCoversFrame(*this);
 }
 
@@ -77,7 +80,11 @@ Camera Camera::Scaled(double s) const {
 
 namespace {
 
+// A camera JSON is ~300 bytes; a .gyroflow project holding its lens profile, a few MB.
+constexpr std::uintmax_t kMaxCameraFileBytes = 64 << 20;
+
 nlohmann::json ParseJsonFile(const std::filesystem::path& path) {
+  RequireRegularFileOfAtMost(path, kMaxCameraFileBytes);
   std::ifstream in(path);
   if (!in) throw IoError(path.string(), "cannot open camera file");
   try {
@@ -186,7 +193,9 @@ Camera CameraFromJson(const nlohmann::json& j, const std::string& file) {
   const JsonNumbers number(j, file);
   Camera c;
   const double width = number.Get("width", true, 0), height = number.Get("height", true, 0);
-  if (width < 1 || height < 1 || width != std::floor(width) || height != std::floor(height)) {
+  RequireFieldInRange(file, "width", width, 1, kMaxCameraSidePx, "px");
+  RequireFieldInRange(file, "height", height, 1, kMaxCameraSidePx, "px");
+  if (width != std::floor(width) || height != std::floor(height)) {
     throw ParseError(file, 0, "\"width\" and \"height\" must be positive integers");
   }
   c.width = static_cast<int>(width);
@@ -199,9 +208,12 @@ Camera CameraFromJson(const nlohmann::json& j, const std::string& file) {
     throw ParseError(file, 0, "\"fx\" and \"fy\" must be positive");
   c.cx = number.Get("cx", false, (c.width - 1) / 2.0);
   c.cy = number.Get("cy", false, (c.height - 1) / 2.0);
-  c.time_offset_ns = SecondsToNs(number.Get("time_offset_s", false, 0));
+  const double time_offset_s = number.Get("time_offset_s", false, 0);
+  RequireFieldInRange(file, "time_offset_s", time_offset_s, -kMaxTimeOffsetS, kMaxTimeOffsetS, "s");
+  c.time_offset_ns = SecondsToNs(time_offset_s);
   const double readout_s = number.Get("readout_s", false, 0);
   if (readout_s < 0) throw ParseError(file, 0, "\"readout_s\" must not be negative");
+  RequireFieldInRange(file, "readout_s", readout_s, 0, kMaxReadoutS, "s");
   c.readout_ns = SecondsToNs(readout_s);
   c.cam_from_imu = ReadImuToCamera(j, file);
   c.lens = ReadDistortion(j, file);

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "unshake/sensor/text_table.h"
+#include "unshake/util/bounded_line.h"
 #include "unshake/util/errors.h"
 
 namespace unshake {
@@ -19,8 +20,14 @@ std::vector<DeepGyroFrame> ReadDeepGyroFrames(const std::filesystem::path& path)
   std::vector<DeepGyroFrame> frames;
   for (const TableRow& row : table.rows) {
     if (row.values.size() != 2) throw ParseError(file, row.line, "expected 2 columns");
+    // int64 nanoseconds end at 9.2e18 (llround of more is unspecified); exposures at 10 s.
+    if (!(std::fabs(row.values[0]) <= 9e18)) {
+      throw ParseError(file, row.line, "the timestamp must be within +-9e18 ns");
+    }
+    if (!(row.values[1] > 0 && row.values[1] <= 10e9)) {
+      throw ParseError(file, row.line, "the exposure must be in (0, 1e10] ns");
+    }
     const DeepGyroFrame f{std::llround(row.values[0]), std::llround(row.values[1])};
-    if (f.exposure_ns <= 0) throw ParseError(file, row.line, "the exposure must be positive");
     if (!frames.empty() && f.start_ns <= frames.back().start_ns) {
       throw ParseError(file, row.line, "timestamps must increase");
     }
@@ -37,7 +44,7 @@ Camera ReadDeepGyroCalibration(const std::filesystem::path& path, int width, int
   const std::string file = path.string();
   std::map<std::string, std::vector<double>> values;
   std::string line;
-  for (int n = 1; std::getline(in, line); ++n) {
+  for (int n = 1; ReadBoundedLine(in, line, file, n); ++n) {
     const std::vector<std::string> fields = SplitFields(line);
     if (fields.empty() || fields[0][0] == '#') continue;
     std::vector<double> v;

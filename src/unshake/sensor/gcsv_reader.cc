@@ -11,6 +11,7 @@
 
 #include "unshake/sensor/text_table.h"
 #include "unshake/sensor/time_values.h"
+#include "unshake/util/bounded_line.h"
 #include "unshake/util/errors.h"
 
 namespace unshake {
@@ -129,7 +130,7 @@ struct Lines {
 
   // The next line that is not blank or a '#' comment, trimmed; false at the end.
   bool Next(std::string& s) {
-    for (std::string raw; std::getline(in, raw);) {
+    for (std::string raw; ReadBoundedLine(in, raw, file, number + 1);) {
       ++number;
       s = Trim(raw);
       if (number == 1 && s.rfind("\xEF\xBB\xBF", 0) == 0) s = Trim(s.substr(3));  // a BOM

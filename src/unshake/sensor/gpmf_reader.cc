@@ -7,6 +7,7 @@
 #include <cstring>
 #include <fstream>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -340,7 +341,14 @@ void ReadStream(const Bytes& b, const Klv& strm, PayloadData& out) {
         Eigen::Vector3d inv_scale;
         for (int i = 0; i < 3; ++i) {
           const double s = scal[scal.size() == 3 ? i : 0];
-          if (!std::isfinite(s) || s == 0) throw ParseError(b.file(), 0, what + ": SCAL is 0");
+          // GoPro's SCAL is stored units per physical unit, always positive; a negative one
+          // would mirror an axis, and a SCAL of 1 on a raw gyro is refused by ImuLog's rates.
+          if (!std::isfinite(s) || s <= 0) {
+            std::ostringstream value;
+            value << s;
+            throw ParseError(b.file(), 0,
+                             what + ": SCAL is " + value.str() + ", it must be positive");
+          }
           inv_scale[i] = 1.0 / s;
         }
         // Axes: ORIN, else MTRX with ORIO, else the channel list in the stream name, else the

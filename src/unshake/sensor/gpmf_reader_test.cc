@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -237,6 +238,41 @@ TEST(GpmfReader, CorruptRawPayloadThrowsParseError) {
     }
   }
   EXPECT_GT(parse_errors, 10);
+}
+
+// The GYRO stream's SCAL forged: 0 or negative is refused by the reader, 1 (raw counts read as
+// rad/s, which used to make `simulate` hang) by the log's rate limit; both as a ParseError.
+TEST(GpmfReader, ForgedGyroScaleIsRefused) {
+  UNSHAKE_REQUIRE_DATA(path, "gopro_gpmf/hero5.raw");
+  const std::vector<uint8_t> bytes = ReadBytes(path);
+  std::size_t gyro = 0, scal = 0;
+  for (std::size_t i = 0; i + 4 <= bytes.size() && gyro == 0; ++i) {
+    if (std::memcmp(&bytes[i], "SCAL", 4) == 0) scal = i;
+    if (std::memcmp(&bytes[i], "GYRO", 4) == 0) gyro = i;
+  }
+  ASSERT_GT(gyro, scal);
+  ASSERT_EQ(bytes[scal + 4], 's');  // one int16 after the 8-byte key/type/size/repeat
+  const auto with_scale = [&](int16_t value) {
+    std::vector<uint8_t> forged = bytes;
+    forged[scal + 8] = static_cast<uint8_t>(static_cast<uint16_t>(value) >> 8);
+    forged[scal + 9] = static_cast<uint8_t>(value & 0xff);
+    return WriteBytes("scal" + std::to_string(value) + ".raw", forged);
+  };
+  for (int16_t value : {0, -3755}) {
+    try {
+      ReadGpmf(with_scale(value));
+      ADD_FAILURE() << "accepted SCAL " << value;
+    } catch (const ParseError& e) {
+      EXPECT_NE(std::string(e.what()).find("must be positive"), std::string::npos) << e.what();
+    }
+  }
+  try {
+    ReadGpmf(with_scale(1));
+    ADD_FAILURE() << "accepted SCAL 1";
+  } catch (const ParseError& e) {
+    EXPECT_NE(std::string(e.what()).find("rad/s, outside [-100, 100] rad/s"), std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

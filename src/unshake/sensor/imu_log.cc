@@ -8,8 +8,15 @@
 
 namespace unshake {
 
+static std::string Number(double v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << v;
+  return s.str();
+}
+
 static void Validate(const SensorSeries& s, const std::string& what, const std::string& source,
-                     std::size_t min_size) {
+                     std::size_t min_size, double max_value, const std::string& unit) {
   Require(s.t_ns.size() == s.values.size(),
           source + ": " + what + " times and values differ in length");
   Require(s.size() >= min_size, source + ": needs at least " + std::to_string(min_size) + " " +
@@ -17,6 +24,11 @@ static void Validate(const SensorSeries& s, const std::string& what, const std::
   for (std::size_t i = 0; i < s.size(); ++i) {
     Require(s.values[i].allFinite(),
             source + ": " + what + " sample " + std::to_string(i) + " is not finite");
+    const double largest = s.values[i].cwiseAbs().maxCoeff();
+    Require(largest <= max_value, source + ": " + what + " sample " + std::to_string(i) + " is " +
+                                      Number(largest) + " " + unit + ", outside [-" +
+                                      Number(max_value) + ", " + Number(max_value) + "] " + unit +
+                                      " (wrong units or scale?)");
     Require(i == 0 || s.t_ns[i] > s.t_ns[i - 1],
             source + ": " + what + " timestamps must increase (sample " + std::to_string(i) + ")");
   }
@@ -27,9 +39,10 @@ ImuLog::ImuLog(SensorSeries gyro, SensorSeries accel, SensorSeries mag, std::str
       accel_(std::move(accel)),
       mag_(std::move(mag)),
       source_(std::move(source)) {
-  Validate(gyro_, "gyro", source_, 2);
-  Validate(accel_, "accelerometer", source_, 0);
-  Validate(mag_, "magnetometer", source_, 0);
+  Validate(gyro_, "gyro", source_, 2, kMaxGyroRadPerS, "rad/s");
+  Validate(accel_, "accelerometer", source_, 0, kMaxAccelMPerS2, "m/s^2");
+  // Earth's field is ~50 uT; a magnet on the phone saturates the sensor near 5000 uT.
+  Validate(mag_, "magnetometer", source_, 0, 1e5, "uT");
 }
 
 int64_t ImuLog::median_interval_ns() const {

@@ -18,8 +18,15 @@ struct SensorSeries {
   std::size_t size() const { return t_ns.size(); }
 };
 
-// Validated on construction: equal lengths, strictly increasing times, finite values,
-// at least two gyro samples. Throws std::invalid_argument naming `source`.
+// The largest rate a gyro measures: the fastest MEMS gyros have a ±4000 °/s (70 rad/s) full
+// scale. A log beyond this holds wrong units or a wrong scale (a GPMF SCAL of 1).
+constexpr double kMaxGyroRadPerS = 100;
+// The largest acceleration: high-g MEMS accelerometers end at ±200 g.
+constexpr double kMaxAccelMPerS2 = 2000;
+
+// Validated on construction: equal lengths, strictly increasing times, finite values, gyro
+// rates up to kMaxGyroRadPerS and accelerations up to kMaxAccelMPerS2 per axis, at least two
+// gyro samples. Throws std::invalid_argument naming `source`.
 class ImuLog {
  public:
   ImuLog(SensorSeries gyro_rad_s, SensorSeries accel_m_s2 = {}, SensorSeries mag_ut = {},

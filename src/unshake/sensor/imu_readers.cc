@@ -92,7 +92,7 @@ ImuLog ReadAndroid(const std::filesystem::path& path) {
   for (const TableRow& row : table.rows) {
     RequireColumns(path, row, {5}, "type t_ns x y z");
     const auto& v = row.values;
-    const int type = static_cast<int>(v[0]);
+    const double type = v[0];  // (compared as read: a cast of 6.7e46 to int is undefined)
     const int64_t t = RowTimeNs(path, row, v[1], 1e-9);
     const Eigen::Vector3d value(v[2], v[3], v[4]);
     SensorSeries* series = type == 4 ? &gyro : type == 1 ? &accel : type == 2 ? &mag : nullptr;
@@ -229,6 +229,8 @@ ImuLog ReadImuLog(const std::filesystem::path& path, ImuFormat format) {
   if (!std::filesystem::exists(path)) throw IoError(path.string(), "no such file");
   RequireRegularFile(path);
   if (format == ImuFormat::kAuto) format = DetectImuFormat(path);
+  // (an MP4 is as long as its video; its GPMF reader bounds each box and payload itself)
+  if (format != ImuFormat::kGpmf) RequireRegularFileOfAtMost(path, MaxTextTableBytes());
   switch (format) {
     case ImuFormat::kCsv:
       return ReadCsv(path);

@@ -118,6 +118,26 @@ TEST(CsvReader, AndroidCaptureNanosecondHeader) {
   EXPECT_NEAR((log.end_ns() - log.begin_ns()) * 1e-9, 2.142, 0.01);
 }
 
+// Rates no gyro measures (wrong units, a scale of 1) and accelerations beyond any accelerometer
+// are refused with the sample and the range, before they become kilometre-long blurs.
+TEST(ImuLog, ValuesBeyondTheSensorsAreRefused) {
+  ExpectParseError(Write("fast.csv", "t,gx,gy,gz\n0,0,0,0\n0.01,0,150,0\n"), 0,
+                   "gyro sample 1 is 150 rad/s, outside [-100, 100] rad/s");
+  ExpectParseError(Write("hard.csv", "t,gx,gy,gz,ax,ay,az\n0,0,0,0,0,0,9.8\n0.01,0,0,0,0,-3e3,0\n"),
+                   0, "accelerometer sample 1 is 3000 m/s^2, outside [-2000, 2000] m/s^2");
+  EXPECT_NO_THROW(ReadImuLog(Write("spin.csv", "t,gx,gy,gz\n0,0,0,69.8\n0.01,0,0,-69.8\n")));
+}
+
+// Found by fuzz_android: a sensor type of 6.7e46 was cast to int (undefined behaviour, UBSan).
+// It is no sensor unshake reads, so its row is skipped like any other Android sensor's.
+TEST(AndroidReader, SensorTypeBeyondIntIsSkipped) {
+  const ImuLog log = ReadImuLog(Write("type.txt",
+                                      "4 100000000 0.1 0.2 0.3\n6.7e46 100000000 1 2 3\n"
+                                      "4 105000000 0.1 0.2 0.3\n"),
+                                ImuFormat::kAndroid);
+  EXPECT_EQ(log.gyro_rad_s().size(), 2u);
+}
+
 TEST(ImuLog, RequireCoverage) {
   SensorSeries gyro;
   // 1 kHz from 0 to 100 ms, then a 20 ms gap, then 1 kHz to 200 ms.

@@ -7,6 +7,7 @@
 
 #include "unshake/util/bounded_line.h"
 #include "unshake/util/errors.h"
+#include "unshake/util/memory_budget.h"
 
 namespace unshake {
 
@@ -48,8 +49,10 @@ static bool ParseNumber(const std::string& s, double& v) {
   return false;
 }
 
+std::uintmax_t MaxTextTableBytes() { return static_cast<std::uintmax_t>(MemoryBudgetBytes() / 8); }
+
 Table ReadTable(const std::filesystem::path& path) {
-  RequireRegularFile(path);
+  RequireRegularFileOfAtMost(path, MaxTextTableBytes());
   std::ifstream in(path);
   if (!in) throw IoError(path.string(), "cannot open IMU log");
   Table table;
@@ -99,6 +102,16 @@ void RequireRegularFile(const std::filesystem::path& path) {
   if (std::filesystem::exists(path, error) && !std::filesystem::is_regular_file(path, error)) {
     // A device (/dev/zero), a FIFO or a folder never ends or never holds a log.
     throw IoError(path.string(), "not a regular file");
+  }
+}
+
+void RequireRegularFileOfAtMost(const std::filesystem::path& path, std::uintmax_t max_bytes) {
+  RequireRegularFile(path);
+  std::error_code error;
+  const std::uintmax_t size = std::filesystem::file_size(path, error);
+  if (!error && size > max_bytes) {
+    throw IoError(path.string(), std::to_string(size >> 20) + " MB, over the " +
+                                     std::to_string(max_bytes >> 20) + " MB such a file may hold");
   }
 }
 

@@ -1,6 +1,7 @@
 // Line-by-line numeric tables, shared by the text IMU readers.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -25,6 +26,14 @@ Table ReadTable(const std::filesystem::path& path);
 // Throws IoError unless `path`, where it exists, is a regular file (not /dev/zero, a FIFO or a
 // folder, which a reader would wait on or read without end).
 void RequireRegularFile(const std::filesystem::path& path);
+// The same, and throws IoError naming the size and the limit for a file over `max_bytes`: for
+// files read whole (JSON), whose parse takes ~10x their size.
+void RequireRegularFileOfAtMost(const std::filesystem::path& path, std::uintmax_t max_bytes);
+
+// The largest text table (a log, a kernel, a depth grid) read: a number of two bytes ("1,")
+// becomes a double of eight, so a table takes up to ~4x its size; an eighth of the memory budget
+// (500 MB at 4 GB: a 500 Hz log of 20 hours).
+std::uintmax_t MaxTextTableBytes();
 
 // ASCII lower case (headers, keys and format names are matched case-blind).
 std::string ToLower(std::string s);

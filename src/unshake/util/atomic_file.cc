@@ -8,7 +8,17 @@ namespace unshake {
 
 namespace fs = std::filesystem;
 
+void RequireReplaceableOutput(const fs::path& output) {
+  std::error_code ec;
+  const fs::file_status status = fs::status(output, ec);
+  if (ec || !fs::exists(status) || fs::is_regular_file(status)) return;
+  if (fs::is_directory(status)) throw IoError(output.string(), "is a folder, not a file");
+  throw IoError(output.string(),
+                "is a device, pipe or socket, not a file (an output replaces a file)");
+}
+
 void WriteAtomically(const fs::path& path, const std::function<void(const fs::path&)>& write) {
+  RequireReplaceableOutput(path);
   const fs::path parent = path.has_parent_path() ? path.parent_path() : fs::path(".");
   if (!fs::is_directory(parent)) throw IoError(path.string(), "folder does not exist");
   // Keep the extension last: encoders choose the format from it.

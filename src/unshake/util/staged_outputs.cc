@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "unshake/util/atomic_file.h"
 #include "unshake/util/errors.h"
 
 namespace unshake {
@@ -18,6 +19,7 @@ StagedOutputs::~StagedOutputs() {
 }
 
 void StagedOutputs::Stage(const fs::path& path, const std::function<void(const fs::path&)>& write) {
+  RequireReplaceableOutput(path);
   const fs::path parent = path.has_parent_path() ? path.parent_path() : fs::path(".");
   if (!fs::is_directory(parent)) throw IoError(path.string(), "folder does not exist");
   const fs::path temp =

@@ -6,6 +6,7 @@
 #include "unshake/image/codecs.h"
 #include "unshake/image/color.h"
 #include "unshake/image/image_io.h"
+#include "unshake/util/atomic_file.h"
 #include "unshake/util/errors.h"
 
 namespace unshake {
@@ -65,6 +66,7 @@ class PatternSink : public FrameSink {
     }
   }
   void Commit() override {
+    for (const auto& [temp, final_path] : written_) RequireReplaceableOutput(final_path);
     for (const auto& [temp, final_path] : written_) {
       std::error_code error;
       std::filesystem::rename(temp, final_path, error);

@@ -21,14 +21,15 @@ extern "C" {
 
 #include "unshake/image/color.h"
 #include "unshake/image/image_io.h"
+#include "unshake/util/atomic_file.h"
 #include "unshake/util/errors.h"
+#include "unshake/util/memory_budget.h"
 
 namespace unshake {
 
 namespace {
 
 constexpr int kMaxSide = 16384;
-constexpr int64_t kMaxPixels = 100'000'000;
 constexpr AVRational kNanoseconds = {1, 1'000'000'000};
 // Chroma interpolated in full (not the fast nearest-neighbour path) and rounded accurately:
 // the round trip decode → encode → decode must not drift by a grey level per pass.
@@ -112,9 +113,12 @@ AVStream* VideoStream(AVFormatContext& input, const std::filesystem::path& path)
 void CheckFrameSize(int width, int height, const std::filesystem::path& path) {
   const std::string size = std::to_string(width) + "x" + std::to_string(height);
   if (width <= 0 || height <= 0) throw IoError(path.string(), "video of no size (" + size + ")");
-  if (width > kMaxSide || height > kMaxSide || static_cast<int64_t>(width) * height > kMaxPixels) {
+  if (width > kMaxSide || height > kMaxSide ||
+      static_cast<double>(width) * height > MaxImagePixels()) {
     throw IoError(path.string(), "video frames of " + size +
-                                     " exceed the limit (16384 px a side, 100 megapixels)");
+                                     " exceed the limit (16384 px a side, " +
+                                     std::to_string(static_cast<int>(MaxImagePixels() / 1e6)) +
+                                     " megapixels of the " + MemoryBudgetText() + ")");
   }
 }
 
@@ -406,6 +410,7 @@ class PartialFile {
   const std::filesystem::path& path() const { return path_; }
   const char* c_str() const { return path_.c_str(); }
   void MoveTo(const std::filesystem::path& target) {
+    RequireReplaceableOutput(target);
     std::error_code error;
     std::filesystem::rename(path_, target, error);
     if (error) {
