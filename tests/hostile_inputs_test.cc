@@ -190,6 +190,10 @@ TEST_F(HostileInputs, NonFiniteDeconvolutionInputsAreRefused) {
   ExpectRefused(
       "deconvolve " + photo_ + " --kernel " + kernel_ + " -o " + Out() + " --regularization inf",
       "regularization", {Out()});
+  // A denormal weight (1e-320) is 0 in the solvers' float: it segfaulted (the second battery).
+  ExpectRefused(
+      "deconvolve " + photo_ + " --kernel " + kernel_ + " -o " + Out() + " --regularization 1e-320",
+      "[1e-12, 1e6]", {Out()});
 }
 
 // Terminal escapes and a 5 MB line from a log are quoted escaped and cut.

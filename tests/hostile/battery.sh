@@ -81,6 +81,7 @@ run_case() {
   elif [ $rc -eq 137 ] || [ $rc -eq 124 ]; then class="HANG(60s)"
   elif [ "${rss:-0}" -gt $budget_kb ]; then class="MEMORY(${rss}kB)"
   elif [ "$sums_before" != "$sums_after" ]; then class="INPUT-CHANGED"
+  elif [ $rc -eq 1 ] && [ "$1" = batch ]; then class=""  # batch: a row failed (docs/batch.md)
   elif [ $rc -ne 0 ] && [ $rc -ne 2 ]; then class="EXIT($rc)"
   elif [ $rc -eq 0 ] && [ -n "$must_refuse" ]; then class="ACCEPTED"
   elif [ $rc -eq 2 ]; then
@@ -314,7 +315,7 @@ gcsv g_gscale_neg.gcsv 'tscale,0.001\ngscale,-1e300\n'
 gcsv g_orient.gcsv 'tscale,0.001\norientation,ABC\n'
 gcsv g_orient2.gcsv 'tscale,0.001\norientation,XXZ\n'
 gcsv g_readout.gcsv 'tscale,0.001\nframe_readout_time,1e300\n'
-gcsv g_direction.gcsv 'tscale,0.001\nframe_readout_direction,3\n'
+gcsv g_direction.gcsv 'tscale,0.001\nframe_readout_time,10\nframe_readout_direction,3\n'
 for f in g_tscale0.gcsv g_tscaleneg.gcsv g_tscalenan.gcsv g_tscale_tiny.gcsv g_tscale_huge.gcsv \
          g_gscale_neg.gcsv g_orient.gcsv g_orient2.gcsv g_readout.gcsv g_direction.gcsv; do
   refuse photo "photo: .gcsv $f" "$(m $f)" "" "$f"
@@ -322,10 +323,12 @@ done
 # GoPro GPMF payloads and MP4 boxes (tests/hostile/make_inputs.py).
 for f in gpmf_scal1.raw gpmf_scal0.raw gpmf_scalneg.raw gpmf_repeat_huge.raw gpmf_cut.raw \
          gpmf_deep.raw mp4_stsz_huge.mp4 mp4_timescale0.mp4 mp4_offset_beyond.mp4 \
-         mp4_moov_huge.mp4 mp4_stts_huge.mp4 mp4_scal1.mp4 mp4_box0.mp4 mp4_largesize.mp4; do
+         mp4_moov_huge.mp4 mp4_scal1.mp4 mp4_box0.mp4 mp4_largesize.mp4; do
   refuse run_case "simulate: GPMF $f" "$O" "$f sharp.pgm" simulate "$t/sharp.pgm" -o "$O" --imu "$t/$f" --camera "$t/camera.json" --exposure-start 0.5 --exposure 0.05
   refuse run_case "kernels: GPMF $f" "$t/k.png" "$f" kernels --imu "$t/$f" --camera "$t/camera.json" --exposure-start 0.5 --exposure 0.05 -o "$t/k.png"
 done
+# An stts entry of 2^32 samples for one payload: the samples it has are read.
+run_case "simulate: GPMF mp4_stts_huge.mp4" "$O" "mp4_stts_huge.mp4" simulate "$t/sharp.pgm" -o "$O" --imu "$t/mp4_stts_huge.mp4" --camera "$t/camera.json" --exposure-start 0.5 --exposure 0.05
 run_case "simulate: GPMF payload with a huge STMP" "$O" "gpmf_stmp_huge.raw" simulate "$t/sharp.pgm" -o "$O" --imu "$t/gpmf_stmp_huge.raw" --camera "$t/camera.json" --exposure-start 0.5 --exposure 0.05
 run_case "simulate: a valid GPMF payload" "$O" "gpmf_ok.raw" simulate "$t/sharp.pgm" -o "$O" --imu "$t/gpmf_ok.raw" --camera "$t/camera.json" --exposure-start 0.5 --exposure 0.05
 run_case "simulate: a valid GPMF MP4" "$O" "mp4_ok.mp4" simulate "$t/sharp.pgm" -o "$O" --imu "$t/mp4_ok.mp4" --camera "$t/camera.json" --exposure-start 0.5 --exposure 0.05
@@ -445,7 +448,8 @@ mklog d_tiny.csv '1e-300,1e-300\n1e-300,1e-300\n'
 mklog d_ragged.csv '1,1,1\n1\n'
 mklog d_empty.csv ''
 awk 'BEGIN{for(y=0;y<2000;y++){for(x=0;x<2000;x++) printf "%s1", (x?",":""); print ""}}' >"$t/d_big.csv"
-for f in d_zero.csv d_neg.csv d_nan.csv d_huge.csv d_tiny.csv d_ragged.csv d_empty.csv; do
+photo "photo: depth grid of 1e300 m (the far field: no translation)" "$(m) --depth-grid $t/d_huge.csv --rotation-centre 0,0.05,-0.25" "" "d_huge.csv"
+for f in d_zero.csv d_neg.csv d_nan.csv d_tiny.csv d_ragged.csv d_empty.csv; do
   refuse photo "photo: depth grid $f" "$(m) --depth-grid $t/$f --rotation-centre 0,0.05,-0.25" "" "$f"
 done
 photo "photo: a 2000x2000 depth grid" "$(m) --depth-grid $t/d_big.csv --rotation-centre 0,0.05,-0.25" "" "d_big.csv"

@@ -105,6 +105,11 @@ cv::Mat ReadPng(std::FILE* f, const std::string& path) {
     png_destroy_read_struct(&png, nullptr, nullptr);
     throw IoError(path, "out of memory reading the PNG");
   }
+  // An ancillary chunk (text, ICC, EXIF) is read whole into memory: a forged length of 2 GB
+  // took 2 GB before the file was found short. None is near 16 MB; the pixels are bounded by
+  // the image limit (Oversize), not by this.
+  png_set_chunk_malloc_max(png, 16 << 20);
+  png_set_chunk_cache_max(png, 1000);  // at most 1000 unknown/text chunks
   cv::Mat out;
   std::vector<png_bytep> rows;
   const bool ok = ReadPngInto(f, png, info, &out, &rows);

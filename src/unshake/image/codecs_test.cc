@@ -4,10 +4,12 @@
 #include "unshake/image/codecs.h"
 
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -150,6 +152,21 @@ TEST(Codecs, PixelLimitFollowsTheMemoryBudget) {
   EXPECT_THROW(SetMemoryBudgetBytes(1e6), std::invalid_argument);
   EXPECT_THROW(SetMemoryBudgetBytes(std::nan("")), std::invalid_argument);
   EXPECT_EQ(MemoryBudgetBytes(), default_budget);
+}
+
+// A PNG chunk whose length says 2 GB was allocated by libpng before the file was found short
+// (the battery measured 2.1 GB): chunks are limited to 16 MB, so it fails at once.
+TEST(Codecs, ForgedChunkLengthIsNotAllocated) {
+  WriteEncodedImage(Temp("small.png"), Random(CV_8UC1), ImageFormat::kPng);
+  std::ifstream in(Temp("small.png"), std::ios::binary);
+  std::string png((std::istreambuf_iterator<char>(in)), {});
+  // After the signature (8) and IHDR (25): a tEXt chunk of length 0x7ffffff0 and 64 bytes.
+  png = png.substr(0, 33) + std::string("\x7f\xff\xff\xf0tEXt", 8) + std::string(64, 'x');
+  std::ofstream(Temp("chunk.png"), std::ios::binary) << png;
+  EXPECT_THROW(ReadEncodedImage(Temp("chunk.png")), IoError);
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  EXPECT_LT(usage.ru_maxrss, 1 << 20) << "kB";  // the whole test process, under 1 GB
 }
 
 }  // namespace

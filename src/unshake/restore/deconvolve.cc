@@ -47,8 +47,10 @@ void DeconvOptions::Validate() const {
   Require(std::isnan(noise_sigma) == false, "deconvolution: noise sigma is NaN");
   Require(noise_sigma < 0.5, "deconvolution: noise sigma must be below 0.5 (images are in [0,1])");
   Require(!std::isnan(regularization), "deconvolution: regularization is NaN");
-  Require(regularization < 0 || regularization <= 1e6,
-          "deconvolution: regularization must be below 0 (automatic) or in [0, 1e6]");
+  // The solvers work in float: a positive weight below float's range (1e-320) became 0 there
+  // after the double branch had chosen the regularized path, and the window solver segfaulted.
+  Require(regularization <= 0 || (regularization >= 1e-12 && regularization <= 1e6),
+          "deconvolution: regularization must be below 0 (automatic), 0, or in [1e-12, 1e6]");
   Require(iterations >= 0 && iterations <= 10000,
           "deconvolution: iterations must be in [0, 10000]");
   Require(hl_alpha > 0 && hl_alpha <= 1, "deconvolution: hyper-Laplacian alpha must be in (0, 1]");

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 
 #include "unshake/util/errors.h"
 
@@ -21,16 +22,22 @@ static void Validate(const SensorSeries& s, const std::string& what, const std::
           source + ": " + what + " times and values differ in length");
   Require(s.size() >= min_size, source + ": needs at least " + std::to_string(min_size) + " " +
                                     what + " samples, has " + std::to_string(s.size()));
+  // (messages built only for a failing sample: a log has millions)
+  const auto sample = [&](std::size_t i) {
+    return source + ": " + what + " sample " + std::to_string(i);
+  };
   for (std::size_t i = 0; i < s.size(); ++i) {
-    Require(s.values[i].allFinite(),
-            source + ": " + what + " sample " + std::to_string(i) + " is not finite");
+    if (!s.values[i].allFinite()) throw std::invalid_argument(sample(i) + " is not finite");
     const double largest = s.values[i].cwiseAbs().maxCoeff();
-    Require(largest <= max_value, source + ": " + what + " sample " + std::to_string(i) + " is " +
-                                      Number(largest) + " " + unit + ", outside [-" +
-                                      Number(max_value) + ", " + Number(max_value) + "] " + unit +
-                                      " (wrong units or scale?)");
-    Require(i == 0 || s.t_ns[i] > s.t_ns[i - 1],
-            source + ": " + what + " timestamps must increase (sample " + std::to_string(i) + ")");
+    if (largest > max_value) {
+      throw std::invalid_argument(sample(i) + " is " + Number(largest) + " " + unit +
+                                  ", outside [-" + Number(max_value) + ", " + Number(max_value) +
+                                  "] " + unit + " (wrong units or scale?)");
+    }
+    if (i > 0 && s.t_ns[i] <= s.t_ns[i - 1]) {
+      throw std::invalid_argument(source + ": " + what + " timestamps must increase (sample " +
+                                  std::to_string(i) + ")");
+    }
   }
 }
 
