@@ -97,7 +97,31 @@ bool ReadPngInto(std::FILE* f, png_structp png, png_infop info, cv::Mat* out,
   return true;
 }
 
+// libpng allocates (and zeroes) an ancillary chunk's whole length before reading it, and this
+// libpng applies png_set_chunk_malloc_max to IDAT only: a 2 GB length in an 80-byte file took
+// 2.1 GB. Every chunk's length is checked against the file and 16 MB (IDAT: the file) first.
+void RequirePngChunksFit(std::FILE* f, const std::string& path) {
+  std::fseek(f, 0, SEEK_END);
+  const long size = std::ftell(f);
+  long pos = 8;
+  unsigned char head[8];
+  while (pos + 8 <= size && std::fseek(f, pos, SEEK_SET) == 0 && std::fread(head, 1, 8, f) == 8) {
+    const uint32_t length =
+        (uint32_t{head[0]} << 24) | (uint32_t{head[1]} << 16) | (uint32_t{head[2]} << 8) | head[3];
+    const bool idat = std::memcmp(head + 4, "IDAT", 4) == 0;
+    if (length > size - pos - 12 || (!idat && length > (16u << 20))) {
+      throw IoError(path, "not a readable PNG: a chunk at byte " + std::to_string(pos) +
+                              " claims " + std::to_string(length) + " bytes (the file has " +
+                              std::to_string(size) + ")");
+    }
+    if (std::memcmp(head + 4, "IEND", 4) == 0) break;
+    pos += 12 + static_cast<long>(length);
+  }
+  std::rewind(f);
+}
+
 cv::Mat ReadPng(std::FILE* f, const std::string& path) {
+  RequirePngChunksFit(f, path);
   PngMessage message;
   png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &message, PngError, PngWarning);
   png_infop info = png ? png_create_info_struct(png) : nullptr;

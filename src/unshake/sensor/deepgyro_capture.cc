@@ -24,8 +24,9 @@ std::vector<DeepGyroFrame> ReadDeepGyroFrames(const std::filesystem::path& path)
     if (!(std::fabs(row.values[0]) <= 9e18)) {
       throw ParseError(file, row.line, "the timestamp must be within +-9e18 ns");
     }
-    if (!(row.values[1] > 0 && row.values[1] <= 10e9)) {
-      throw ParseError(file, row.line, "the exposure must be in (0, 1e10] ns");
+    if (!(row.values[1] > 0)) throw ParseError(file, row.line, "the exposure must be positive");
+    if (!(row.values[1] <= 10e9)) {
+      throw ParseError(file, row.line, "the exposure must be at most 1e10 ns (10 s)");
     }
     const DeepGyroFrame f{std::llround(row.values[0]), std::llround(row.values[1])};
     if (!frames.empty() && f.start_ns <= frames.back().start_ns) {
