@@ -13,24 +13,29 @@
 #include <vector>
 
 #include "unshake/util/errors.h"
+#include "unshake/util/memory_budget.h"
 
 namespace unshake {
 
 namespace {
 
-// The largest image decoded, checked from the header before any pixel is allocated: restoring
-// takes ~40 bytes a pixel, so 64 MP is what fits the 4 GB a run may use (and above any phone
-// or camera photo that unshake restores). A forged header (a 30k x 30k PNG, a 1-bit TIFF bomb)
-// would otherwise take gigabytes before its data is found missing.
-constexpr uint64_t kMaxDecodedPixels = 64'000'000;
+// The largest image decoded (MaxImagePixels), checked from the header before any pixel is
+// allocated: a forged header (a 30k x 30k PNG, a 1-bit TIFF bomb) would otherwise take gigabytes
+// before its data is found missing.
 
 // False if a w x h image may be decoded, else true with why in `why` (a plain buffer: the
 // decoders' setjmp functions may hold no C++ objects).
 bool Oversize(uint64_t w, uint64_t h, char* why, std::size_t why_size) {
-  if (w * h <= kMaxDecodedPixels && w <= (1u << 20) && h <= (1u << 20)) return false;
-  std::snprintf(why, why_size, "%llu x %llu px is over the limit of %llu MP",
+  const double max_pixels = MaxImagePixels();
+  if (static_cast<double>(w) * static_cast<double>(h) <= max_pixels && w <= (1u << 20) &&
+      h <= (1u << 20)) {
+    return false;
+  }
+  std::snprintf(why, why_size,
+                "%llu x %llu px is over the limit of %.0f MP (%.1f GB memory budget, "
+                "--memory-budget)",
                 static_cast<unsigned long long>(w), static_cast<unsigned long long>(h),
-                static_cast<unsigned long long>(kMaxDecodedPixels / 1'000'000));
+                max_pixels / 1e6, MemoryBudgetBytes() / 1e9);
   return true;
 }
 
@@ -92,7 +97,31 @@ bool ReadPngInto(std::FILE* f, png_structp png, png_infop info, cv::Mat* out,
   return true;
 }
 
+// libpng allocates (and zeroes) an ancillary chunk's whole length before reading it, and this
+// libpng applies png_set_chunk_malloc_max to IDAT only: a 2 GB length in an 80-byte file took
+// 2.1 GB. Every chunk's length is checked against the file and 16 MB (IDAT: the file) first.
+void RequirePngChunksFit(std::FILE* f, const std::string& path) {
+  std::fseek(f, 0, SEEK_END);
+  const long size = std::ftell(f);
+  long pos = 8;
+  unsigned char head[8];
+  while (pos + 8 <= size && std::fseek(f, pos, SEEK_SET) == 0 && std::fread(head, 1, 8, f) == 8) {
+    const uint32_t length =
+        (uint32_t{head[0]} << 24) | (uint32_t{head[1]} << 16) | (uint32_t{head[2]} << 8) | head[3];
+    const bool idat = std::memcmp(head + 4, "IDAT", 4) == 0;
+    if (length > size - pos - 12 || (!idat && length > (16u << 20))) {
+      throw IoError(path, "not a readable PNG: a chunk at byte " + std::to_string(pos) +
+                              " claims " + std::to_string(length) + " bytes (the file has " +
+                              std::to_string(size) + ")");
+    }
+    if (std::memcmp(head + 4, "IEND", 4) == 0) break;
+    pos += 12 + static_cast<long>(length);
+  }
+  std::rewind(f);
+}
+
 cv::Mat ReadPng(std::FILE* f, const std::string& path) {
+  RequirePngChunksFit(f, path);
   PngMessage message;
   png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &message, PngError, PngWarning);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
@@ -100,6 +129,11 @@ cv::Mat ReadPng(std::FILE* f, const std::string& path) {
     png_destroy_read_struct(&png, nullptr, nullptr);
     throw IoError(path, "out of memory reading the PNG");
   }
+  // An ancillary chunk (text, ICC, EXIF) is read whole into memory: a forged length of 2 GB
+  // took 2 GB before the file was found short. None is near 16 MB; the pixels are bounded by
+  // the image limit (Oversize), not by this.
+  png_set_chunk_malloc_max(png, 16 << 20);
+  png_set_chunk_cache_max(png, 1000);  // at most 1000 unknown/text chunks
   cv::Mat out;
   std::vector<png_bytep> rows;
   const bool ok = ReadPngInto(f, png, info, &out, &rows);
@@ -293,6 +327,11 @@ cv::Mat ReadPnm(std::FILE* f, const std::string& path) {
   if (kind < 2 || kind > 6 || kind == 4 || width <= 0 || height <= 0 || maxval <= 0 ||
       maxval > 65535 || width > (1 << 16) || height > (1 << 16)) {
     throw IoError(path, "not a readable PNM (P2, P3, P5 or P6)");
+  }
+  char oversize[160];
+  if (Oversize(static_cast<uint64_t>(width), static_cast<uint64_t>(height), oversize,
+               sizeof oversize)) {
+    throw IoError(path, oversize);
   }
   const int channels = kind == 3 || kind == 6 ? 3 : 1;
   const bool wide = maxval > 255;
