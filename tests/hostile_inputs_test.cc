@@ -136,7 +136,8 @@ TEST_F(HostileInputs, AbsurdMotionIsRefusedBeforeAnyKernel) {
     fast += std::to_string(10.0 + i * 0.005) + ",1e5,0,0\n";
   }
   const std::string photo = "photo " + photo_ + " -o " + Out();
-  ExpectRefused(photo + Motion(Write("huge.csv", huge)), "non-finite", {Out()});
+  ExpectRefused(photo + Motion(Write("huge.csv", huge)),
+                "is 1e+308 rad/s, outside [-100, 100] rad/s", {Out()});
   // 1e5 rad/s is no gyro's reading: refused by the log's rate limit, with the range.
   ExpectRefused(photo + Motion(Write("fast.csv", fast)), "outside [-100, 100] rad/s", {Out()});
   const std::string fx = Write("fx.json", R"({"width": 64, "height": 48, "fx": 1e12})");

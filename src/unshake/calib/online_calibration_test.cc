@@ -383,12 +383,15 @@ TEST(OnlineCalibration, DeepGyroCaptureOffsetAndAxes) {
     EXPECT_NEAR(r.estimated_time_offset_ns * 1e-6, measured_ms[k], 1.5)
         << data[k].name << ": " << r.summary.decision << ", stated " << stated_ns * 1e-6 << " ms";
   }
-  // A proper rotation agreeing with the stated reflection on the x/y swap. Blur alone cannot
-  // choose between it and its half turn about z (the sparsity measure picks the half turn
-  // [[0,1,0],[1,0,0],[0,0,-1]] here); the inter-frame image motion does, and proves
-  // [[0,-1,0],[-1,0,0],[0,0,-1]] (tests/shield_tablet_capture_test.cc).
+  // The proven axes are [[0,-1,0],[-1,0,0],[0,0,-1]] (the inter-frame image motion,
+  // tests/shield_tablet_capture_test.cc). The capture is a fast pan about the camera's y axis,
+  // so what its blur determines is that axis, sign included: camera y = −IMU x. The signs of
+  // the small x and z rates are below what the blur shows (this run picks
+  // [[0,1,0],[-1,0,0],[0,0,1]], the proven axes turned half about camera y), while the half
+  // turn about z, [[0,1,0],[1,0,0],[0,0,-1]], reverses the pan and must not be chosen.
+  EXPECT_EQ(c.cam_from_imu(1, 0), -1.0);
   EXPECT_NEAR(std::fabs(c.cam_from_imu(0, 1)), 1.0, 1e-12);
-  EXPECT_NEAR(std::fabs(c.cam_from_imu(1, 0)), 1.0, 1e-12);
+  EXPECT_NEAR(std::fabs(c.cam_from_imu(2, 2)), 1.0, 1e-12);
 }
 
 }  // namespace

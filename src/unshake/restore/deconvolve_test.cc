@@ -187,10 +187,10 @@ TEST(DeconvolveTest, UnknownBoundaryBeatsTaperAtTheBorder) {
   const double all_masked = Psnr(LinearToSrgb(sharp), LinearToSrgb(cv::min(cv::max(masked, 0), 1)));
   const double all_tapered =
       Psnr(LinearToSrgb(sharp), LinearToSrgb(cv::min(cv::max(tapered, 0), 1)));
-  std::printf("border: masked %.2f dB (band %.2f), tapered %.2f dB (band %.2f)\n", all_masked,
-              band_psnr(masked), all_tapered, band_psnr(tapered));
-  EXPECT_GT(band_psnr(masked), band_psnr(tapered) + 3.0);
-  EXPECT_GT(all_masked, all_tapered + 1.5);
+  // Measured: masked 17.60 dB (band 18.30), tapered 8.84 dB (band 9.61): +8.76 (+8.69 in the
+  // band); asserted 0.5 dB below.
+  EXPECT_GT(band_psnr(masked), band_psnr(tapered) + 8.2);
+  EXPECT_GT(all_masked, all_tapered + 8.2);
 }
 
 // Issue 3's protocol on Levin's 4 images x 8 measured kernels: blurred in linear light with the
@@ -250,13 +250,14 @@ TEST(DeconvolveTest, LevinPsnrFloors) {
       mean += p / cases.size();
       worst_gain = std::min(worst_gain, p - SrgbPsnr(c.sharp, c.blurred));
     }
-    std::printf("levin %s: mean %.2f dB (blurred %.2f), worst gain %.2f dB\n",
-                MethodName(method).c_str(), mean, blurred_mean, worst_gain);
     EXPECT_GT(mean, floor) << MethodName(method);
-    // Unregularized RL amplifies noise on Levin's flat images; the priors must always gain.
-    if (method != DeconvMethod::kRl) {
-      EXPECT_GT(worst_gain, 1.0) << MethodName(method);
-    }
+    // Unregularized RL amplifies noise on Levin's flat images; the priors must always gain:
+    // measured worst gains wiener 1.94, gauss 2.84, hl 5.69 dB, asserted 0.5 dB below.
+    const double worst_floor = method == DeconvMethod::kWiener  ? 1.4
+                               : method == DeconvMethod::kGauss ? 2.3
+                               : method == DeconvMethod::kHl    ? 5.2
+                                                                : -1e9;
+    EXPECT_GT(worst_gain, worst_floor) << MethodName(method);
   }
 }
 
@@ -276,10 +277,8 @@ TEST(DeconvolveTest, RichardsonLucyPolishRaisesHyperLaplacianPsnr) {
     gain += (polished - plain) / cases.size();
     worst = std::min(worst, polished - plain);
   }
-  std::printf("hl polish: mean gain %.3f dB, worst %.3f dB over %zu cases\n", gain, worst,
-              cases.size());
-  EXPECT_GT(gain, 0.07);
-  EXPECT_GT(worst, -0.1);
+  EXPECT_GT(gain, 0.11);    // measured 0.137
+  EXPECT_GT(worst, -0.03);  // measured -0.002
 }
 
 // Lai et al.'s text images: exact fftconvolve 'same' (zero outside the frame, no flip) of the
@@ -313,10 +312,9 @@ TEST(DeconvolveTest, LaiTextPsnrFloors) {
     }
     mean /= n;
     blurred_mean /= n;
-    std::printf("lai text %s: mean %.2f dB (blurred %.2f)\n", MethodName(method).c_str(), mean,
-                blurred_mean);
     EXPECT_GT(mean, floor) << MethodName(method);
-    EXPECT_GT(mean, blurred_mean + 3) << MethodName(method);
+    // Blurred 13.15 dB: gains measured +9.08, +8.88, +10.88, +6.80 (wiener, gauss, hl, rl).
+    EXPECT_GT(mean, blurred_mean + 6.3) << MethodName(method);
   }
 }
 

@@ -167,12 +167,6 @@ Outcome RestoreVarying(DeconvMethod method, cv::Size size, int tiles_x, int tile
     (m == ForwardModel::kTiles ? r.residual_tiles : r.residual_eff) = resid;
     (m == ForwardModel::kTiles ? r.seconds_tiles : r.seconds_eff) = sec;
   }
-  std::printf("blurred %.2f dB vary %.2f ", Psnr(frame_sharp, blurred), vary);
-  std::printf(
-      "%s %dx%d %dx%d tiles it %d: PSNR tiles %.2f eff %.2f dB, residual %.5f -> %.5f, "
-      "%.2f s -> %.2f s\n",
-      MethodName(method).c_str(), size.width, size.height, tiles_x, tiles_y, iters, r.psnr_tiles,
-      r.psnr_eff, r.residual_tiles, r.residual_eff, r.seconds_tiles, r.seconds_eff);
   return r;
 }
 
@@ -183,10 +177,10 @@ Outcome RestoreVarying(DeconvMethod method, cv::Size size, int tiles_x, int tile
 TEST(EffSolveTest, StronglyVaryingFieldFitsBetter) {
   const Outcome hl = RestoreVarying(DeconvMethod::kHl, {320, 240}, 5, 4, -1, 1.0);
   EXPECT_LT(hl.residual_eff, 0.3 * hl.residual_tiles);
-  EXPECT_GT(hl.psnr_eff, hl.psnr_tiles + 5.0);
+  EXPECT_GT(hl.psnr_eff, hl.psnr_tiles + 8.9);  // measured +9.42 (19.53 -> 28.95)
   const Outcome gauss = RestoreVarying(DeconvMethod::kGauss, {320, 240}, 5, 4, -1, 1.0);
   EXPECT_LT(gauss.residual_eff, 0.4 * gauss.residual_tiles);
-  EXPECT_GT(gauss.psnr_eff, gauss.psnr_tiles + 3.5);
+  EXPECT_GT(gauss.psnr_eff, gauss.psnr_tiles + 6.3);  // measured +6.84
 }
 
 // A milder field (a third of the change per tile): measured hl 31.0 → 36.1 dB, residual
@@ -195,10 +189,10 @@ TEST(EffSolveTest, StronglyVaryingFieldFitsBetter) {
 TEST(EffSolveTest, MildAndUniformFieldsDoNotLose) {
   const Outcome mild = RestoreVarying(DeconvMethod::kHl, {320, 240}, 5, 4, -1, 0.3);
   EXPECT_LT(mild.residual_eff, 0.8 * mild.residual_tiles);
-  EXPECT_GT(mild.psnr_eff, mild.psnr_tiles + 2.5);
+  EXPECT_GT(mild.psnr_eff, mild.psnr_tiles + 4.3);  // measured +4.81
   const Outcome uniform = RestoreVarying(DeconvMethod::kHl, {320, 240}, 5, 4, -1, 0.0);
   EXPECT_LE(uniform.residual_eff, uniform.residual_tiles);
-  EXPECT_GT(uniform.psnr_eff, uniform.psnr_tiles);
+  EXPECT_GT(uniform.psnr_eff, uniform.psnr_tiles + 1.5);  // measured +2.00
 }
 
 }  // namespace
