@@ -13,30 +13,6 @@ double SparseCanvasWeight(double noise_sigma) {
   return 1.0 / (30.0 * noise_sigma * noise_sigma + 5e-5);
 }
 
-namespace {
-
-// div = Dxᵀ wx + Dyᵀ wy with w = shrink(∇x), forward differences, periodic; Dᵀ w (p) =
-// w(p − e) − w(p).
-void ShrunkDivergence(const float* x, int rows, int cols, const ShrinkTable& shrink, float* div) {
-  std::fill(div, div + static_cast<std::size_t>(rows) * cols, 0.0f);
-  for (int r = 0; r < rows; ++r) {
-    const float* xr = x + static_cast<std::size_t>(r) * cols;
-    const float* xd = x + static_cast<std::size_t>((r + 1) % rows) * cols;
-    float* dr = div + static_cast<std::size_t>(r) * cols;
-    float* dd = div + static_cast<std::size_t>((r + 1) % rows) * cols;
-    for (int c = 0; c < cols; ++c) {
-      const int c1 = c + 1 == cols ? 0 : c + 1;
-      const float wx = shrink(xr[c1] - xr[c]);
-      const float wy = shrink(xd[c] - xr[c]);
-      dr[c] -= wx + wy;
-      dr[c1] += wx;
-      dd[c] += wy;
-    }
-  }
-}
-
-}  // namespace
-
 void SparseCanvasRefine(const SparseCanvasSetup& s, const float* y, float* x) {
   Require(
       s.fft != nullptr && s.otf != nullptr && s.gradient_power != nullptr && s.observed != nullptr,

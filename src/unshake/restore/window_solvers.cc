@@ -303,22 +303,7 @@ void SolveHyperLaplacian(const WindowSetup& s, float* y, const Complex* Y, float
       data_spectrum(KtY);
     }
     const ShrinkTable& shrink = ShrinkTable::Get(s.hl_alpha, beta);
-    // w = shrink(∇x); div = Dxᵀ wx + Dyᵀ wy, with Dᵀ w (p) = w(p − e) − w(p), periodic.
-    std::fill(div, div + npix, 0.0f);
-    for (int r = 0; r < rows; ++r) {
-      const float* xr = x + static_cast<std::size_t>(r) * cols;
-      const float* xd = x + static_cast<std::size_t>((r + 1) % rows) * cols;
-      float* dr = div + static_cast<std::size_t>(r) * cols;
-      float* dd = div + static_cast<std::size_t>((r + 1) % rows) * cols;
-      for (int c = 0; c < cols; ++c) {
-        const int c1 = c + 1 == cols ? 0 : c + 1;
-        const float wx = shrink(xr[c1] - xr[c]);
-        const float wy = shrink(xd[c] - xr[c]);
-        dr[c] -= wx + wy;
-        dr[c1] += wx;
-        dd[c] += wy;
-      }
-    }
+    ShrunkDivergence(x, rows, cols, shrink, div);
     fft.Forward(div, W);
     const float b = static_cast<float>(beta);
     // The inverse transform's 1/N goes into the spectrum: one pass over the window fewer.
