@@ -25,7 +25,9 @@ void LinearDeblurOptions::Validate() const {
       sparse_steps >= 0 && sparse_steps <= 20 && sparse_iterations >= 1 && sparse_iterations <= 20,
       "linear deblur: sparse steps in [0, 20], sparse iterations in [1, 20]");
   Require(sparse_alpha > 0 && sparse_alpha <= 1, "linear deblur: sparse alpha must be in (0, 1]");
-  Require(!std::isnan(sparse_weight), "linear deblur: sparse weight is NaN");
+  // (<= 0: from the noise; the default is 1/(30σ² + 5e-5) <= 2e4)
+  Require(std::isfinite(sparse_weight) && sparse_weight <= 1e9,
+          "linear deblur: sparse weight must be finite and <= 1e9");
 }
 
 double LinearDeblurRegularization(double noise_sigma) {
