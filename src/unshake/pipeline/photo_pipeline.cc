@@ -77,7 +77,9 @@ int RestorationTilePx(const KernelField& field) {
   // modest fraction of its tile (12 MP: ~170 px tiles).
   const int by_count =
       static_cast<int>(std::sqrt(static_cast<double>(field.width()) * field.height() / 400.0));
-  return std::max({32, size / 2, by_count});
+  // At least 48 px: smaller tiles' windows are mostly margin, and 48 px measured better than
+  // 32 px, tiles alone and refined on the exact model (docs/photo.md).
+  return std::max({48, size / 2, by_count});
 }
 
 KernelField PhotoRestorationField(const CameraMotion& motion, const KernelField& field,

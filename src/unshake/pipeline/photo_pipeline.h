@@ -88,7 +88,7 @@ PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOp
 Camera CameraForImage(const Camera& camera, int width, int height, std::string* warning = nullptr);
 
 // The smallest tile the photo pipeline restores on for this field: half the kernel size, at
-// least 32 px, and large enough for at most ~400 tiles (finer kernel grids are coarsened for
+// least 48 px, and large enough for at most ~400 tiles (finer kernel grids are coarsened for
 // restoration; measured in docs/photo.md).
 int RestorationTilePx(const KernelField& field);
 

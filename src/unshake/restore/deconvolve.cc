@@ -67,6 +67,7 @@ void DeconvOptions::Validate() const {
           "deconvolution: unknown forward model");
   Require(hl_polish >= 0 && hl_polish <= 50, "deconvolution: hl polish must be in [0, 50]");
   Require(eff_iterations <= 200, "deconvolution: EFF iterations must be at most 200");
+  Require(eff_steps <= 20, "deconvolution: EFF steps must be at most 20");
 }
 
 // Measured (docs/restore.md): hl beats gauss by 1.5-3 dB on every case of the issue-3 set,

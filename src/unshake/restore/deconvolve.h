@@ -69,6 +69,7 @@ struct DeconvOptions {
   int hl_polish = 1;
   ForwardModel forward_model = ForwardModel::kAuto;
   int eff_iterations = -1;  // CG iterations per EFF x-step (rl: EFF iterations); < 0: automatic
+  int eff_steps = -1;       // hl: half-quadratic steps of the EFF refinement; < 0: automatic
   ProgressCallback progress;
 
   void Validate() const;

@@ -36,7 +36,7 @@ namespace {
 
 // Measured defaults (docs/restore.md, "Exact forward model across tiles").
 constexpr int kEffHlSteps = 5;       // half-quadratic steps, from β = 22.6 to the final 1448
-constexpr int kEffHlCg = 3;          // CG iterations per hl x-step
+constexpr int kEffHlCg = 4;          // CG iterations per hl x-step
 constexpr int kEffQuadraticCg = 10;  // CG iterations of the gauss/wiener solve
 constexpr int kEffRlIterations = 10;
 // ForwardModel::kAuto refines up to this many pixels (photos of about 700×700: where its
@@ -161,29 +161,39 @@ struct Problem {
   EffInverseWeights inverse() const {
     return {data_weight, prior_weight, curvature ? 0.25 * prior_weight : 0.0};
   }
-  cv::Mat Normal(const cv::Mat& x) const {
+  // AᵀMA x: the data part of the normal operator (2 EFF passes).
+  cv::Mat DataNormal(const cv::Mat& x) const {
     cv::Mat ax = op.Apply(x);
     ax = ax.mul(mask);
-    cv::Mat out = op.ApplyAdjoint(ax);
-    out *= data_weight;
-    out += prior_weight * PriorNormal(x, curvature);
+    return op.ApplyAdjoint(ax);
+  }
+  // data_weight · `data_normal` + prior_weight · the prior's normal operator of x.
+  cv::Mat Combine(const cv::Mat& data_normal, const cv::Mat& x) const {
+    cv::Mat out = PriorNormal(x, curvature);
+    out *= prior_weight;
+    cv::scaleAdd(data_normal, data_weight, out, out);
     return out;
   }
 };
 
-// Preconditioned CG on Normal(x) = rhs from x, `iterations` steps.
-int Pcg(const Problem& p, const cv::Mat& rhs, cv::Mat& x, int iterations) {
-  cv::Mat r = rhs - p.Normal(x);
+// Preconditioned CG on Normal(x) = rhs from x, `iterations` steps. `data_normal` is AᵀMA x,
+// kept up to date as x moves (so a continuation that changes only the prior's weight and the
+// right-hand side needs no EFF pass to restart); empty: computed here.
+int Pcg(const Problem& p, const cv::Mat& rhs, cv::Mat& x, int iterations, cv::Mat& data_normal) {
+  if (data_normal.empty()) data_normal = p.DataNormal(x);
+  cv::Mat r = rhs - p.Combine(data_normal, x);
   cv::Mat z = p.op.ApplyInverse(r, p.inverse());
   cv::Mat d = z.clone();
   double rz = Dot(r, z);
   int it = 0;
   for (; it < iterations && rz > 0; ++it) {
-    const cv::Mat q = p.Normal(d);
+    const cv::Mat qd = p.DataNormal(d);
+    const cv::Mat q = p.Combine(qd, d);
     const double dq = Dot(d, q);
     if (!(dq > 0)) break;
     const double a = rz / dq;
     cv::scaleAdd(d, a, x, x);
+    cv::scaleAdd(qd, a, data_normal, data_normal);
     cv::scaleAdd(q, -a, r, r);
     z = p.op.ApplyInverse(r, p.inverse());
     const double rz_new = Dot(r, z);
@@ -220,24 +230,26 @@ cv::Mat SolveOnEff(const EffOperator& op, const cv::Mat& blurred, const cv::Mat&
   cv::threshold(mask, mask, 0, 1, cv::THRESH_BINARY);
   const cv::Mat my = blurred.mul(mask);
   EffSolveStats st;
-  st.residual_start = MaskedResidual(op, blurred, mask, x);
+  if (s.measure_residuals) st.residual_start = MaskedResidual(op, blurred, mask, x);
   switch (s.method) {
     case DeconvMethod::kHl: {
       Require(s.hl_weight > 0, "EFF solve: hl needs a positive data weight");
       if (s.quadratic_start) {
         Require(s.regularization > 0, "EFF solve: the Gaussian start needs a positive λ");
         const Problem q{op, mask, 1.0, s.regularization, true};
-        st.cg_iterations += Pcg(q, op.ApplyAdjoint(my), x, s.cg_iterations);
+        cv::Mat data_normal;
+        st.cg_iterations += Pcg(q, op.ApplyAdjoint(my), x, s.cg_iterations, data_normal);
       }
       // The schedule ends at the tiled solver's last β, (2√2)⁷.
       const cv::Mat data_rhs = s.hl_weight * op.ApplyAdjoint(my);
+      cv::Mat data_normal;  // AᵀMA x, carried from step to step
       for (int step = 0; step < s.outer_steps; ++step) {
         const double beta = std::pow(2 * std::numbers::sqrt2, 7 - (s.outer_steps - 1 - step));
         const Problem p{op, mask, s.hl_weight, beta, false};
         const ShrinkTable& shrink = ShrinkTable::Get(s.hl_alpha, beta);
         const cv::Mat rhs =
             data_rhs + beta * (DxT(Shrink(shrink, Dx(x))) + DyT(Shrink(shrink, Dy(x))));
-        st.cg_iterations += Pcg(p, rhs, x, s.cg_iterations);
+        st.cg_iterations += Pcg(p, rhs, x, s.cg_iterations, data_normal);
       }
       break;
     }
@@ -245,7 +257,8 @@ cv::Mat SolveOnEff(const EffOperator& op, const cv::Mat& blurred, const cv::Mat&
     case DeconvMethod::kWiener: {
       Require(s.regularization > 0, "EFF solve: the quadratic priors need a positive λ");
       const Problem p{op, mask, 1.0, s.regularization, s.method == DeconvMethod::kGauss};
-      st.cg_iterations += Pcg(p, op.ApplyAdjoint(my), x, s.cg_iterations);
+      cv::Mat data_normal;
+      st.cg_iterations += Pcg(p, op.ApplyAdjoint(my), x, s.cg_iterations, data_normal);
       break;
     }
     case DeconvMethod::kRl: {
@@ -270,7 +283,7 @@ cv::Mat SolveOnEff(const EffOperator& op, const cv::Mat& blurred, const cv::Mat&
     default:
       throw std::invalid_argument("EFF solve: no solver for method " + MethodName(s.method));
   }
-  st.residual_end = MaskedResidual(op, blurred, mask, x);
+  if (s.measure_residuals) st.residual_end = MaskedResidual(op, blurred, mask, x);
   if (stats != nullptr) *stats = st;
   return x(cv::Rect(pad.width, pad.height, blurred.cols, blurred.rows)).clone();
 }
@@ -289,35 +302,56 @@ double EffDataResidual(const EffOperator& op, const cv::Mat& blurred, const cv::
   return std::sqrt(Dot(ec, ec) / Dot(y, y));
 }
 
+namespace {
+// The settings the refinement of channel `c` runs with.
+EffSolveSettings ChannelSettings(const DeconvOptions& options, const DeconvSummary& summary,
+                                 std::size_t c, double lambda, double hl_weight) {
+  EffSolveSettings s;
+  // As the tiles: luminance/chroma restores the chroma with the Gaussian prior.
+  const bool chroma = summary.luma_chroma && c > 0;
+  s.method =
+      chroma && summary.method != DeconvMethod::kWiener ? DeconvMethod::kGauss : summary.method;
+  s.regularization = lambda * (chroma ? options.chroma_regularization_scale : 1.0);
+  s.hl_weight = hl_weight;
+  s.hl_alpha = options.hl_alpha;
+  const bool rl = s.method == DeconvMethod::kRl;
+  s.outer_steps = rl ? kEffRlIterations : kEffHlSteps;
+  if (!rl && options.eff_steps >= 0) s.outer_steps = options.eff_steps;
+  s.cg_iterations = s.method == DeconvMethod::kHl ? kEffHlCg : kEffQuadraticCg;
+  if (options.eff_iterations >= 0) {
+    (rl ? s.outer_steps : s.cg_iterations) = options.eff_iterations;
+  }
+  s.measure_residuals = false;  // only the iteration count is reported
+  return s;
+}
+
+// The refinement of one channel from `start`, with the hl polish after it; adds its CG
+// iterations to `summary`.
+cv::Mat RefineChannel(const EffOperator& op, const cv::Mat& blurred, const cv::Mat& observed,
+                      const cv::Mat& start, const EffSolveSettings& s, int polish_iterations,
+                      DeconvSummary& summary) {
+  EffSolveStats st;
+  cv::Mat out = SolveOnEff(op, blurred, observed, start, s, &st);
+  summary.eff_cg_iterations += s.method == DeconvMethod::kRl ? s.outer_steps : st.cg_iterations;
+  if (s.method == DeconvMethod::kHl && polish_iterations > 0) {  // as the tiles do
+    EffSolveSettings polish = s;
+    polish.method = DeconvMethod::kRl;
+    polish.outer_steps = polish_iterations;
+    out = SolveOnEff(op, blurred, observed, out, polish);
+  }
+  return out;
+}
+}  // namespace
+
 void RefineOnEff(const std::vector<cv::Mat>& channels, const cv::Mat& clipped,
                  const KernelField& field, const DeconvOptions& options, double lambda,
                  double hl_weight, DeconvSummary& summary, std::vector<cv::Mat>& outputs) {
   const EffOperator op(field, {field.MaxRadiusX(), field.MaxRadiusY()});
   const cv::Mat observed = clipped == 0;
   for (std::size_t c = 0; c < channels.size(); ++c) {
-    EffSolveSettings s;
-    // As the tiles: luminance/chroma restores the chroma with the Gaussian prior.
-    const bool chroma = summary.luma_chroma && c > 0;
-    s.method =
-        chroma && summary.method != DeconvMethod::kWiener ? DeconvMethod::kGauss : summary.method;
-    s.regularization = lambda * (chroma ? options.chroma_regularization_scale : 1.0);
-    s.hl_weight = hl_weight;
-    s.hl_alpha = options.hl_alpha;
-    const bool rl = s.method == DeconvMethod::kRl;
-    s.outer_steps = rl ? kEffRlIterations : kEffHlSteps;
-    s.cg_iterations = s.method == DeconvMethod::kHl ? kEffHlCg : kEffQuadraticCg;
-    if (options.eff_iterations >= 0) {
-      (rl ? s.outer_steps : s.cg_iterations) = options.eff_iterations;
-    }
-    EffSolveStats st;
-    outputs[c] = SolveOnEff(op, channels[c], observed, outputs[c], s, &st);
-    summary.eff_cg_iterations += rl ? s.outer_steps : st.cg_iterations;
-    if (s.method == DeconvMethod::kHl && options.hl_polish > 0) {  // as the tiles do
-      EffSolveSettings polish = s;
-      polish.method = DeconvMethod::kRl;
-      polish.outer_steps = options.hl_polish;
-      outputs[c] = SolveOnEff(op, channels[c], observed, outputs[c], polish);
-    }
+    outputs[c] = RefineChannel(op, channels[c], observed, outputs[c],
+                               ChannelSettings(options, summary, c, lambda, hl_weight),
+                               options.hl_polish, summary);
     ReportProgress(options.progress, "exact model", static_cast<double>(c + 1) / channels.size());
   }
   summary.forward_model = ForwardModel::kEff;

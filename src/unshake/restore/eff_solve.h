@@ -21,6 +21,8 @@ struct EffSolveSettings {
   // hl: start from the Gaussian-prior EFF solve (λ = `regularization`) instead of the tiles.
   bool quadratic_start = false;
   int cg_iterations = 4;  // preconditioned CG iterations per x-step (hl, gauss, wiener)
+  // Fill EffSolveStats's residuals (one EFF pass each, before and after).
+  bool measure_residuals = true;
 };
 
 struct EffSolveStats {
