@@ -6,8 +6,12 @@
 // the uncalibrated parameters; one VAL row per case and a summary.
 //
 //   build/bench/calib_validation_bench [--cases N] [--from K] [--bias-in-log] [--pan X,Y,Z]
+//                                      [--no-apply-rule]
 // --bias-in-log: the log handed over is the recorded one plus the bias (a biased gyro);
 // --pan: with it, the camera also turns steadily at this rate (rad/s) over the whole log.
+// --no-apply-rule: the estimate is applied as it is (calib/calibration_uncertainty.h), and each
+// row also gives what the rule would have applied (its PSNR and offset error: "rule").
+// Each row: the estimate's offset error and uncertainty (ms), the confidence, the vote's share.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -31,6 +35,7 @@ namespace {
 struct Flags {
   int cases = 12, from = 0;
   bool bias_in_log = false;
+  bool apply_rule = true;
   Eigen::Vector3d pan = Eigen::Vector3d::Zero();
 };
 
@@ -41,6 +46,10 @@ Flags Parse(int argc, char** argv) {
     const char* v = i + 1 < argc ? argv[i + 1] : "";
     if (a == "--bias-in-log") {
       f.bias_in_log = true;
+      continue;
+    }
+    if (a == "--no-apply-rule") {
+      f.apply_rule = false;
       continue;
     }
     if (a == "--cases") {
@@ -98,6 +107,25 @@ double DeblurredPsnr(const Case& c, const ImuLog& log, int64_t offset_ns,
   return Psnr(c.sharp, latent, 8);
 }
 
+// With --no-apply-rule: what the rule would have applied (the estimate's kept parameters set to
+// the given values), its PSNR against the true log's, its offset error and its decisions.
+void PrintRuleColumns(const Case& c, const ImuLog& log, const OnlineCalibrationResult& r,
+                      double offset_ms, double psnr_true) {
+  const ParameterDecisions& d = r.summary.parameters;
+  int64_t offset_ns = r.camera.time_offset_ns;
+  Eigen::Vector3d bias = r.gyro_bias_rad_s;
+  if (r.applied && !d.time_offset.applied) offset_ns = 0;
+  if (r.applied && !d.gyro_bias.applied) bias.setZero();
+  const double psnr = DeblurredPsnr(c, log, offset_ns, bias);
+  const CalibrationUncertainty& u = r.summary.uncertainty;
+  std::printf(
+      " rule %+.2f | rule error %+.2f ms | offset %s | bias %s | excess %.2f %.2f | toward %.2f "
+      "ms | change %.2f %.2f px |",
+      psnr - psnr_true, offset_ns * 1e-6 - offset_ms, d.time_offset.why.c_str(),
+      d.gyro_bias.why.c_str(), u.given_excess, u.given_bias_excess, u.time_offset_toward_given_ms,
+      u.estimate_change_px, u.bias_change_px);
+}
+
 int Main(int argc, char** argv) {
   const Flags f = Parse(argc, argv);
   const std::string data =
@@ -121,17 +149,26 @@ int Main(int argc, char** argv) {
                             SecondsToNs(offset_ms * 1e-3), bias, 100 + i);
     Camera given = c.truth;
     given.time_offset_ns = 0;
+    OnlineCalibrationOptions options;
+    options.uncertainty.apply_rule = f.apply_rule;
     const OnlineCalibrationResult r =
-        CalibrateOnline(c.blurred, case_log, given, c.exposure, Eigen::Vector3d::Zero());
+        CalibrateOnline(c.blurred, case_log, given, c.exposure, Eigen::Vector3d::Zero(), options);
     const double psnr_true = DeblurredPsnr(c, case_log, c.truth.time_offset_ns, c.bias);
     const double psnr_cal = DeblurredPsnr(c, case_log, r.camera.time_offset_ns, r.gyro_bias_rad_s);
     const double psnr_none = DeblurredPsnr(c, case_log, 0, Eigen::Vector3d::Zero());
     const double error_ms = r.camera.time_offset_ns * 1e-6 - offset_ms;
+    const double estimate_error_ms = r.estimated_time_offset_ns * 1e-6 - offset_ms;
+    const CalibrationUncertainty& u = r.summary.uncertainty;
     std::printf(
         "VAL | %s at %.1f s | %+.1f ms | %+.2f ms | blurred %.2f | true %.2f | cal %+.2f | none "
-        "%+.2f | %.2f | %s |\n",
+        "%+.2f | %.2f | %s | estimate %+.2f ms | unc %.2f ms%s %.2f px | bias unc %.4f %.4f %.4f | "
+        "vote %.2f |",
         name, at, offset_ms, error_ms, Psnr(c.sharp, c.blurred, 8), psnr_true, psnr_cal - psnr_true,
-        psnr_none - psnr_true, r.confidence, r.summary.decision.c_str());
+        psnr_none - psnr_true, r.confidence, r.summary.decision.c_str(), estimate_error_ms,
+        u.time_offset_ms, u.time_offset_bounded ? "" : "+", u.time_offset_kernel_change_px,
+        u.gyro_bias_rad_s.x(), u.gyro_bias_rad_s.y(), u.gyro_bias_rad_s.z(), r.summary.vote_share);
+    if (!f.apply_rule) PrintRuleColumns(c, case_log, r, offset_ms, psnr_true);
+    std::printf("\n");
     std::fflush(stdout);
     ++cases;
     gap_sum += psnr_cal - psnr_true;

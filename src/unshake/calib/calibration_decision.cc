@@ -26,6 +26,8 @@ const char* DecisionMessage(CalibrationDecision decision) {
       return "kept the given values: too little detail at the pixel scale";
     case CalibrationDecision::kLowConfidence:
       return "kept the given values: low confidence";
+    case CalibrationDecision::kUndetermined:
+      return "kept the given values: the photo does not determine them";
   }
   return "unknown";
 }

@@ -16,6 +16,7 @@ enum class CalibrationDecision {
   kGivenExplainsBest,
   kLowDetail,
   kLowConfidence,
+  kUndetermined,  // the apply rule kept every parameter (calib/calibration_uncertainty.h)
 };
 
 // The report's wording ("applied", "kept the given values: low confidence", ...).

@@ -24,6 +24,7 @@ void OnlineCalibrationOptions::Validate() const {
   polish.Validate();
   reblur.Validate();
   gates.Validate();
+  uncertainty.Validate();
 }
 
 std::string OnlineCalibrationSummary::BriefReport() const {
@@ -35,8 +36,13 @@ std::string OnlineCalibrationSummary::BriefReport() const {
     s << ", log bias [" << log_bias.x() << " " << log_bias.y() << " " << log_bias.z() << "] "
       << (log_bias_chosen ? "chosen" : "searched");
   }
-  s << ", valley walk " << valley_shift_ms << " ms, reblur fit " << reblur_cost_change << ", "
-    << seconds << " s";
+  s << ", valley walk " << valley_shift_ms << " ms, reblur fit " << reblur_cost_change;
+  if (uncertainty.measured) {
+    s << ", offset uncertainty " << uncertainty.time_offset_ms << " ms"
+      << (uncertainty.time_offset_bounded ? "" : " (unbounded)") << ", offset "
+      << parameters.time_offset.why << ", bias " << parameters.gyro_bias.why;
+  }
+  s << ", " << seconds << " s";
   return s.str();
 }
 
@@ -177,10 +183,37 @@ MotionParameters ImproveChosen(Run& run, CalibrationObjectives& objectives,
   return best;
 }
 
-// The reblur fit (only for an estimate that is applied: it costs about as much as all the steps
+// The estimate's uncertainty, then the apply rule's decision per parameter: the kernel change
+// of applying the whole estimate (the offset's; a kept offset keeps the bias) and of its bias
+// alone.
+void JudgeEstimate(Run& run, const MotionParameters& best) {
+  const SearchSpace& space = run.space;
+  OnlineCalibrationSummary& summary = run.summary();
+  summary.uncertainty = MeasureUncertainty(
+      run.objectives->fine(), space, run.log, run.camera, run.exposure, best,
+      ValleyBiasPerMs(run.log, run.exposure, best.time_offset_ns), run.options.uncertainty);
+  run.result.confidence = summary.uncertainty.confidence;
+  CalibrationUncertainty& u = summary.uncertainty;
+  u.estimate_change_px = KernelChangePx(run.log, run.camera, run.exposure, best, space.given);
+  MotionParameters given_bias = best;
+  given_bias.gyro_bias_rad_s = space.given.gyro_bias_rad_s;
+  u.bias_change_px = KernelChangePx(run.log, run.camera, run.exposure, best, given_bias);
+  summary.parameters = DecideParameters(space, best, u, run.options.uncertainty);
+}
+
+// A gate that keeps the given values keeps every parameter, for its own reason.
+OnlineCalibrationResult KeepGiven(Run& run, CalibrationDecision gate) {
+  ParameterDecisions& d = run.summary().parameters;
+  for (ParameterDecision* p : {&d.time_offset, &d.gyro_bias})
+    if (p->applied) *p = {false, DecisionMessage(gate)};
+  if (gate == CalibrationDecision::kLowDetail) run.result.confidence = 0;
+  return run.Finish(gate);
+}
+
+// The reblur fit (only for an offset that is applied: it costs about as much as all the steps
 // before it), then the estimate replaces the given values.
-OnlineCalibrationResult Apply(Run& run, MotionParameters best) {
-  if (run.options.reblur_fit && run.space.fit_offset) {
+OnlineCalibrationResult Apply(Run& run, MotionParameters best, bool offset_applied) {
+  if (run.options.reblur_fit && offset_applied) {
     const ReblurFitResult fit =
         FitByReblur(run.blurred, run.log, run.camera, run.exposure, best, run.options.reblur);
     run.other_evaluations += fit.evaluations;
@@ -242,7 +275,7 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
   if (!scan.Covered()) return run.Finish(CalibrationDecision::kLogDoesNotCover);
   CoarseStarts coarse = ChooseCoarseStarts(scan, options.coarse);
   summary.margin_runner_up = coarse.margin_runner_up;
-  result.confidence = coarse.confidence;
+  summary.vote_share = coarse.confidence;
   const std::size_t given_starts = coarse.starts.size();
   if (summary.log_bias_searched) {
     for (std::size_t s :
@@ -261,7 +294,7 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
   summary.cost_given = summary.candidates.back().fine_cost;
   summary.margin_given = summary.cost_given - summary.cost_best;
   if (!std::isfinite(summary.cost_best)) return run.Finish(CalibrationDecision::kNoCandidate);
-  result.confidence = vote.confidence;
+  summary.vote_share = vote.confidence;
   summary.detail = objectives.fine().Detail(refined[vote.chosen]);
   PatchAgreement(summary.candidates, vote.chosen, &summary.patch_agreement,
                  &summary.patch_beats_given);
@@ -276,12 +309,14 @@ OnlineCalibrationResult CalibrateOnline(const cv::Mat& blurred, const ImuLog& lo
   result.estimated_time_offset_ns = best.time_offset_ns;
   result.estimated_gyro_bias_rad_s = best.gyro_bias_rad_s;
   result.estimated_readout_ns = best.readout_ns;
+  JudgeEstimate(run, best);
   if (const auto gate =
-          GateEstimate(vote.given_chosen, summary.detail, result.confidence, options.gates)) {
-    if (*gate == CalibrationDecision::kLowDetail) result.confidence = 0;
-    return run.Finish(*gate);
-  }
-  return Apply(run, best);
+          GateEstimate(vote.given_chosen, summary.detail, summary.vote_share, options.gates))
+    return KeepGiven(run, *gate);
+  if (!options.uncertainty.apply_rule) return Apply(run, best, space.fit_offset);
+  if (!summary.parameters.any_applied()) return run.Finish(CalibrationDecision::kUndetermined);
+  return Apply(run, ApplyDecisions(space, best, summary.parameters),
+               summary.parameters.time_offset.applied);
 }
 
 }  // namespace unshake

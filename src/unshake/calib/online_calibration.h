@@ -24,6 +24,7 @@
 #include "unshake/calib/calibration_decision.h"
 #include "unshake/calib/calibration_gates.h"
 #include "unshake/calib/calibration_objectives.h"
+#include "unshake/calib/calibration_uncertainty.h"
 #include "unshake/calib/coarse_scan.h"
 #include "unshake/calib/log_bias_search.h"
 #include "unshake/calib/reblur_fit.h"
@@ -51,6 +52,9 @@ struct OnlineCalibrationOptions {
   bool reblur_fit = true;
   ReblurFitOptions reblur;
   CalibrationGateOptions gates;  // calib/calibration_gates.h
+  // The estimate's uncertainty per parameter, and the rule that keeps the given value of a
+  // parameter the photo does not determine (calib/calibration_uncertainty.h).
+  CalibrationUncertaintyOptions uncertainty;
 
   // Every option, before any search runs.
   void Validate() const;
@@ -85,6 +89,12 @@ struct OnlineCalibrationSummary {
   double valley_shift_ms = 0;  // where the valley walk moved the offset (0: not run or stayed)
   std::vector<ValleyWalkResult::Point> valley_profile;
   double reblur_cost_change = 0;  // the reblur fit's data term, end over start − 1
+  // The share of the vote's measures that chose the basin (1/3, 2/3, 1; 0 where none voted).
+  double vote_share = 0;
+  // The estimate's uncertainty (measured once the search has an estimate) and what the apply
+  // rule decided for each parameter (calib/calibration_uncertainty.h).
+  CalibrationUncertainty uncertainty;
+  ParameterDecisions parameters;
   double seconds = 0;
   CalibrationDecision outcome = CalibrationDecision::kNothingToCalibrate;
   std::string decision;  // DecisionMessage(outcome): the report's "decision"
@@ -96,8 +106,10 @@ struct OnlineCalibrationResult {
   Camera camera;      // the given camera with time_offset_ns (and readout_ns) calibrated
   Exposure exposure;  // with readout_ns calibrated when asked
   Eigen::Vector3d gyro_bias_rad_s = Eigen::Vector3d::Zero();
-  double confidence = 0;  // 0..1
-  bool applied = false;   // IsApplied(summary.outcome); false: the given values were kept
+  // 0..1: P(|offset error| <= 2 ms) from the offset's uncertainty (CalibrationUncertainty); the
+  // streaks' confidence where they gave the offset; 0 for a low-detail photo.
+  double confidence = 0;
+  bool applied = false;  // IsApplied(summary.outcome); false: the given values were kept
   // The estimate even when it was not applied.
   int64_t estimated_time_offset_ns = 0;
   Eigen::Vector3d estimated_gyro_bias_rad_s = Eigen::Vector3d::Zero();

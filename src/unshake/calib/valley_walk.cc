@@ -117,6 +117,11 @@ Eigen::Vector3d MeanAngularAcceleration(const ImuLog& log, int64_t begin_ns, int
 
 }  // namespace
 
+Eigen::Vector3d ValleyBiasPerMs(const ImuLog& log, const Exposure& exposure, int64_t offset_ns) {
+  return -1e-3 *
+         MeanAngularAcceleration(log, exposure.start_ns - offset_ns, exposure.end_ns() - offset_ns);
+}
+
 CalibrationValleyResult WalkCalibrationValley(
     const CountedObjective& fine, const CountedObjective& judge,
     const CountedObjective& autocorrelation, const SearchSpace& space,
@@ -128,8 +133,7 @@ CalibrationValleyResult WalkCalibrationValley(
     return fine.Cost(p) + space.BiasPriorCost(p, bias_centre_rad_s);
   };
   ValleyWalkOptions o = options.walk;
-  o.bias_per_ms = -1e-3 * MeanAngularAcceleration(log, exposure.start_ns - start.time_offset_ns,
-                                                  exposure.end_ns() - start.time_offset_ns);
+  o.bias_per_ms = ValleyBiasPerMs(log, exposure, start.time_offset_ns);
   const ValleyWalkResult walk = WalkOffsetValley(
       fit_cost, [&](const MotionParameters& p) { return judge.Cost(p); }, start, o);
   CalibrationValleyResult out;

@@ -76,6 +76,10 @@ struct CalibrationValleyResult {
   std::vector<ValleyWalkResult::Point> profile;
 };
 
+// The valley's slope at `offset_ns`: the bias change per ms of offset that keeps the kernels'
+// linear drift, −α (rad/s per ms; α the log's mean angular acceleration over the exposure).
+Eigen::Vector3d ValleyBiasPerMs(const ImuLog& log, const Exposure& exposure, int64_t offset_ns);
+
 CalibrationValleyResult WalkCalibrationValley(
     const CountedObjective& fine, const CountedObjective& judge,
     const CountedObjective& autocorrelation, const SearchSpace& space,

@@ -187,6 +187,27 @@ PhotoResult DeblurUncalibrated(const cv::Mat& blurred, const ImuLog& log,
   return result;
 }
 
+// The calibration's uncertainty per parameter and the apply rule's decisions
+// (calib/calibration_uncertainty.h), where the search measured them.
+void AddUncertainty(const OnlineCalibrationSummary& s, nlohmann::json& report) {
+  report["vote_share"] = s.vote_share;
+  const CalibrationUncertainty& u = s.uncertainty;
+  if (!u.measured) return;
+  const ParameterDecisions& d = s.parameters;
+  report["time_offset_uncertainty_ms"] = u.time_offset_ms;
+  report["time_offset_uncertainty_bounded"] = u.time_offset_bounded;
+  report["time_offset_uncertainty_px"] = u.time_offset_kernel_change_px;
+  const Eigen::Vector3d& b = u.gyro_bias_rad_s;
+  const Eigen::Vector3d& px = u.gyro_bias_drift_px;
+  report["gyro_bias_uncertainty_rad_s"] = {b.x(), b.y(), b.z()};
+  report["gyro_bias_uncertainty_px"] = {px.x(), px.y(), px.z()};
+  report["estimate_kernel_change_px"] = u.estimate_change_px;
+  report["given_values_excess"] = u.given_excess;  // standard errors; < 1: indistinguishable
+  report["parameters"] = {
+      {"time_offset", {{"applied", d.time_offset.applied}, {"why", d.time_offset.why}}},
+      {"gyro_bias", {{"applied", d.gyro_bias.applied}, {"why", d.gyro_bias.why}}}};
+}
+
 // Calibrates from the photo, then deblurs with the calibrated values.
 PhotoResult DeblurCalibrated(const cv::Mat& blurred, const ImuLog& log,
                              const PhotoOptions& options) {
@@ -240,6 +261,7 @@ PhotoResult DeblurCalibrated(const cv::Mat& blurred, const ImuLog& log,
                                     {"chosen", c.summary.log_bias_chosen}}},
                                   {"valley_shift_s", c.summary.valley_shift_ms * 1e-3},
                                   {"reblur_cost_change", c.summary.reblur_cost_change}};
+  AddUncertainty(c.summary, result.report["calibration"]);
   result.report["seconds"]["calibration"] = c.summary.seconds;
   if (!centre.is_null()) result.report["calibration"]["rotation_centre"] = centre;
   return result;
