@@ -80,7 +80,11 @@ std::vector<Candidate> ChooseTexturedPatches(const cv::Mat& a,
   std::uniform_int_distribution<int> ux(x_lo, x_hi), uy(y_lo, y_hi);
   std::vector<Candidate> candidates;
   for (int i = 0; i < options.candidates; ++i) {
-    const cv::Point o(ux(rng), uy(rng));
+    // Two statements: the order of a call's arguments is unspecified (gcc drew y first, clang
+    // x, so the builds chose different patches). y first keeps the gcc builds' patches.
+    const int y = uy(rng);
+    const int x = ux(rng);
+    const cv::Point o(x, y);
     candidates.push_back({o, patch_sum(o)});
   }
   std::sort(candidates.begin(), candidates.end(),

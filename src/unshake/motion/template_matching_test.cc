@@ -28,7 +28,7 @@ TEST(TemplateMatching, FindsSubpixelShiftsOfARealPhoto) {
   UNSHAKE_REQUIRE_DATA(path, "lai2016/sharp_text/text_02.png");
   const cv::Mat img = LoadGray(path);
   const cv::Size size(320, 240);
-  for (const Eigen::Vector2d d :
+  for (const Eigen::Vector2d& d :
        {Eigen::Vector2d(17.3, 0), Eigen::Vector2d(-41.65, 2.4), Eigen::Vector2d(5.1, -3.8)}) {
     const cv::Mat a = Shifted(img, {100, 60}, {0, 0}, size), b = Shifted(img, {100, 60}, d, size);
     const PairDisplacement p = MatchFramePair(a, b);
