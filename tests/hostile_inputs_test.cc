@@ -149,6 +149,24 @@ TEST_F(HostileInputs, AbsurdMotionIsRefusedBeforeAnyKernel) {
                 "outside [-100, 100] rad/s", {kernels});
 }
 
+// A depth of 1e300 m was accepted as a scene depth (for `photo` and `kernels`); a depth is in
+// (0, 1e6] m, and a farther scene is the default (no --depth).
+TEST_F(HostileInputs, DepthOutsideItsPhysicalRangeIsRefused) {
+  const std::string centre = " --rotation-centre 0,0.05,-0.25";
+  const std::string photo = "photo " + photo_ + " -o " + Out() + Motion();
+  ExpectRefused(photo + " --depth 1e300" + centre, "--depth 1e+300 m is outside (0, 1e+06] m",
+                {Out()});
+  ExpectRefused(photo + " --depth inf" + centre, "outside (0, 1e+06] m", {Out()});
+  ExpectRefused(photo + " --depth 0" + centre, "outside (0, 1e+06] m", {Out()});
+  const fs::path kernels = dir_ / "k.png";
+  ExpectRefused("kernels -o " + kernels.string() + Motion() + " --depth 2e6" + centre,
+                "--depth 2e+06 m is outside", {kernels});
+  const std::string grid = Write("far.csv", "1,1\n1,1e300\n");
+  ExpectRefused(photo + " --depth-grid " + grid + centre, "far.csv:2: depths must be in (0, 1e6] m",
+                {Out()}, {grid});
+  EXPECT_EQ(RunTool(photo + " --depth 1e6" + centre).status, 0);
+}
+
 // A nanosecond time typed as seconds (DeepGyro's 767767659000) overflowed the clock arithmetic
 // and walked past the log's end (segfault). The timing check refuses it first (the log's span
 // and the nanosecond guess); CameraMotion::FromGyro's own range check stays behind it.

@@ -448,8 +448,7 @@ mklog d_tiny.csv '1e-300,1e-300\n1e-300,1e-300\n'
 mklog d_ragged.csv '1,1,1\n1\n'
 mklog d_empty.csv ''
 awk 'BEGIN{for(y=0;y<2000;y++){for(x=0;x<2000;x++) printf "%s1", (x?",":""); print ""}}' >"$t/d_big.csv"
-photo "photo: depth grid of 1e300 m (the far field: no translation)" "$(m) --depth-grid $t/d_huge.csv --rotation-centre 0,0.05,-0.25" "" "d_huge.csv"
-for f in d_zero.csv d_neg.csv d_nan.csv d_tiny.csv d_ragged.csv d_empty.csv; do
+for f in d_zero.csv d_neg.csv d_nan.csv d_huge.csv d_tiny.csv d_ragged.csv d_empty.csv; do
   refuse photo "photo: depth grid $f" "$(m) --depth-grid $t/$f --rotation-centre 0,0.05,-0.25" "" "$f"
 done
 photo "photo: a 2000x2000 depth grid" "$(m) --depth-grid $t/d_big.csv --rotation-centre 0,0.05,-0.25" "" "d_big.csv"

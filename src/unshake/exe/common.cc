@@ -8,6 +8,7 @@
 #include <fstream>
 #include <memory>
 
+#include "unshake/motion/scene_depth.h"
 #include "unshake/sensor/time_values.h"
 #include "unshake/util/atomic_file.h"
 #include "unshake/util/errors.h"
@@ -126,7 +127,11 @@ TranslationOptions TranslationArgs::Make() const {
   const bool has_depth = !std::isnan(depth_m), has_grid = !depth_grid.empty();
   Require(!(has_depth && has_grid), "give --depth or --depth-grid, not both");
   if (has_depth) {
-    Require(std::isfinite(depth_m) && depth_m > 0, "--depth must be positive (metres)");
+    char what[96];
+    std::snprintf(what, sizeof what,
+                  "--depth %.3g m is outside (0, %.0e] m (omit --depth for a far scene)", depth_m,
+                  kMaxSceneDepthM);
+    Require(IsSceneDepth(depth_m), what);
     o.depth = SceneDepth::Constant(depth_m);
   }
   if (has_grid) o.depth = SceneDepth::ReadGrid(depth_grid);

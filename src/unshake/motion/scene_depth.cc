@@ -9,7 +9,9 @@
 
 namespace unshake {
 
-static bool ValidDepth(double z) { return std::isfinite(z) && z > 0; }
+static_assert(kMaxSceneDepthM == 1e6, "the messages below name the range");
+
+bool IsSceneDepth(double depth_m) { return depth_m > 0 && depth_m <= kMaxSceneDepthM; }
 
 SceneDepth SceneDepth::Constant(double depth_m) { return Grid(1, 1, {depth_m}); }
 
@@ -20,7 +22,7 @@ SceneDepth SceneDepth::Grid(int cols, int rows, std::vector<double> depth_m) {
   d.cols_ = cols;
   d.rows_ = rows;
   for (double z : depth_m) {
-    Require(ValidDepth(z), "scene depth must be positive and finite (metres)");
+    Require(IsSceneDepth(z), "scene depth must be in (0, 1e6] m");
     d.inverse_m_.push_back(1.0 / z);
   }
   return d;
@@ -38,8 +40,8 @@ SceneDepth SceneDepth::ReadGrid(const std::filesystem::path& path) {
                        "every row of a depth grid needs " + std::to_string(cols) + " values");
     }
     for (double z : row.values) {
-      if (!ValidDepth(z))
-        throw ParseError(path.string(), row.line, "depths must be positive (metres)");
+      if (!IsSceneDepth(z))
+        throw ParseError(path.string(), row.line, "depths must be in (0, 1e6] m");
       depth.push_back(z);
     }
   }

@@ -9,10 +9,19 @@
 
 namespace unshake {
 
+// The farthest scene depth a flag or a grid may give, metres: at 1000 km, a hand-held camera's
+// centimetres of translation move the image by under 1e-3 px even at a 10^4 px focal length. A
+// farther scene is the far default (no depth given).
+constexpr double kMaxSceneDepthM = 1e6;
+
+// True where depth_m is in (0, kMaxSceneDepthM] m.
+bool IsSceneDepth(double depth_m);
+
 class SceneDepth {
  public:
   SceneDepth() = default;  // far: inverse depth 0 everywhere, translation has no effect
-  // A fronto-parallel plane `depth_m` in front of the reference camera.
+  // A fronto-parallel plane `depth_m` in front of the reference camera. Depths outside
+  // (0, kMaxSceneDepthM] m throw std::invalid_argument, here and in Grid.
   static SceneDepth Constant(double depth_m);
   // A cols x rows grid of depths (row-major, metres) over the image: each holds at the centre of
   // its tile, ((i + 1/2) W/cols - 1/2, (j + 1/2) H/rows - 1/2); the inverse depth is bilinear

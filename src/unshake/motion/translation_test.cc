@@ -92,6 +92,9 @@ TEST(SceneDepth, AGridReproducesATiltedPlaneBetweenTileCentres) {
   EXPECT_NEAR(SceneDepth::Constant(4).InverseDepthAt({7, 9}, w, h), 0.25, 1e-15);
   EXPECT_EQ(SceneDepth().InverseDepthAt({7, 9}, w, h), 0.0);
   EXPECT_THROW(SceneDepth::Constant(0), std::invalid_argument);
+  EXPECT_THROW(SceneDepth::Constant(1.000001e6), std::invalid_argument);
+  EXPECT_THROW(SceneDepth::Constant(std::nan("")), std::invalid_argument);
+  EXPECT_NO_THROW(SceneDepth::Constant(kMaxSceneDepthM));
   EXPECT_THROW(SceneDepth::Grid(2, 2, {1, 2, 3}), std::invalid_argument);
 }
 
@@ -107,7 +110,11 @@ TEST(SceneDepth, ReadsAGridAndNamesTheBadLine) {
   testing::ExpectParseError(read, testing::WriteTestFile(dir, "ragged.csv", "1,2,4\n0.5,1\n"), 2,
                             "3 values");
   testing::ExpectParseError(read, testing::WriteTestFile(dir, "negative.csv", "1,2\n3,-2\n"), 2,
-                            "positive");
+                            "(0, 1e6] m");
+  // 1e300 m used to be read as a depth; beyond 1e6 m a scene is the far default.
+  testing::ExpectParseError(read, testing::WriteTestFile(dir, "far.csv", "1,2\n1e300,2\n"), 2,
+                            "(0, 1e6] m");
+  EXPECT_NO_THROW(read(testing::WriteTestFile(dir, "limit.csv", "1e6\n")));
 }
 
 }  // namespace
