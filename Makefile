@@ -13,9 +13,16 @@ FUZZ_PACKAGES := clang libclang-rt-dev libomp-dev
 FUZZ_BUILD ?= build-fuzz
 FUZZ_SECONDS ?= 60
 FUZZ_JOBS ?= 1
+# The stages whose unit tests `make sanitize-test` and CI run under ASan + UBSan, longest first.
+SANITIZE_STAGES := restore kernel motion sensor image util
+# CI's fuzz pass (fuzz/run.sh with FUZZ_RUNS): every target this many inputs from its seeds
+# (-seed=1; fewer for the slowest readers, ~5 s each), at most FUZZ_CI_SECONDS each, $(JOBS) at once.
+FUZZ_CI_RUNS ?= 2000 jpeg=40 gpmf_payload=400
+FUZZ_CI_SECONDS ?= 30
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: deps fuzz-deps build test lint demo bench format clean fuzz-configure fuzz sanitize-test
+.PHONY: deps fuzz-deps build test lint demo bench format clean fuzz-configure fuzz sanitize-test \
+  ci-sanitize
 
 # The C++ sources CI checks and `make format` rewrites.
 CXX_SOURCES = find src tests bench python fuzz -name '*.h' -o -name '*.cc'
@@ -65,11 +72,17 @@ fuzz: fuzz-configure
 	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target fuzzers
 	FUZZ_JOBS=$(FUZZ_JOBS) fuzz/run.sh $(FUZZ_BUILD) $(FUZZ_SECONDS) $(FUZZ_TARGETS)
 
-# The reader stages' unit tests (image, sensor, kernel) under ASan + UBSan.
+# The sanitized stages' unit tests under ASan + UBSan + LeakSanitizer (fuzz/sanitize_tests.sh).
 sanitize-test: fuzz-configure
-	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target unshake_image_test unshake_sensor_test \
-	  unshake_kernel_test
-	fuzz/sanitize_tests.sh $(FUZZ_BUILD)
+	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target $(SANITIZE_STAGES:%=unshake_%_test)
+	fuzz/sanitize_tests.sh $(FUZZ_BUILD) $(SANITIZE_STAGES)
+
+# What CI runs after `make test` (.ci/run): sanitize-test's tests, then the deterministic fuzz
+# pass (docs/reliability.md, "In CI").
+ci-sanitize: fuzz-configure
+	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target $(SANITIZE_STAGES:%=unshake_%_test) fuzzers
+	fuzz/sanitize_tests.sh $(FUZZ_BUILD) $(SANITIZE_STAGES)
+	FUZZ_JOBS=$(JOBS) FUZZ_RUNS="$(FUZZ_CI_RUNS)" fuzz/run.sh $(FUZZ_BUILD) $(FUZZ_CI_SECONDS)
 
 format:
 	$(CXX_SOURCES) | xargs clang-format -i

@@ -9,10 +9,10 @@ add_subdirectory(image)
 add_subdirectory(sensor)
 add_subdirectory(motion)
 add_subdirectory(kernel)
-if(UNSHAKE_FUZZ)
-  return()  # the file readers live in the stages above
-endif()
 add_subdirectory(restore)
+if(UNSHAKE_FUZZ)
+  return()  # the file readers live in the stages above; restore for its sanitized unit tests
+endif()
 add_subdirectory(calib)
 add_subdirectory(guard)
 add_subdirectory(faces)
