@@ -17,7 +17,7 @@ FUZZ_JOBS ?= 1
 SANITIZE_STAGES := restore kernel motion sensor image util
 # CI's fuzz pass (fuzz/run.sh with FUZZ_RUNS): every target this many inputs from its seeds
 # (-seed=1; fewer for the slowest readers, ~5 s each), at most FUZZ_CI_SECONDS each, $(JOBS) at once.
-FUZZ_CI_RUNS ?= 2000 jpeg=40 gpmf_payload=400
+FUZZ_CI_RUNS ?= 5000 jpeg=100 gpmf_payload=1000
 FUZZ_CI_SECONDS ?= 30
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 

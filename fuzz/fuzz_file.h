@@ -8,8 +8,11 @@
 // an allocation unchecked) are findings, and so is an allocation over -malloc_limit_mb.
 #pragma once
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
@@ -25,12 +28,21 @@
 
 namespace unshake::fuzz {
 
-// This process's input file, e.g. /dev/shm/unshake-fuzz-1234.csv.
+// This process's input file: /dev/shm/unshake-fuzz-<binary>.<ext> (or the temporary folder), the
+// same path on every run, since the path reaches the readers' string compares and a pid in it
+// made two runs with the same -seed differ (docs/reliability.md, "In CI"). The file is held
+// with flock for the process's life; a second process of the same binary, which would overwrite
+// the first one's input, gets its pid in the name instead.
 inline std::filesystem::path InputPath(const std::string& extension) {
   const std::filesystem::path folder = std::filesystem::is_directory("/dev/shm")
                                            ? "/dev/shm"
                                            : std::filesystem::temp_directory_path();
-  return folder / ("unshake-fuzz-" + std::to_string(getpid()) + extension);
+  const std::string stem = std::string("unshake-fuzz-") + program_invocation_short_name;
+  const std::filesystem::path fixed = folder / (stem + extension);
+  const int fd = ::open(fixed.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC, 0600);
+  if (fd >= 0 && ::flock(fd, LOCK_EX | LOCK_NB) == 0) return fixed;  // fd stays open: the lock
+  if (fd >= 0) ::close(fd);
+  return folder / (stem + "-" + std::to_string(getpid()) + extension);
 }
 
 inline void WriteInput(const std::filesystem::path& path, const uint8_t* data, size_t size) {

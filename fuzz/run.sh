@@ -19,6 +19,17 @@ here=$(cd "$(dirname "$0")" && pwd)
 data=${UNSHAKE_DATA:-$here/../../shared/data}
 jobs=${FUZZ_JOBS:-1}
 runs=${FUZZ_RUNS:-}
+# One thread per target, and in the CI pass no address randomization (setarch -R): pointers
+# reach libFuzzer's table of compared values, and with ASLR two runs with -seed=1 differed.
+export OMP_NUM_THREADS=${OMP_NUM_THREADS:-1}
+fixed_addresses=()
+if [ -n "$runs" ]; then
+  if setarch "$(uname -m)" -R true 2>/dev/null; then
+    fixed_addresses=(setarch "$(uname -m)" -R)
+  else
+    echo "note: setarch -R is not allowed here: with ASLR, runs may differ from pass to pass"
+  fi
+fi
 work=$build/fuzz
 
 targets=("$@")
@@ -53,10 +64,10 @@ run_one() {
     count=$(runs_for "$target")
     corpus=$work/ci-corpus/$target
     rm -rf "$corpus"
-    flags+=(-seed=1 -runs="$count")
+    flags+=(-seed=1 -runs="$count" -reload=0)
   fi
   mkdir -p "$corpus" "$work/artifacts/$target"
-  "$work/fuzz_$target" "${flags[@]}" -timeout=10 -rss_limit_mb=2048 \
+  "${fixed_addresses[@]}" "$work/fuzz_$target" "${flags[@]}" -timeout=10 -rss_limit_mb=2048 \
     -max_len=262144 -print_final_stats=1 -artifact_prefix="$work/artifacts/$target/" \
     "$corpus" "$work/seeds/$target" >"$log" 2>&1
   local status=$?

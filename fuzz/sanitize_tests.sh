@@ -17,6 +17,11 @@ export UNSHAKE_DATA_DEFAULT=${UNSHAKE_DATA:-$here/../../shared/data}
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1}
 jobs=${SANITIZE_JOBS:-2}
+# Restore's quality floors on Levin's and Lai's sets (~80% of its tests' time, and 6x that under
+# ASan) repeat the code its other tests run: they stay in the normal ctest only.
+declare -A filters=(
+  [restore]=-DeconvolveTest.LevinPsnrFloors:DeconvolveTest.LaiTextPsnrFloors:DeconvolveTest.RichardsonLucyPolishRaisesHyperLaplacianPsnr
+)
 temp=$(mktemp -d)
 trap 'rm -rf "$temp"' EXIT
 
@@ -24,7 +29,7 @@ run_stage() {
   local stage=$1 binary=$build/src/unshake/$1/unshake_$1_test log=$build/$1-sanitize.log
   local start=$SECONDS
   mkdir -p "$temp/$stage"
-  if TMPDIR=$temp/$stage "$binary" --gtest_brief=1 >"$log" 2>&1; then
+  if TMPDIR=$temp/$stage "$binary" --gtest_brief=1 --gtest_filter="${filters[$stage]:-*}" >"$log" 2>&1; then
     echo "OK    unshake_${stage}_test ($((SECONDS - start)) s)"
   else
     printf 'FAIL  unshake_%s_test (log: %s)\n%s\n' "$stage" "$log" "$(tail -n 30 "$log")"
