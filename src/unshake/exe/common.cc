@@ -105,9 +105,10 @@ void CheckOutput(const std::filesystem::path& output,
 }
 
 void TranslationArgs::Add(CLI::App& app) {
-  app.add_option("--depth", depth_m,
-                 "scene depth in metres (a wall facing the camera); with it the camera's "
-                 "translation blurs too. Default: far, rotation only");
+  depth_flag =
+      app.add_option("--depth", depth_m,
+                     "scene depth in metres (a wall facing the camera); with it the camera's "
+                     "translation blurs too. Default: far, rotation only");
   app.add_option("--depth-grid", depth_grid,
                  "scene depths in metres per tile: CSV rows of a grid over the photo, "
                  "interpolated between tile centres")
@@ -124,7 +125,8 @@ void TranslationArgs::Add(CLI::App& app) {
 
 TranslationOptions TranslationArgs::Make() const {
   TranslationOptions o;
-  const bool has_depth = !std::isnan(depth_m), has_grid = !depth_grid.empty();
+  const bool has_depth = depth_flag != nullptr && depth_flag->count() > 0;
+  const bool has_grid = !depth_grid.empty();
   Require(!(has_depth && has_grid), "give --depth or --depth-grid, not both");
   if (has_depth) {
     char what[96];

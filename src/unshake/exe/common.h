@@ -68,6 +68,8 @@ struct ExposureArgs {
 // The scene-depth and camera-translation options (docs/translation.md).
 struct TranslationArgs {
   double depth_m = NAN;
+  // Whether --depth was given (its value may be anything typed, NaN included).
+  const CLI::Option* depth_flag = nullptr;
   std::string depth_grid, source;
   std::vector<double> rotation_centre;
 
