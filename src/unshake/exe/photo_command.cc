@@ -10,6 +10,7 @@
 #include "unshake/image/montage.h"
 #include "unshake/image/photo_metadata.h"
 #include "unshake/kernel/kernel_draw.h"
+#include "unshake/pipeline/photo_output.h"
 #include "unshake/pipeline/photo_pipeline.h"
 #include "unshake/sensor/imu_readers.h"
 #include "unshake/util/atomic_file.h"
@@ -101,20 +102,15 @@ void RunPhoto(PhotoArgs a) {
     result.warnings.push_back(focal_warning);
     result.report["warnings"].push_back(focal_warning);
   }
-  // The deblurred photo keeps the input's EXIF, IPTC, XMP and ICC profile.
-  // Metadata Exiv2 cannot write is not a reason to lose the photo: it is written without, and
-  // the warning says so.
-  // All outputs or none: each is staged, and renamed into place once all are written.
+  // All outputs or none: each is staged, and renamed into place once all are written. The
+  // photo keeps the input's metadata (pipeline/photo_output.h); metadata Exiv2 cannot write
+  // is not a reason to lose the photo: it is written without, and the warning says so.
   StagedOutputs outputs;
   outputs.Stage(a.output, [&](const std::filesystem::path& temp) {
-    WriteImage(temp, result.latent, {.bit_depth = 8, .linear = a.linear});
-    try {
-      CopyPhotoMetadata(a.input, temp);
-    } catch (const IoError& e) {
-      result.warnings.push_back(std::string("metadata not kept: ") + e.what());
-      result.report["warnings"].push_back(result.warnings.back());
-      WriteImage(temp, result.latent, {.bit_depth = 8, .linear = a.linear});
-    }
+    const std::string warning = WritePhotoResult(a.input, temp, result, a.linear);
+    if (warning.empty()) return;
+    result.warnings.push_back(warning);
+    result.report["warnings"].push_back(warning);
   });
   if (!a.kernels.empty() || !a.compare.empty()) {
     const cv::Mat drawn = DrawKernelField(result.field, blurred);

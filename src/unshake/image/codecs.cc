@@ -479,26 +479,60 @@ ImageFormat FormatFromExtension(const std::filesystem::path& path) {
   throw IoError(path.string(), "unknown image extension (use .png, .jpg or .tif)");
 }
 
+namespace {
+enum class Signature { kPng, kJpeg, kTiff, kPnm, kUnknown };
+
+// The container named by a file's first bytes.
+Signature ReadSignature(std::FILE* f) {
+  unsigned char magic[8] = {};
+  const std::size_t n = std::fread(magic, 1, sizeof magic, f);
+  std::rewind(f);
+  static const unsigned char kPng[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (n == 8 && std::memcmp(magic, kPng, 8) == 0) return Signature::kPng;
+  if (n >= 3 && magic[0] == 0xff && magic[1] == 0xd8 && magic[2] == 0xff) return Signature::kJpeg;
+  if (n >= 3 && magic[0] == 'P' && magic[1] >= '2' && magic[1] <= '6' && std::isspace(magic[2])) {
+    return Signature::kPnm;
+  }
+  if (n >= 4 && ((magic[0] == 'I' && magic[1] == 'I' && magic[2] == 42 && magic[3] == 0) ||
+                 (magic[0] == 'M' && magic[1] == 'M' && magic[2] == 0 && magic[3] == 42))) {
+    return Signature::kTiff;
+  }
+  return Signature::kUnknown;
+}
+}  // namespace
+
 cv::Mat ReadEncodedImage(const std::filesystem::path& path) {
   if (!std::filesystem::exists(path)) throw IoError(path.string(), "no such file");
   File file(path, "rb");
   if (file.f == nullptr) throw IoError(path.string(), "cannot open");
-  unsigned char magic[8] = {};
-  const std::size_t n = std::fread(magic, 1, sizeof magic, file.f);
-  std::rewind(file.f);
-  static const unsigned char kPng[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  if (n == 8 && std::memcmp(magic, kPng, 8) == 0) return ReadPng(file.f, path.string());
-  if (n >= 3 && magic[0] == 0xff && magic[1] == 0xd8 && magic[2] == 0xff) {
-    return ReadJpeg(file.f, path.string());
-  }
-  if (n >= 3 && magic[0] == 'P' && magic[1] >= '2' && magic[1] <= '6' && std::isspace(magic[2])) {
-    return ReadPnm(file.f, path.string());
-  }
-  if (n >= 4 && ((magic[0] == 'I' && magic[1] == 'I' && magic[2] == 42 && magic[3] == 0) ||
-                 (magic[0] == 'M' && magic[1] == 'M' && magic[2] == 0 && magic[3] == 42))) {
-    return ReadTiff(path);
+  switch (ReadSignature(file.f)) {
+    case Signature::kPng:
+      return ReadPng(file.f, path.string());
+    case Signature::kJpeg:
+      return ReadJpeg(file.f, path.string());
+    case Signature::kPnm:
+      return ReadPnm(file.f, path.string());
+    case Signature::kTiff:
+      return ReadTiff(path);
+    case Signature::kUnknown:
+      break;
   }
   throw IoError(path.string(), "not a readable image (PNG, JPEG or TIFF)");
+}
+
+std::optional<ImageFormat> StoredImageFormat(const std::filesystem::path& path) {
+  File file(path, "rb");
+  if (file.f == nullptr) return std::nullopt;
+  switch (ReadSignature(file.f)) {
+    case Signature::kPng:
+      return ImageFormat::kPng;
+    case Signature::kJpeg:
+      return ImageFormat::kJpeg;
+    case Signature::kTiff:
+      return ImageFormat::kTiff;
+    default:
+      return std::nullopt;
+  }
 }
 
 void WriteEncodedImage(const std::filesystem::path& path, const cv::Mat& image, ImageFormat format,

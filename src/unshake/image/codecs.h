@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <opencv2/core.hpp>
+#include <optional>
 
 namespace unshake {
 
@@ -19,6 +20,9 @@ ImageFormat FormatFromExtension(const std::filesystem::path& path);
 // (CV_32F for float TIFF), 1 channel or 3 in OpenCV's BGR order; alpha is dropped, palettes
 // and sub-byte gray are expanded. Throws IoError if it is missing or not such an image.
 cv::Mat ReadEncodedImage(const std::filesystem::path& path);
+
+// The format a file holds, from its first bytes; none for PNM, other files, or no file.
+std::optional<ImageFormat> StoredImageFormat(const std::filesystem::path& path);
 
 // Writes a CV_8U (any format) or CV_16U (PNG, TIFF) image of 1 or 3 (BGR) channels to
 // `path` as `format`. PNG: fast compression (Sub filter, deflate level 1); TIFF: LZW.

@@ -4,6 +4,7 @@
 
 #include "unshake/image/image_io.h"
 #include "unshake/image/photo_metadata.h"
+#include "unshake/pipeline/photo_output.h"
 #include "unshake/pipeline/photo_pipeline.h"
 #include "unshake/sensor/imu_readers.h"
 #include "unshake/util/atomic_file.h"
@@ -89,21 +90,6 @@ PhotoOptions JobOptions(const PhotoJob& job, std::string* exposure_source) {
   return options;
 }
 
-// The photo, keeping the input's EXIF, IPTC, XMP and ICC profile where Exiv2 can write them.
-void WritePhoto(const PhotoJob& job, const cv::Mat& latent, PhotoJobResult* result) {
-  const WriteImageOptions format{.bit_depth = 8, .linear = job.linear};
-  WriteAtomically(job.output, [&](const fs::path& temp) {
-    WriteImage(temp, latent, format);
-    try {
-      CopyPhotoMetadata(job.input, temp);
-    } catch (const IoError& e) {
-      result->warnings.push_back(std::string("metadata not kept: ") + e.what());
-      result->report["warnings"].push_back(result->warnings.back());
-      WriteImage(temp, latent, format);
-    }
-  });
-}
-
 }  // namespace
 
 PhotoJobResult RunPhotoJob(const PhotoJob& job) {
@@ -120,7 +106,12 @@ PhotoJobResult RunPhotoJob(const PhotoJob& job) {
     result.warnings.push_back(scaled);
     result.report["warnings"].push_back(scaled);
   }
-  WritePhoto(job, deblurred.latent, &result);
+  WriteAtomically(job.output, [&](const fs::path& temp) {
+    const std::string warning = WritePhotoResult(job.input, temp, deblurred, job.linear);
+    if (warning.empty()) return;
+    result.warnings.push_back(warning);
+    result.report["warnings"].push_back(warning);
+  });
   result.report["input"] = job.input.string();
   result.report["output"] = job.output.string();
   result.report["timing"] = {{"exposure_s", options.exposure.duration_ns * 1e-9},

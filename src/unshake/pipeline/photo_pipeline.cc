@@ -390,6 +390,7 @@ PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOp
   bool restore = false;
   const nlohmann::json guard = DecideGuard(blurred, log, options, result.field, timer, &restore);
   Restoration restoration;
+  result.restored = restore;
   if (restore)
     restoration = Restore(blurred, restore_field, options, timer, result);
   else
