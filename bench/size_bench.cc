@@ -287,9 +287,9 @@ double ModelPsnr(const Case& c, const ImuLog& log) {
 // A base configuration, then its modifiers "+key=value": method (auto, hl, gauss, ...), model
 // (auto, tiles, eff), tile (the restoration tile, px),
 // cg (masked CG iterations), eff (EFF CG iterations per step), effsteps (EFF hl steps), polish,
-// iterations (hl steps of the tiles), refill (-1, 0, 1). Bases: `new` (today's defaults),
-// `before` (the defaults before the 48 px restoration tiles: at least 32 px, 3 CG
-// iterations per EFF step), `hl` (`new` with --method hl).
+// iterations (hl steps of the tiles), refill (-1, 0, 1), noise (the σ given, linear). Bases: `new`
+// (today's defaults), `before` (the defaults before the 48 px restoration tiles: at least 32 px, 3
+// CG iterations per EFF step), `hl` (`new` with --method hl).
 PhotoOptions Configure(const std::string& config, const Case& c) {
   PhotoOptions o = c.options;
   const double mp = c.blurred.total() / 1e6;
@@ -317,6 +317,8 @@ PhotoOptions Configure(const std::string& config, const Case& c) {
       o.deconv.forward_model = ParseForwardModel(value);
     } else if (key == "tile") {
       o.restore_tile_px = std::stoi(value);
+    } else if (key == "noise") {
+      o.deconv.noise_sigma = std::stod(value);
     } else if (key == "effsteps") {
       o.deconv.eff_steps = std::stoi(value);
     } else if (key == "cg") {
