@@ -13,8 +13,9 @@
 // 0.9 W, 20 ms readout (rolling shutter), the exposure scaled so the longest kernel is about
 // --blur-px, σ = 0.2%, 8-bit. The blurred mosaics are cached as PNGs in --cache.
 //
-// Configurations: `old` is what `photo` ran by default before issue 15 (its settings made
-// explicit: gauss above 3.2 MP), `hl` the old `--method hl`, `new` today's defaults. Each run
+// Configurations (Configure below): `new` today's defaults, `before` the defaults before the
+// 48 px restoration tiles, `hl` with --method hl, each with +modifiers; the defaults before hl
+// at every size and the tiles' model-error allowance: `new+method=gauss+modelerr=0`. Each run
 // prints PSNR (linear, as the tests; and on 8-bit sRGB code values, as `unshake eval`), the
 // best wall time of --repeats runs, the process CPU over wall, and the report's seconds per
 // stage of the best run.
@@ -263,8 +264,36 @@ Case LargeCase(const std::string& data, const ImuLog& log, double mp, Flags f) {
 
 // PSNR of the noise-free simulation against the pipeline's kernel field applied to the sharp
 // photo (the EFF model): how well the restoration's model explains the case.
-double ModelPsnr(const Case& c, const ImuLog& log) {
-  const KernelField field = PhotoKernelField(log, c.options);
+// Half the L1 distance between neighbouring restoration tiles' kernels (centred, padded to a
+// common size): 0 where the field is uniform, 1 where neighbours share no mass.
+std::pair<double, double> NeighbourKernelDistance(const KernelField& field) {
+  auto distance = [](const cv::Mat& a, const cv::Mat& b) {
+    const int w = std::max(a.cols, b.cols), h = std::max(a.rows, b.rows);
+    auto pad = [&](const cv::Mat& k) {
+      cv::Mat out;
+      cv::copyMakeBorder(k, out, (h - k.rows) / 2, h - k.rows - (h - k.rows) / 2, (w - k.cols) / 2,
+                         w - k.cols - (w - k.cols) / 2, cv::BORDER_CONSTANT, 0);
+      return out;
+    };
+    return 0.5 * cv::norm(pad(a), pad(b), cv::NORM_L1);
+  };
+  double sum = 0, worst = 0;
+  int n = 0;
+  for (int ty = 0; ty < field.tiles_y(); ++ty) {
+    for (int tx = 0; tx < field.tiles_x(); ++tx) {
+      for (const auto& [nx, ny] : {std::pair{tx + 1, ty}, std::pair{tx, ty + 1}}) {
+        if (nx >= field.tiles_x() || ny >= field.tiles_y()) continue;
+        const double d = distance(field.kernel(tx, ty), field.kernel(nx, ny));
+        sum += d;
+        worst = std::max(worst, d);
+        ++n;
+      }
+    }
+  }
+  return {n ? sum / n : 0, worst};
+}
+
+double ModelPsnr(const Case& c, const ImuLog& log, const KernelField& field) {
   const cv::Size pad(field.MaxRadiusX(), field.MaxRadiusY());
   const EffOperator op(field, pad);
   const Exposure& e = c.options.exposure;
@@ -287,7 +316,8 @@ double ModelPsnr(const Case& c, const ImuLog& log) {
 // A base configuration, then its modifiers "+key=value": method (auto, hl, gauss, ...), model
 // (auto, tiles, eff), tile (the restoration tile, px),
 // cg (masked CG iterations), eff (EFF CG iterations per step), effsteps (EFF hl steps), polish,
-// iterations (hl steps of the tiles), refill (-1, 0, 1), noise (the σ given, linear). Bases: `new`
+// iterations (hl steps of the tiles), refill (-1, 0, 1), noise (the σ given, linear), modelerr
+// (DeconvOptions::model_error_sigma). Bases: `new`
 // (today's defaults), `before` (the defaults before the 48 px restoration tiles: at least 32 px, 3
 // CG iterations per EFF step), `hl` (`new` with --method hl).
 PhotoOptions Configure(const std::string& config, const Case& c) {
@@ -317,6 +347,8 @@ PhotoOptions Configure(const std::string& config, const Case& c) {
       o.deconv.forward_model = ParseForwardModel(value);
     } else if (key == "tile") {
       o.restore_tile_px = std::stoi(value);
+    } else if (key == "modelerr") {
+      o.deconv.model_error_sigma = std::stod(value);
     } else if (key == "noise") {
       o.deconv.noise_sigma = std::stod(value);
     } else if (key == "effsteps") {
@@ -373,6 +405,9 @@ Run Measure(const Case& c, const PhotoOptions& o, const ImuLog& log, int repeats
       best.method = result.report["method"].get<std::string>() + "/" +
                     ForwardModelName(result.deconv.forward_model);
       std::ostringstream s;
+      s << cv::format(
+          "sigma %.4f tile %d ", result.deconv.noise_sigma,
+          result.field.width() / std::max(1, result.report["restore_grid"][0].get<int>()));
       for (const auto& [stage, sec] : result.report["seconds"].items()) {
         s << stage << " " << cv::format("%.2f", sec.get<double>()) << " ";
       }
@@ -404,7 +439,15 @@ int Main(int argc, char** argv) {
                                               : std::vector<Case>{LargeCase(data, log, mp, f)};
     if (f.check_model) {
       for (const Case& c : cases) {
-        std::printf("%-6.2f %-44s model PSNR %.2f dB\n", mp, c.name.c_str(), ModelPsnr(c, log));
+        const KernelField field = PhotoKernelField(log, c.options);
+        const KernelField restore =
+            PhotoRestorationField(PhotoMotion(log, c.options), field, c.options);
+        std::printf("%-6.2f %-44s model PSNR %.2f dB, on the restore grid %.2f dB\n", mp,
+                    c.name.c_str(), ModelPsnr(c, log, field), ModelPsnr(c, log, restore));
+        const auto [mean, worst] = NeighbourKernelDistance(restore);
+        std::printf(
+            "%-6.2f %-44s restore grid %dx%d, neighbour kernel distance mean %.3f max %.3f\n", mp,
+            c.name.c_str(), restore.tiles_x(), restore.tiles_y(), mean, worst);
       }
     }
     for (const std::string& config : f.configs) {

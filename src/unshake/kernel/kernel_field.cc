@@ -53,6 +53,15 @@ Eigen::Vector2d KernelField::TileCentre(int tx, int ty) const {
   return {r.x + (r.width - 1) / 2.0, r.y + (r.height - 1) / 2.0};
 }
 
+bool KernelField::IsUniform() const {
+  for (const cv::Mat& k : kernels_) {
+    if (k.size() != kernels_.front().size() || cv::norm(k, kernels_.front(), cv::NORM_INF) > 0) {
+      return false;
+    }
+  }
+  return true;
+}
+
 int KernelField::MaxRadiusX() const {
   int r = 0;
   for (const cv::Mat& k : kernels_) r = std::max(r, k.cols / 2);

@@ -40,6 +40,8 @@ class KernelField {
   // The pixel rectangle of tile (tx, ty) and its centre.
   cv::Rect TileRect(int tx, int ty) const;
   Eigen::Vector2d TileCentre(int tx, int ty) const;
+  // Every tile holds the same kernel (so tiles restore it exactly).
+  bool IsUniform() const;
   // The largest kernel half-size over all tiles, in x and in y.
   int MaxRadiusX() const;
   int MaxRadiusY() const;

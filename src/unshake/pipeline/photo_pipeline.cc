@@ -402,6 +402,7 @@ PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOp
                    {"restore_grid", {restore_field.tiles_x(), restore_field.tiles_y()}},
                    {"parameters",
                     {{"noise_sigma", d.noise_sigma},
+                     {"model_error_sigma", d.model_error_sigma},
                      {"regularization", d.regularization},
                      {"iterations", d.iterations},
                      {"windows", d.windows}}},

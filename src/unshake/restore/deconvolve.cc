@@ -70,18 +70,36 @@ void DeconvOptions::Validate() const {
   Require(eff_steps <= 20, "deconvolution: EFF steps must be at most 20");
 }
 
-// Measured (docs/restore.md): hl beats gauss by 1.5-3 dB on every case of the issue-3 set,
-// at about twice gauss's cost; above kAutoHlPixels the photo-pipeline time budget wins.
-static constexpr double kAutoHlPixels = 3.2e6;
+// The tiles' model error as a noise σ (linear light), where the exact model does not refine
+// them. Measured (docs/restore.md, "Regularization for the tiles' model error"): on 1-6 MP
+// mosaics blurred by phone-gyro windows with rolling shutter, +0.1 to +1.2 dB sRGB on each.
+constexpr double kTiledModelErrorSigma = 0.003;
+// Measured from 1 MP up. Below, the photo pipeline's restorations run the exact model, and a
+// 0.24 MP gauss restoration on its kernel field's own tiles lost 0.8 dB with the allowance
+// (CliResults' independent blur), so none.
+constexpr double kModelErrorPixels = 0.5e6;
+
+namespace {
+// The allowance for the tiles' model error: none for one kernel everywhere (the tiles are
+// exact), for the exact model's refinement, or for small images.
+double AutoModelErrorSigma(const KernelField& field, ForwardModel model, DeconvMethod method) {
+  const double pixels = static_cast<double>(field.width()) * field.height();
+  if (pixels <= kModelErrorPixels || field.IsUniform() || UseEffModel(model, field, method)) {
+    return 0;
+  }
+  return kTiledModelErrorSigma;
+}
+}  // namespace
 // Up to here the masked border solve runs 8 CG iterations and hl refills the border data
 // every step (+0.1-0.5 dB); above, 4 and none (the 1080p speed bar).
 static constexpr double kRefillPixels = 1.1e6;
 // Above this, 2 (12 MP uniform gauss: -0.09 dB, 18% less time; docs/restore.md).
 static constexpr double kFewCgPixels = 6e6;
 
-DeconvMethod ChooseMethod(const KernelField& field, double /*noise_sigma*/) {
-  const double pixels = static_cast<double>(field.width()) * field.height();
-  return pixels <= kAutoHlPixels ? DeconvMethod::kHl : DeconvMethod::kGauss;
+// Measured (docs/restore.md): hl beats gauss by 1.5-3 dB on every case of the issue-3 set, and
+// at 6 MP by 2.7-3.4 dB sRGB, where gauss came out below the blurred input; at every size.
+DeconvMethod ChooseMethod(const KernelField& /*field*/, double /*noise_sigma*/) {
+  return DeconvMethod::kHl;
 }
 
 // λ for the quadratic priors: the noise power over the power of natural-image gradients in
@@ -196,13 +214,16 @@ SolverSettings ResolveSettings(const cv::Mat& blurred, const KernelField& field,
   summary.method = options.method == DeconvMethod::kAuto ? ChooseMethod(field, summary.noise_sigma)
                                                          : options.method;
   const bool hl = summary.method == DeconvMethod::kHl;
-  set.hl_weight = options.regularization > 0 && hl
-                      ? 1.0 / options.regularization
-                      : AutoHyperLaplacianWeight(summary.noise_sigma, field);
+  summary.model_error_sigma =
+      options.model_error_sigma >= 0
+          ? options.model_error_sigma
+          : AutoModelErrorSigma(field, options.forward_model, summary.method);
+  const double sigma = std::hypot(summary.noise_sigma, summary.model_error_sigma);
+  set.hl_weight = options.regularization > 0 && hl ? 1.0 / options.regularization
+                                                   : AutoHyperLaplacianWeight(sigma, field);
   set.lambda = options.regularization >= 0 && !hl
                    ? options.regularization
-                   : AutoRegularization(hl ? DeconvMethod::kGauss : summary.method,
-                                        summary.noise_sigma, field);
+                   : AutoRegularization(hl ? DeconvMethod::kGauss : summary.method, sigma, field);
   summary.regularization = hl ? 1.0 / set.hl_weight : set.lambda;
   const double pixels = static_cast<double>(field.width()) * field.height();
   set.cg_iterations = options.cg_iterations >= 0 ? options.cg_iterations

@@ -41,8 +41,12 @@ std::string ForwardModelName(ForwardModel model);
 
 struct DeconvOptions {
   DeconvMethod method = DeconvMethod::kAuto;
-  double noise_sigma = -1;      // < 0: estimated from the image
-  double regularization = -1;   // < 0: chosen from the noise and the method
+  double noise_sigma = -1;     // < 0: estimated from the image
+  double regularization = -1;  // < 0: chosen from the noise and the method
+  // The kernels' model error, as a noise σ (linear light) the automatic regularization adds to
+  // the noise's; < 0: automatic (kTiledModelErrorSigma where tiles alone restore a varying
+  // field above 0.5 MP: one kernel per tile misfits data its neighbours blurred; else 0).
+  double model_error_sigma = -1;
   int iterations = 0;           // 0: the method's default (rl, hl)
   double hl_alpha = 2.0 / 3.0;  // exponent of the hyper-Laplacian prior
   // Windows that reach past the frame (or hold clipped pixels) are solved with a masked data
@@ -79,6 +83,7 @@ struct DeconvSummary {
   DeconvMethod method = DeconvMethod::kAuto;  // the method that ran
   double noise_sigma = 0;
   double regularization = 0;
+  double model_error_sigma = 0;  // what the regularization allowed for the tiles' model error
   int iterations = 0;
   int windows = 0;           // FFT windows solved
   int masked_windows = 0;    // of those, solved with the masked (unknown-boundary) data term

@@ -364,12 +364,7 @@ bool UseEffModel(ForwardModel model, const KernelField& field, DeconvMethod meth
   // end-to-end gyro cases (the others ±0.1), for 3.5-5× the tiled CPU time: only where that
   // time is small. One kernel everywhere is restored exactly by the tiles.
   if (static_cast<double>(field.width()) * field.height() > kEffAutoPixels) return false;
-  if (method != DeconvMethod::kHl) return false;
-  const cv::Mat& first = field.kernels().front();
-  for (const cv::Mat& k : field.kernels()) {
-    if (k.size() != first.size() || cv::norm(k, first, cv::NORM_INF) > 0) return true;
-  }
-  return false;
+  return method == DeconvMethod::kHl && !field.IsUniform();
 }
 
 }  // namespace unshake
