@@ -56,7 +56,7 @@ struct PhotoOptions {
 };
 
 struct PhotoResult {
-  cv::Mat latent;  // linear, the input's size and channels
+  cv::Mat latent;        // linear, the input's size and channels
   bool restored = true;  // false: the guard kept the input (`latent` is the input)
   KernelField field;
   DeconvSummary deconv;
