@@ -36,6 +36,9 @@ PhotoOptions Options(int width, int height) {
   o.exposure.start_ns = 200000000;
   o.exposure.duration_ns = int64_t{100000000} * 640 / width;  // keep blur ~25-40 px at every size
   o.exposure.readout_ns = o.camera.readout_ns;
+  // The photo is not blurred by this log, so the guard's log check would keep the input and
+  // the benchmarks would time no restoration.
+  o.guard.check_log = false;
   return o;
 }
 

@@ -32,9 +32,18 @@ void RequireBlurWithinLimits(const Trajectory& trajectory) {
               "--rotation-centre)");
 }
 
-void RequireKernelFieldWithinBudget(int tiles, double extent_px) {
+// Bytes of one kernel of `extent_px` (the field stores every kernel at the largest one's size).
+static double KernelBytes(double extent_px) {
   const double side = 2 * (std::ceil(extent_px) + 1) + 1;
-  const double bytes = static_cast<double>(tiles) * side * side * sizeof(float);
+  return side * side * sizeof(float);
+}
+
+double KernelFieldTilesWithinBudget(double extent_px) {
+  return kKernelFieldBudgetShare * MemoryBudgetBytes() / KernelBytes(extent_px);
+}
+
+void RequireKernelFieldWithinBudget(int tiles, double extent_px) {
+  const double bytes = static_cast<double>(tiles) * KernelBytes(extent_px);
   const double budget = kKernelFieldBudgetShare * MemoryBudgetBytes();
   Require(bytes <= budget, "the kernel field would take " + Px(bytes / (1 << 20)) + " MB (" +
                                std::to_string(tiles) + " tiles of " + Px(extent_px) +

@@ -124,8 +124,17 @@ cv::Size ChooseTileGrid(const CameraMotion& motion, const Camera& camera, const 
     const int by_size = std::max(1, extent / options.min_tile_px);
     return std::clamp(needed, 1, std::min(options.max_tiles_per_axis, by_size));
   };
-  const cv::Size grid(count(gx, camera.width, options.tiles_x),
-                      count(gy, camera.height, options.tiles_y));
+  cv::Size grid(count(gx, camera.width, options.tiles_x),
+                count(gy, camera.height, options.tiles_y));
+  // A long blur that varies fast would ask for more kernels than memory holds: coarsen the
+  // automatic grid to fit (neighbours then differ by more than max_neighbour_difference_px; the
+  // restoration runs on its own grid of tiles at least half the kernel's size anyway).
+  const double fit = KernelFieldTilesWithinBudget(extent_px);
+  if (options.tiles_x <= 0 && options.tiles_y <= 0 && grid.area() > fit && fit >= 1) {
+    const double scale = std::sqrt(fit / grid.area());
+    grid = {std::max(1, static_cast<int>(grid.width * scale)),
+            std::max(1, static_cast<int>(grid.height * scale))};
+  }
   RequireKernelFieldWithinBudget(grid.area(), extent_px);
   return grid;
 }

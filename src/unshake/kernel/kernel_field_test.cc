@@ -4,9 +4,11 @@
 
 #include <cmath>
 
+#include "unshake/kernel/blur_limits.h"
 #include "unshake/kernel/psf.h"
 #include "unshake/testing/cameras.h"
 #include "unshake/testing/kernels.h"
+#include "unshake/util/memory_budget.h"
 
 namespace unshake {
 namespace {
@@ -103,6 +105,30 @@ TEST(KernelField, GridKeepsNeighboursWithinTolerance) {
     EXPECT_EQ(k.rows % 2, 1);
     EXPECT_NEAR(cv::sum(k)[0], 1.0, 1e-5);
   }
+}
+
+// A long blur that varies fast asks for more kernels than the memory budget's share holds: the
+// automatic grid is coarsened to fit instead of refusing the photo (the real Shield tablet
+// capture with its lens swing: 64×64 tiles of 185 px, 2.2 GB, were refused); a grid the caller
+// forces is still refused.
+TEST(KernelField, GridOverTheMemoryShareIsCoarsenedToFit) {
+  const Camera cam = testing::CentredCamera(1280, 960, 1000);
+  const CameraMotion motion = ConstantRate({0.3, 0.3, 4.0});  // a fast roll: ~190 px at corners
+  const Exposure e = MakeExposure(100 * kMs, 60 * kMs, 10 * kMs);
+  const KernelField fine = BuildKernelField(motion, cam, e);
+  const double before = MemoryBudgetBytes();
+  SetMemoryBudgetBytes(0.25e9);
+  const KernelField coarse = BuildKernelField(motion, cam, e);
+  double bytes = 0;
+  for (const cv::Mat& k : coarse.kernels()) bytes += k.total() * sizeof(float);
+  EXPECT_LT(coarse.size(), fine.size() / 4) << fine.tiles_x() << "x" << fine.tiles_y();
+  EXPECT_GT(coarse.size(), 16);
+  EXPECT_LE(bytes, kKernelFieldBudgetShare * MemoryBudgetBytes());
+  KernelFieldOptions forced;
+  forced.tiles_x = fine.tiles_x();
+  forced.tiles_y = fine.tiles_y();
+  EXPECT_THROW(BuildKernelField(motion, cam, e, forced), std::invalid_argument);
+  SetMemoryBudgetBytes(before);
 }
 
 TEST(KernelField, SampleSpacingIsAtMostAQuarterPixel) {
