@@ -93,6 +93,8 @@ double AutoModelErrorSigma(const KernelField& field, ForwardModel model, DeconvM
 // Up to here the masked border solve runs 8 CG iterations and hl refills the border data
 // every step (+0.1-0.5 dB); above, 4 and none (the 1080p speed bar).
 static constexpr double kRefillPixels = 1.1e6;
+// Above this, hl runs 3 steps instead of 5 (measured in docs/restore.md).
+constexpr double kFewHlStepsPixels = 3.2e6;
 // Above this, 2 (12 MP uniform gauss: -0.09 dB, 18% less time; docs/restore.md).
 static constexpr double kFewCgPixels = 6e6;
 
@@ -234,7 +236,9 @@ SolverSettings ResolveSettings(const cv::Mat& blurred, const KernelField& field,
   // hl continuation steps (all ending at the same β): measured, refilling the border data
   // needs the early steps (5 instead of 8 lose 0.2 dB on the issue-3 set), without refill 5
   // steps from β = 22.6 match 8 from β = 1 (1080p: 32.82 vs 32.74 dB) at 5/8 of the FFTs.
-  set.hl_steps = hl ? (set.refill ? 8 : 5) : 0;
+  // Above kFewHlStepsPixels 3 from β = 181 (docs/restore.md: −0.01 to +0.77 dB sRGB on 4-12 MP
+  // mosaics, where 2 MP lost 0.36 dB).
+  set.hl_steps = !hl ? 0 : set.refill ? 8 : pixels > kFewHlStepsPixels ? 3 : 5;
   summary.iterations = options.iterations > 0 ? options.iterations : set.hl_steps;
   return set;
 }
