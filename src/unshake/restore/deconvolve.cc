@@ -99,7 +99,7 @@ constexpr double kFewHlStepsPixels = 3.2e6;
 static constexpr double kFewCgPixels = 6e6;
 
 // Measured (docs/restore.md): hl beats gauss by 1.5-3 dB on every case of the issue-3 set, and
-// at 6 MP by 2.7-3.4 dB sRGB, where gauss came out below the blurred input; at every size.
+// at 6 and 12 MP by 3.6-5.1 dB sRGB, where gauss came out below the blurred input: at every size.
 DeconvMethod ChooseMethod(const KernelField& /*field*/, double /*noise_sigma*/) {
   return DeconvMethod::kHl;
 }
