@@ -396,6 +396,9 @@ Run Measure(const Case& c, const PhotoOptions& o, const ImuLog& log, int repeats
     const double cpu0 = CpuSeconds();
     const auto t0 = std::chrono::steady_clock::now();
     const PhotoResult result = DeblurPhoto(c.blurred, log, o);
+    if (!result.restored && r == 0) {
+      std::printf("%s: not restored: %s\n", c.name.c_str(), result.report["guard"].dump().c_str());
+    }
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double cpu = CpuSeconds() - cpu0;
