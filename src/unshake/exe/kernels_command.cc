@@ -47,6 +47,9 @@ void RunKernels(const KernelsArgs& a) {
     background = ReadImage(a.photo);
     options.camera = CameraForImage(options.camera, background.cols, background.rows);
   }
+  // A drawing too large to make is refused before the field is built (which may take up to
+  // its share of the memory budget).
+  if (!a.output.empty()) RequireKernelDrawingFits(options.camera.width, options.camera.height);
   const CameraMotion motion = PhotoMotion(log, options);
   const KernelField field =
       BuildKernelField(motion, options.camera, options.exposure, options.kernels);

@@ -9,14 +9,17 @@
 
 namespace unshake {
 
-cv::Mat DrawKernelField(const KernelField& field, const cv::Mat& background) {
+void RequireKernelDrawingFits(int width, int height) {
   // The canvas is the camera's size (12 bytes a pixel): a camera JSON of 40000 x 30000 px
   // would ask for 14 GB. The limit is the image decoders' (MaxImagePixels).
-  Require(static_cast<double>(field.width()) * field.height() <= MaxImagePixels(),
-          "the kernel drawing would be " + std::to_string(field.width()) + " x " +
-              std::to_string(field.height()) + " px, over the limit of " +
-              std::to_string(static_cast<int>(MaxImagePixels() / 1e6)) + " MP of the " +
-              MemoryBudgetText());
+  Require(static_cast<double>(width) * height <= MaxImagePixels(),
+          "the kernel drawing would be " + std::to_string(width) + " x " + std::to_string(height) +
+              " px, over the limit of " + std::to_string(static_cast<int>(MaxImagePixels() / 1e6)) +
+              " MP of the " + MemoryBudgetText());
+}
+
+cv::Mat DrawKernelField(const KernelField& field, const cv::Mat& background) {
+  RequireKernelDrawingFits(field.width(), field.height());
   cv::Mat canvas;
   if (background.empty()) {
     canvas = cv::Mat(field.height(), field.width(), CV_32FC3, cv::Scalar::all(0));

@@ -12,4 +12,8 @@ namespace unshake {
 // black), with the tile grid. Returns a linear CV_32FC3 picture of the field's size.
 cv::Mat DrawKernelField(const KernelField& field, const cv::Mat& background = cv::Mat());
 
+// Throws std::invalid_argument where a drawing of width x height px would be over the image
+// limit of the memory budget: what DrawKernelField checks, for callers to ask before the work.
+void RequireKernelDrawingFits(int width, int height);
+
 }  // namespace unshake
