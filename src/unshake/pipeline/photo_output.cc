@@ -1,7 +1,5 @@
 #include "unshake/pipeline/photo_output.h"
 
-#include <optional>
-
 #include "unshake/image/codecs.h"
 #include "unshake/image/image_io.h"
 #include "unshake/image/photo_metadata.h"
@@ -13,8 +11,7 @@ namespace fs = std::filesystem;
 
 std::string WritePhotoResult(const fs::path& input, const fs::path& path, const PhotoResult& result,
                              bool linear) {
-  const std::optional<ImageFormat> stored = StoredImageFormat(input);
-  if (!result.restored && stored == FormatFromExtension(path)) {
+  if (!result.restored && StoredImageFormat(input) == FormatFromExtension(path)) {
     fs::copy_file(input, path, fs::copy_options::overwrite_existing);
     return "";
   }
