@@ -215,6 +215,14 @@ TEST_F(HostileInputs, NonFiniteDeconvolutionInputsAreRefused) {
       "[1e-12, 1e6]", {Out()});
 }
 
+// The restoration's numbers are checked before the guard decides, so a photo the guard leaves
+// alone (this one's blur is under a pixel) still refuses them.
+TEST_F(HostileInputs, RestorationNumbersAreCheckedEvenWhereNothingIsRestored) {
+  ExpectRefused("photo " + photo_ + " -o " + Out() + Motion() + " --noise nan", "NaN", {Out()});
+  ExpectRefused("photo " + photo_ + " -o " + Out() + Motion() + " --noise 1e308", "below 0.5",
+                {Out()});
+}
+
 // Terminal escapes and a 5 MB line from a log are quoted escaped and cut.
 TEST_F(HostileInputs, ErrorLinesArePrintableAndShort) {
   const std::string ctrl = Write("ctrl.csv", "t,gx,gy,gz\n10.0,\x01\x1b[2J\x07,0,0\n10.5,0,0,0\n");

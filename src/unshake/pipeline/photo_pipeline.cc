@@ -370,6 +370,7 @@ Restoration Restore(const cv::Mat& blurred, const KernelField& restore_field,
 PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOptions& options) {
   Require(blurred.cols == options.camera.width && blurred.rows == options.camera.height,
           "photo size differs from the camera's (use CameraForImage)");
+  options.deconv.Validate();  // before the guard may decide to restore nothing
   if (options.fuse_gyro_bias) return DeblurFused(blurred, log, options);
   if (options.calibrate) return DeblurCalibrated(blurred, log, options);
   StageTimer timer;

@@ -46,6 +46,8 @@ std::string MethodName(DeconvMethod method) {
 void DeconvOptions::Validate() const {
   Require(std::isnan(noise_sigma) == false, "deconvolution: noise sigma is NaN");
   Require(noise_sigma < 0.5, "deconvolution: noise sigma must be below 0.5 (images are in [0,1])");
+  Require(!std::isnan(model_error_sigma) && model_error_sigma < 0.5,
+          "deconvolution: model error sigma must be a number below 0.5 (< 0: automatic)");
   Require(!std::isnan(regularization), "deconvolution: regularization is NaN");
   // The solvers work in float: a positive weight below float's range (1e-320) became 0 there
   // after the double branch had chosen the regularized path, and the window solver segfaulted.

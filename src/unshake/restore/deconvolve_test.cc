@@ -364,6 +364,11 @@ TEST(DeconvolveTest, OptionsValidate) {
   o = {};
   o.noise_sigma = std::nan("");
   EXPECT_THROW(o.Validate(), std::invalid_argument);
+  o = {};
+  o.model_error_sigma = std::nan("");
+  EXPECT_THROW(o.Validate(), std::invalid_argument);
+  o.model_error_sigma = 1e308;
+  EXPECT_THROW(o.Validate(), std::invalid_argument);
   EXPECT_EQ(ParseDeconvMethod("hl"), DeconvMethod::kHl);
   EXPECT_THROW(ParseDeconvMethod("nope"), std::invalid_argument);
 }
