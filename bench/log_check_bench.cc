@@ -5,7 +5,7 @@
 // against the other moments' costs, and the decision of the guard's rule (as configured now).
 //
 //   build/bench/log_check_bench [--set kodak24|bsd68] [--photos 01,02,...] [--windows N]
-//                               [--wrong-shifts 3.1,7.3,...]
+//                               [--wrong-shifts 3.1,7.3,...] [--patches 16] [--long-side 1024]
 // --photos names kodak24's kodimNN or bsd68's testNNN; the default is all of the set.
 #include <algorithm>
 #include <cmath>
@@ -29,6 +29,7 @@ struct Flags {
   std::vector<std::string> photos;
   int windows = 2;
   std::vector<double> wrong_shifts_s = {3.1, 7.3, 13.9, 29.3};
+  BlurObjectiveOptions objective = LogConsistencyOptions{}.objective;  // the guard's
 };
 
 std::vector<std::string> SplitList(const std::string& v) {
@@ -48,6 +49,10 @@ Flags Parse(int argc, char** argv) {
       f.photos = SplitList(v);
     } else if (a == "--windows") {
       f.windows = std::stoi(v);
+    } else if (a == "--patches") {
+      f.objective.patches = std::stoi(v);
+    } else if (a == "--long-side") {
+      f.objective.max_long_side_px = std::stoi(v);
     } else if (a == "--wrong-shifts") {
       f.wrong_shifts_s.clear();
       for (const std::string& s : SplitList(v)) f.wrong_shifts_s.push_back(std::stod(s));
@@ -61,7 +66,8 @@ Flags Parse(int argc, char** argv) {
     std::exit(2);
   }
   const int count = f.set == "kodak24" ? 12 : 34;
-  for (int i = 1; f.photos.empty() && i <= count; ++i) {
+  const bool given_photos = !f.photos.empty();
+  for (int i = 1; i <= count && !given_photos; ++i) {  // the whole set
     char name[8];
     std::snprintf(name, sizeof name, f.set == "kodak24" ? "%02d" : "%03d", i);
     f.photos.push_back(name);
@@ -142,13 +148,15 @@ int Main(int argc, char** argv) {
       for (double shift_s : shifts_s) {
         Exposure given = e;
         given.start_ns += SecondsToNs(shift_s);
-        const BlurObjective objective(blurred, log, camera, given);
+        const BlurObjective objective(blurred, log, camera, given, f.objective);
         if (objective.patches() == 0) continue;
         MotionParameters p;
         p.readout_ns = given.readout_ns;
         const Stats s = FarStats(objective, p);
+        LogConsistencyOptions check;
+        check.objective = f.objective;
         const LogConsistency rule =
-            CheckLogConsistency(blurred, log, camera, given, Eigen::Vector3d::Zero());
+            CheckLogConsistency(blurred, log, camera, given, Eigen::Vector3d::Zero(), check);
         std::printf("%s,%.1f,%s,%.5f,%.5f,%.5f,%.5f,%.3f,%.2f,%s", name.c_str(), at,
                     shift_s == 0 ? "right" : ("wrong" + std::to_string(shift_s)).c_str(), s.given,
                     s.best_far, s.median_far, s.mad_far, s.rank,

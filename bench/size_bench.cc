@@ -32,6 +32,7 @@
 #include <string>
 #include <vector>
 
+#include "unshake/guard/log_consistency.h"
 #include "unshake/image/image_io.h"
 #include "unshake/image/mat_allocator.h"
 #include "unshake/image/metrics.h"
@@ -56,6 +57,7 @@ struct Flags {
   double exposure_ms = 0;  // > 0: this exposure, and fx solved for --blur-px instead
   std::string cache = "/tmp/unshake_size_bench";
   bool check_model = false;
+  bool check_log = false;  // the guard's log check with other working sizes and patch counts
   std::string dump;  // where to write each run's sharp, blurred and restored PNGs ("": nowhere)
 };
 
@@ -96,6 +98,8 @@ Flags Parse(int argc, char** argv) {
       f.at_s = std::stod(v);
     } else if (a == "--check-model") {
       f.check_model = v == "1";
+    } else if (a == "--check-log") {
+      f.check_log = v == "1";
     } else if (a == "--dump") {
       f.dump = v;
     } else if (a == "--cache") {
@@ -317,7 +321,8 @@ double ModelPsnr(const Case& c, const ImuLog& log, const KernelField& field) {
 // (auto, tiles, eff), tile (the restoration tile, px),
 // cg (masked CG iterations), eff (EFF CG iterations per step), effsteps (EFF hl steps), polish,
 // iterations (hl steps of the tiles), refill (-1, 0, 1), noise (the σ given, linear), modelerr
-// (DeconvOptions::model_error_sigma). Bases: `new`
+// (DeconvOptions::model_error_sigma), rblurs and rfrac (the large photos' restoration grid: its
+// cap in blur lengths and its trajectory tolerance as a fraction of the blur). Bases: `new`
 // (today's defaults), `before` (the defaults before the 48 px restoration tiles: at least 32 px, 3
 // CG iterations per EFF step), `hl` (`new` with --method hl).
 PhotoOptions Configure(const std::string& config, const Case& c) {
@@ -347,6 +352,10 @@ PhotoOptions Configure(const std::string& config, const Case& c) {
       o.deconv.forward_model = ParseForwardModel(value);
     } else if (key == "tile") {
       o.restore_tile_px = std::stoi(value);
+    } else if (key == "rblurs") {
+      o.restore_tile_blurs = std::stod(value);
+    } else if (key == "rfrac") {
+      o.restore_difference_fraction = std::stod(value);
     } else if (key == "modelerr") {
       o.deconv.model_error_sigma = std::stod(value);
     } else if (key == "noise") {
@@ -451,6 +460,24 @@ int Main(int argc, char** argv) {
         std::printf(
             "%-6.2f %-44s restore grid %dx%d, neighbour kernel distance mean %.3f max %.3f\n", mp,
             c.name.c_str(), restore.tiles_x(), restore.tiles_y(), mean, worst);
+      }
+    }
+    if (f.check_log) {
+      for (const Case& c : cases) {
+        for (const auto& [side, patches] :
+             {std::pair{1024, 8}, {1024, 16}, {1536, 8}, {2048, 8}, {2048, 16}}) {
+          LogConsistencyOptions lo;
+          lo.objective.max_long_side_px = side;
+          lo.objective.patches = patches;
+          const LogConsistency r = CheckLogConsistency(
+              c.blurred, log, c.options.camera, c.options.exposure, c.options.gyro_bias_rad_s, lo);
+          std::printf(
+              "%-6.2f %-44s log check %4d px %2d patches: %s given %.3f best other %.3f "
+              "at %+.0f ms, median %.3f\n",
+              mp, c.name.c_str(), side, patches, r.consistent ? "consistent" : "REFUSED",
+              r.cost_at_given, r.best_far_cost, r.best_shift_ms, r.median_cost);
+          std::fflush(stdout);
+        }
       }
     }
     for (const std::string& config : f.configs) {

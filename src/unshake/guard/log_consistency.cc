@@ -27,7 +27,7 @@ LogConsistency CheckLogConsistency(const cv::Mat& blurred, const ImuLog& log, co
   // then does not keep the input, and the photo is restored.
   std::unique_ptr<BlurObjective> made;
   try {
-    made = std::make_unique<BlurObjective>(blurred, log, camera, exposure);
+    made = std::make_unique<BlurObjective>(blurred, log, camera, exposure, options.objective);
   } catch (const std::invalid_argument&) {
     return r;
   }

@@ -9,6 +9,7 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
+#include "unshake/calib/blur_objective.h"
 #include "unshake/sensor/camera.h"
 #include "unshake/sensor/imu_log.h"
 
@@ -28,6 +29,14 @@ struct LogConsistencyOptions {
   // rule before: 2 of 24 and 17 of 139). A right log refused costs a photo its whole gain, and
   // photos outnumber the logs of other moments.
   double tolerance = 0.1;
+  // The objective scored: 16 patches, where calibration uses 8. bench/log_check_bench
+  // (docs/guard.md): right logs refused 2 of 36 with 8, 1 of 36 with 16; other moments' logs
+  // accepted 9 and 10 of 132; and a 4 MP mosaic's right log that 8 refused is accepted.
+  BlurObjectiveOptions objective = [] {
+    BlurObjectiveOptions o;
+    o.patches = 16;
+    return o;
+  }();
 
   // The offsets scored, ms: the near ones, then the far ones.
   std::vector<double> ShiftsMs() const;

@@ -14,7 +14,8 @@ void KernelFieldOptions::Validate() const {
   Require(max_neighbour_difference_px > 0, "kernel field: neighbour difference must be positive");
   Require(max_sample_step_px > 0 && max_sample_step_px <= 0.5,
           "kernel field: sample step must be in (0, 0.5] px");
-  Require(min_tile_px >= 1 && max_tiles_per_axis >= 1, "kernel field: bad tile limits");
+  Require(min_tile_px >= 1 && max_tiles_per_axis >= 1 && max_tile_px >= 0,
+          "kernel field: bad tile limits");
   Require(tiles_x >= 0 && tiles_y >= 0, "kernel field: tile counts must not be negative");
 }
 
@@ -119,8 +120,11 @@ cv::Size ChooseTileGrid(const CameraMotion& motion, const Camera& camera, const 
   }
   auto count = [&](double gradient, int extent, int forced) {
     if (forced > 0) return std::min(forced, extent);
-    const int needed =
+    int needed =
         static_cast<int>(std::ceil(gradient * extent / options.max_neighbour_difference_px));
+    if (options.max_tile_px > 0) {
+      needed = std::max(needed, (extent + options.max_tile_px - 1) / options.max_tile_px);
+    }
     const int by_size = std::max(1, extent / options.min_tile_px);
     return std::clamp(needed, 1, std::min(options.max_tiles_per_axis, by_size));
   };

@@ -15,6 +15,9 @@ struct KernelFieldOptions {
   double max_neighbour_difference_px = 1.0;
   double max_sample_step_px = 0.25;
   int min_tile_px = 16;  // finer grids than this are not useful
+  // Tiles no larger than this, however little the motion varies (0: no limit); min_tile_px
+  // wins where the two disagree.
+  int max_tile_px = 0;
   int max_tiles_per_axis = 64;
   // Forces a grid (0 = choose from the motion).
   int tiles_x = 0, tiles_y = 0;

@@ -107,6 +107,23 @@ TEST(KernelField, GridKeepsNeighboursWithinTolerance) {
   }
 }
 
+TEST(KernelField, MaxTileCapsTilesWhereTheMotionBarelyVaries) {
+  const Camera cam = TestCamera();
+  const CameraMotion motion = ConstantRate({0, 0.3, 0});  // a pan: nearly the same everywhere
+  const Exposure e = MakeExposure(100 * kMs, 20 * kMs);
+  KernelFieldOptions o;
+  const KernelField free = BuildKernelField(motion, cam, e, o);
+  o.max_tile_px = 100;
+  const KernelField capped = BuildKernelField(motion, cam, e, o);
+  EXPECT_LT(free.tiles_x(), 640 / 100);
+  EXPECT_EQ(capped.tiles_x(), 7);  // ceil(640 / 100)
+  EXPECT_EQ(capped.tiles_y(), 5);  // ceil(480 / 100)
+  o.min_tile_px = 200;             // the floor wins over the cap
+  const KernelField floored = BuildKernelField(motion, cam, e, o);
+  EXPECT_EQ(floored.tiles_x(), 3);
+  EXPECT_EQ(floored.tiles_y(), 2);
+}
+
 // A long blur that varies fast asks for more kernels than the memory budget's share holds: the
 // automatic grid is coarsened to fit instead of refusing the photo (the real Shield tablet
 // capture with its lens swing: 64×64 tiles of 185 px, 2.2 GB, were refused); a grid the caller

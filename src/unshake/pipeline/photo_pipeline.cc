@@ -11,6 +11,7 @@
 #include "unshake/guard/log_consistency.h"
 #include "unshake/kernel/psf.h"
 #include "unshake/motion/camera_motion.h"
+#include "unshake/restore/eff_solve.h"
 #include "unshake/util/errors.h"
 #include "unshake/util/timer.h"
 
@@ -82,6 +83,53 @@ int RestorationTilePx(const KernelField& field) {
   return std::max({48, size / 2, by_count});
 }
 
+namespace {
+// Where the tiles alone restore (the exact model does not refine them), tiles larger than the
+// count rule's measured better and faster on 1-12 MP photos with long blurs: up to
+// kRestoreTileBlurs blur lengths, as long as neighbouring tiles' trajectories differ by at most
+// kRestoreDifferenceFraction of the blur's length (docs/photo.md, "Restoration grid").
+constexpr double kRestoreTileBlurs = 6;
+constexpr double kRestoreDifferenceFraction = 0.1;
+// A tile's kernel then misses its data's by up to half that difference, at its edges: the
+// tiles' model error, as noise σ (linear light) per px of the tolerance (measured with it).
+constexpr double kModelErrorPerDifferencePx = 0.00076;
+// Measured from 1 MP up; small photos keep the count rule's grid even where the tiles alone
+// restore them (--forward-model tiles).
+constexpr double kCoarseRestorationPixels = 0.5e6;
+
+bool TilesAloneRestore(const KernelField& field, const DeconvOptions& deconv) {
+  const DeconvMethod method =
+      deconv.method == DeconvMethod::kAuto ? ChooseMethod(field, 0) : deconv.method;
+  return !UseEffModel(deconv.forward_model, field, method);
+}
+
+// How far neighbouring restoration tiles' trajectories may differ, px, and their largest size
+// (0, 0: the kernel grid's own tolerance, and no limit).
+struct RestorationTolerance {
+  double difference_px = 0;
+  int max_tile_px = 0;
+};
+RestorationTolerance CoarseRestorationTolerance(const KernelField& field,
+                                                const PhotoOptions& options) {
+  Require(options.restore_tile_blurs >= 0 && options.restore_tile_blurs <= 1000 &&
+              options.restore_difference_fraction >= 0 && options.restore_difference_fraction <= 10,
+          "photo: restoration grid limits must be in [0, 1000] blurs and [0, 10] of the blur");
+  // (One kernel everywhere: the tiles are exact, and the grid stays as it was.)
+  const double pixels = static_cast<double>(field.width()) * field.height();
+  if (pixels <= kCoarseRestorationPixels || !TilesAloneRestore(field, options.deconv) ||
+      field.IsUniform()) {
+    return {};
+  }
+  const double blur_px = PredictedBlurPx(field);
+  const double blurs =
+      options.restore_tile_blurs > 0 ? options.restore_tile_blurs : kRestoreTileBlurs;
+  const double fraction = options.restore_difference_fraction > 0
+                              ? options.restore_difference_fraction
+                              : kRestoreDifferenceFraction;
+  return {fraction * blur_px, std::max(1, static_cast<int>(std::lround(blurs * blur_px)))};
+}
+}  // namespace
+
 KernelField PhotoRestorationField(const CameraMotion& motion, const KernelField& field,
                                   const PhotoOptions& options) {
   // Restoring tiles much smaller than their FFT margins wastes most of the work, and measured
@@ -90,10 +138,28 @@ KernelField PhotoRestorationField(const CameraMotion& motion, const KernelField&
   restore_grid.min_tile_px =
       std::max(restore_grid.min_tile_px,
                options.restore_tile_px > 0 ? options.restore_tile_px : RestorationTilePx(field));
-  return restore_grid.min_tile_px > options.kernels.min_tile_px
-             ? BuildKernelField(motion, options.camera, options.exposure, restore_grid)
-             : field;
+  const RestorationTolerance coarse = CoarseRestorationTolerance(field, options);
+  if (coarse.max_tile_px > 0) {
+    restore_grid.max_tile_px = coarse.max_tile_px;
+    restore_grid.max_neighbour_difference_px =
+        std::max(restore_grid.max_neighbour_difference_px, coarse.difference_px);
+  }
+  const bool same =
+      restore_grid.min_tile_px <= options.kernels.min_tile_px &&
+      restore_grid.max_neighbour_difference_px <= options.kernels.max_neighbour_difference_px &&
+      restore_grid.max_tile_px == options.kernels.max_tile_px;
+  return same ? field : BuildKernelField(motion, options.camera, options.exposure, restore_grid);
 }
+
+namespace {
+// The model-error allowance for the tiles restored on `field`'s coarse grid (DeconvOptions'
+// automatic one, -1, elsewhere); a given one is kept.
+double RestorationModelErrorSigma(const KernelField& field, const PhotoOptions& options) {
+  if (options.deconv.model_error_sigma >= 0) return options.deconv.model_error_sigma;
+  const RestorationTolerance coarse = CoarseRestorationTolerance(field, options);
+  return coarse.max_tile_px > 0 ? kModelErrorPerDifferencePx * coarse.difference_px : -1;
+}
+}  // namespace
 
 nlohmann::json DescribeKernelField(const KernelField& field) {
   nlohmann::json tiles = nlohmann::json::array();
@@ -340,6 +406,7 @@ Restoration Restore(const cv::Mat& blurred, const KernelField& restore_field,
   timer.Start("restore");
   DeconvOptions deconv = options.deconv;
   deconv.progress = options.progress;
+  deconv.model_error_sigma = RestorationModelErrorSigma(result.field, options);
   std::future<std::vector<Face>> blurred_faces = std::async(std::launch::async, [&] {
     return FacesNeeded(options.faces) ? DetectFaces(blurred, options.faces.detection)
                                       : std::vector<Face>{};

@@ -34,6 +34,11 @@ struct PhotoOptions {
   KernelFieldOptions kernels;
   // The smallest tile restoration runs on (0: RestorationTilePx of the field).
   int restore_tile_px = 0;
+  // Where the tiles alone restore (no exact model): restoration tiles up to this many blur
+  // lengths (guard.h's PredictedBlurPx), as long as neighbouring tiles' trajectories differ by
+  // at most restore_difference_fraction of the blur's length (0: the measured defaults).
+  double restore_tile_blurs = 0;
+  double restore_difference_fraction = 0;
   DeconvOptions deconv;
   ProgressCallback progress;
   // Online calibration (time offset, gyro bias, ...) from the photo itself before deblurring;
@@ -76,7 +81,8 @@ nlohmann::json DescribeTranslation(const TranslationSummary& translation);
 KernelField PhotoKernelField(const ImuLog& log, const PhotoOptions& options);
 
 // The field DeblurPhoto restores with (before --refine): `field` (the exposure's kernel field
-// from `motion`) rebuilt on tiles of at least options.restore_tile_px, or RestorationTilePx.
+// from `motion`) rebuilt on tiles of at least options.restore_tile_px, or RestorationTilePx,
+// and where the tiles alone restore, coarser still while the motion varies slowly.
 KernelField PhotoRestorationField(const CameraMotion& motion, const KernelField& field,
                                   const PhotoOptions& options);
 
