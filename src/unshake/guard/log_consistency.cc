@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <memory>
 #include <stdexcept>
@@ -42,13 +43,32 @@ LogConsistency CheckLogConsistency(const cv::Mat& blurred, const ImuLog& log, co
   if (!std::isfinite(r.cost_at_given)) return r;
   r.best_cost = r.worst_cost = r.cost_at_given;
   r.best_far_cost = std::numeric_limits<double>::infinity();
-  std::vector<double> costs = {r.cost_at_given};
+  // The shifts the log covers, scored in parallel (each score is independent; the reduction
+  // below runs in their order, so the result does not depend on the schedule).
+  std::vector<double> shifts_ms;
   for (double shift_ms : options.ShiftsMs()) {
+    const int64_t offset = p.time_offset_ns + static_cast<int64_t>(std::llround(shift_ms * 1e6));
+    if (offset >= objective.MinOffsetNs() && offset <= objective.MaxOffsetNs()) {
+      shifts_ms.push_back(shift_ms);
+    }
+  }
+  std::vector<double> shifted(shifts_ms.size());
+  std::exception_ptr failure;  // an exception must not leave the OpenMP loop: rethrown after it
+#pragma omp parallel for schedule(dynamic)
+  for (std::size_t i = 0; i < shifts_ms.size(); ++i) {
     MotionParameters q = p;
-    q.time_offset_ns = p.time_offset_ns + static_cast<int64_t>(std::llround(shift_ms * 1e6));
-    if (q.time_offset_ns < objective.MinOffsetNs() || q.time_offset_ns > objective.MaxOffsetNs())
-      continue;
-    const double cost = objective.Cost(q);
+    q.time_offset_ns += static_cast<int64_t>(std::llround(shifts_ms[i] * 1e6));
+    try {
+      shifted[i] = objective.Cost(q);
+    } catch (...) {
+#pragma omp critical(unshake_log_consistency_failure)
+      if (!failure) failure = std::current_exception();
+    }
+  }
+  if (failure) std::rethrow_exception(failure);
+  std::vector<double> costs = {r.cost_at_given};
+  for (std::size_t i = 0; i < shifts_ms.size(); ++i) {
+    const double cost = shifted[i], shift_ms = shifts_ms[i];
     if (!std::isfinite(cost)) continue;
     costs.push_back(cost);
     if (std::fabs(shift_ms) >= options.far_shift_ms)
