@@ -91,8 +91,11 @@ namespace {
 constexpr double kRestoreTileBlurs = 6;
 constexpr double kRestoreDifferenceFraction = 0.1;
 // A tile's kernel then misses its data's by up to half that difference, at its edges: the
-// tiles' model error, as noise σ (linear light) per px of the tolerance (measured with it).
+// tiles' model error, as noise σ (linear light) per px of the tolerance (measured with it),
+// up to the tolerance of the longest blur measured (59 px). Beyond, on the Shield tablet's
+// 166 px blur, 0.0127 smoothed the shelves' books back together (docs/photo.md).
 constexpr double kModelErrorPerDifferencePx = 0.00076;
+constexpr double kModelErrorMaxDifferencePx = 6;
 // Measured from 1 MP up; small photos keep the count rule's grid even where the tiles alone
 // restore them (--forward-model tiles).
 constexpr double kCoarseRestorationPixels = 0.5e6;
@@ -157,7 +160,8 @@ namespace {
 double RestorationModelErrorSigma(const KernelField& field, const PhotoOptions& options) {
   if (options.deconv.model_error_sigma >= 0) return options.deconv.model_error_sigma;
   const RestorationTolerance coarse = CoarseRestorationTolerance(field, options);
-  return coarse.max_tile_px > 0 ? kModelErrorPerDifferencePx * coarse.difference_px : -1;
+  if (coarse.max_tile_px == 0) return -1;
+  return kModelErrorPerDifferencePx * std::min(coarse.difference_px, kModelErrorMaxDifferencePx);
 }
 }  // namespace
 
