@@ -8,6 +8,7 @@
 #include "unshake/kernel/psf.h"
 #include "unshake/testing/cameras.h"
 #include "unshake/testing/kernels.h"
+#include "unshake/testing/motions.h"
 #include "unshake/util/memory_budget.h"
 
 namespace unshake {
@@ -17,15 +18,7 @@ constexpr int64_t kMs = 1000000;
 
 Camera TestCamera() { return testing::CentredCamera(640, 480, 500); }
 
-CameraMotion ConstantRate(const Eigen::Vector3d& rate) {
-  std::vector<int64_t> t;
-  std::vector<Eigen::Vector3d> w;
-  for (int i = 0; i <= 100; ++i) {
-    t.push_back(i * 5 * kMs);
-    w.push_back(rate);
-  }
-  return CameraMotion(t, w);
-}
+using testing::ConstantRate;
 
 using testing::MakeExposure;
 using testing::SupportWidth;

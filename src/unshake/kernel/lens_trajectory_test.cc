@@ -11,6 +11,7 @@
 #include "unshake/kernel/kernel_field.h"
 #include "unshake/kernel/psf.h"
 #include "unshake/testing/kernels.h"
+#include "unshake/testing/motions.h"
 
 namespace unshake {
 namespace {
@@ -44,15 +45,7 @@ Camera BarrelCamera() {
   return c;
 }
 
-CameraMotion ConstantRate(const Eigen::Vector3d& rate) {
-  std::vector<int64_t> t;
-  std::vector<Eigen::Vector3d> w;
-  for (int i = 0; i <= 100; ++i) {
-    t.push_back(i * 5 * kMs);
-    w.push_back(rate);
-  }
-  return CameraMotion(t, w);
-}
+using testing::ConstantRate;
 
 cv::Matx33d CvK(const Camera& c) { return {c.fx, 0, c.cx, 0, c.fy, c.cy, 0, 0, 1}; }
 

@@ -9,21 +9,14 @@
 #include "unshake/pipeline/photo_pipeline.h"
 #include "unshake/testing/cameras.h"
 #include "unshake/testing/kernels.h"
+#include "unshake/testing/motions.h"
 
 namespace unshake {
 namespace {
 
 constexpr int64_t kMs = 1000000;
 
-CameraMotion ConstantRate(const Eigen::Vector3d& rate) {
-  std::vector<int64_t> t;
-  std::vector<Eigen::Vector3d> w;
-  for (int i = 0; i <= 100; ++i) {
-    t.push_back(i * 5 * kMs);
-    w.push_back(rate);
-  }
-  return CameraMotion(t, w);
-}
+using testing::ConstantRate;
 
 PhotoOptions Options(const Camera& camera) {
   PhotoOptions o;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "unshake/testing/kernels.h"
+#include "unshake/testing/motions.h"
 #include "unshake/video/flow_translation.h"
 
 namespace unshake {
@@ -29,15 +30,7 @@ Camera GoProFisheye() {
   return c.Scaled(1.0 / 12);
 }
 
-CameraMotion ConstantRate(const Eigen::Vector3d& rate) {
-  std::vector<int64_t> t;
-  std::vector<Eigen::Vector3d> w;
-  for (int i = 0; i <= 100; ++i) {
-    t.push_back(i * 5 * kMs);
-    w.push_back(rate);
-  }
-  return CameraMotion(t, w);
-}
+using testing::ConstantRate;
 
 // Where each pixel's scene point is `dt_s` later: R(t + dt)ᵀ R(t) = exp(-[ω]× dt).
 cv::Mat FisheyeRotationFlow(const Camera& c, const Eigen::Vector3d& rate, double dt_s) {
