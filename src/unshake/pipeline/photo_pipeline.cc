@@ -117,7 +117,7 @@ RestorationTolerance CoarseRestorationTolerance(const KernelField& field,
   Require(options.restore_tile_blurs >= 0 && options.restore_tile_blurs <= 1000 &&
               options.restore_difference_fraction >= 0 && options.restore_difference_fraction <= 10,
           "photo: restoration grid limits must be in [0, 1000] blurs and [0, 10] of the blur");
-  // (One kernel everywhere: the tiles are exact, and the grid stays as it was.)
+  // Small photos, the exact model and one kernel everywhere (the tiles are exact) keep the grid.
   const double pixels = static_cast<double>(field.width()) * field.height();
   if (pixels <= kCoarseRestorationPixels || !TilesAloneRestore(field, options.deconv) ||
       field.IsUniform()) {
