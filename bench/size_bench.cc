@@ -5,6 +5,7 @@
 //                          [--small-cases 5] [--small-set phone|heldout] [--blur-px 59] [--at 83]
 //                          [--cache DIR]
 //                          [--fx 0.9 | --exposure-ms 60] [--dump DIR] [--check-model 1]
+//                          [--check-log 1]
 //
 // 0.25 MP: the five phone-gyro cases of PhotoGyro.PhoneGyroWindowsGain (tests/photo_gyro_test.cc:
 // 500² kodak photos and coffee, 60 ms windows, fx = 0.9 W, 20 ms readout, σ = 0.2%). Larger
