@@ -46,10 +46,12 @@ LogConsistency CheckLogConsistency(const cv::Mat& blurred, const ImuLog& log, co
   // The shifts the log covers, scored in parallel (each score is independent; the reduction
   // below runs in their order, so the result does not depend on the schedule).
   std::vector<double> shifts_ms;
+  std::vector<int64_t> offsets_ns;
   for (double shift_ms : options.ShiftsMs()) {
     const int64_t offset = p.time_offset_ns + static_cast<int64_t>(std::llround(shift_ms * 1e6));
     if (offset >= objective.MinOffsetNs() && offset <= objective.MaxOffsetNs()) {
       shifts_ms.push_back(shift_ms);
+      offsets_ns.push_back(offset);
     }
   }
   std::vector<double> shifted(shifts_ms.size());
@@ -57,7 +59,7 @@ LogConsistency CheckLogConsistency(const cv::Mat& blurred, const ImuLog& log, co
 #pragma omp parallel for schedule(dynamic)
   for (std::size_t i = 0; i < shifts_ms.size(); ++i) {
     MotionParameters q = p;
-    q.time_offset_ns += static_cast<int64_t>(std::llround(shifts_ms[i] * 1e6));
+    q.time_offset_ns = offsets_ns[i];
     try {
       shifted[i] = objective.Cost(q);
     } catch (...) {

@@ -131,17 +131,16 @@ RestorationTolerance CoarseRestorationTolerance(const KernelField& field,
                               : kRestoreDifferenceFraction;
   return {fraction * blur_px, std::max(1, static_cast<int>(std::lround(blurs * blur_px)))};
 }
-}  // namespace
 
-KernelField PhotoRestorationField(const CameraMotion& motion, const KernelField& field,
-                                  const PhotoOptions& options) {
+// PhotoRestorationField with the coarse tolerance already worked out.
+KernelField RestorationField(const CameraMotion& motion, const KernelField& field,
+                             const PhotoOptions& options, const RestorationTolerance& coarse) {
   // Restoring tiles much smaller than their FFT margins wastes most of the work, and measured
   // no better (docs/photo.md): restore on a grid of tiles at least half the kernel size.
   KernelFieldOptions restore_grid = options.kernels;
   restore_grid.min_tile_px =
       std::max(restore_grid.min_tile_px,
                options.restore_tile_px > 0 ? options.restore_tile_px : RestorationTilePx(field));
-  const RestorationTolerance coarse = CoarseRestorationTolerance(field, options);
   if (coarse.max_tile_px > 0) {
     restore_grid.max_tile_px = coarse.max_tile_px;
     restore_grid.max_neighbour_difference_px =
@@ -154,16 +153,19 @@ KernelField PhotoRestorationField(const CameraMotion& motion, const KernelField&
   return same ? field : BuildKernelField(motion, options.camera, options.exposure, restore_grid);
 }
 
-namespace {
-// The model-error allowance for the tiles restored on `field`'s coarse grid (DeconvOptions'
-// automatic one, -1, elsewhere); a given one is kept.
-double RestorationModelErrorSigma(const KernelField& field, const PhotoOptions& options) {
+// The model-error allowance for the tiles restored on the `coarse` grid (DeconvOptions'
+// automatic one, -1, where there is none); a given one is kept.
+double RestorationModelErrorSigma(const RestorationTolerance& coarse, const PhotoOptions& options) {
   if (options.deconv.model_error_sigma >= 0) return options.deconv.model_error_sigma;
-  const RestorationTolerance coarse = CoarseRestorationTolerance(field, options);
   if (coarse.max_tile_px == 0) return -1;
   return kModelErrorPerDifferencePx * std::min(coarse.difference_px, kModelErrorMaxDifferencePx);
 }
 }  // namespace
+
+KernelField PhotoRestorationField(const CameraMotion& motion, const KernelField& field,
+                                  const PhotoOptions& options) {
+  return RestorationField(motion, field, options, CoarseRestorationTolerance(field, options));
+}
 
 nlohmann::json DescribeKernelField(const KernelField& field) {
   nlohmann::json tiles = nlohmann::json::array();
@@ -406,11 +408,12 @@ struct Restoration {
 // blurred photo while it restores, on the core the restoration leaves idle at times), then the
 // low-light denoising of what the deconvolution left.
 Restoration Restore(const cv::Mat& blurred, const KernelField& restore_field,
-                    const PhotoOptions& options, StageTimer& timer, PhotoResult& result) {
+                    double model_error_sigma, const PhotoOptions& options, StageTimer& timer,
+                    PhotoResult& result) {
   timer.Start("restore");
   DeconvOptions deconv = options.deconv;
   deconv.progress = options.progress;
-  deconv.model_error_sigma = RestorationModelErrorSigma(result.field, options);
+  deconv.model_error_sigma = model_error_sigma;
   std::future<std::vector<Face>> blurred_faces = std::async(std::launch::async, [&] {
     return FacesNeeded(options.faces) ? DetectFaces(blurred, options.faces.detection)
                                       : std::vector<Face>{};
@@ -451,7 +454,8 @@ PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOp
   TranslationSummary translation;
   const CameraMotion motion = PhotoMotion(log, options, &translation);
   result.field = BuildKernelField(motion, options.camera, options.exposure, options.kernels);
-  KernelField restore_field = PhotoRestorationField(motion, result.field, options);
+  const RestorationTolerance coarse = CoarseRestorationTolerance(result.field, options);
+  KernelField restore_field = RestorationField(motion, result.field, options, coarse);
   ReportProgress(options.progress, "kernels", 1);
   result.warnings = log.Gaps();
   nlohmann::json refinement;
@@ -464,7 +468,8 @@ PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOp
   Restoration restoration;
   result.restored = restore;
   if (restore)
-    restoration = Restore(blurred, restore_field, options, timer, result);
+    restoration = Restore(blurred, restore_field, RestorationModelErrorSigma(coarse, options),
+                          options, timer, result);
   else
     result.latent = blurred.clone();
   timer.Stop();

@@ -25,6 +25,16 @@ PhotoOptions Options(const Camera& camera) {
   return o;
 }
 
+// The kernel field of `motion` and the grid the photo pipeline restores it on.
+struct Grids {
+  KernelField field, restore;
+};
+Grids GridsOf(const CameraMotion& motion, const PhotoOptions& o) {
+  KernelField field = BuildKernelField(motion, o.camera, o.exposure, o.kernels);
+  KernelField restore = PhotoRestorationField(motion, field, o);
+  return {std::move(field), std::move(restore)};
+}
+
 // The largest difference between neighbouring tiles' trajectories, px.
 double WorstNeighbourDifference(const CameraMotion& motion, const PhotoOptions& o,
                                 const KernelField& field) {
@@ -50,8 +60,7 @@ TEST(RestorationGrid, LargePhotoTilesFollowTheMotionsVariationWithinSixBlurs) {
   const Camera camera = testing::CentredCamera(3000, 2000, 2700, 0.02);
   const CameraMotion motion = ConstantRate({0.25, 0.45, 0.1});
   const PhotoOptions o = Options(camera);
-  const KernelField field = BuildKernelField(motion, camera, o.exposure, o.kernels);
-  const KernelField restore = PhotoRestorationField(motion, field, o);
+  const auto [field, restore] = GridsOf(motion, o);
   const double blur = PredictedBlurPx(field);
   ASSERT_GT(blur, 40);
   const double tile_x = static_cast<double>(camera.width) / restore.tiles_x();
@@ -72,10 +81,8 @@ TEST(RestorationGrid, FastVaryingMotionKeepsFinerTiles) {
   const CameraMotion slow = ConstantRate({0.25, 0.45, 0.1});
   const CameraMotion fast = ConstantRate({0.25, 0.45, 1.2});
   const PhotoOptions o = Options(camera);
-  const KernelField slow_field = BuildKernelField(slow, camera, o.exposure, o.kernels);
-  const KernelField fast_field = BuildKernelField(fast, camera, o.exposure, o.kernels);
-  const KernelField slow_restore = PhotoRestorationField(slow, slow_field, o);
-  const KernelField fast_restore = PhotoRestorationField(fast, fast_field, o);
+  const auto [slow_field, slow_restore] = GridsOf(slow, o);
+  const auto [fast_field, fast_restore] = GridsOf(fast, o);
   EXPECT_GT(fast_restore.size(), slow_restore.size());
   EXPECT_LE(WorstNeighbourDifference(fast, o, fast_restore),
             1.1 * 0.1 * PredictedBlurPx(fast_field));
@@ -86,8 +93,7 @@ TEST(RestorationGrid, SmallPhotoOnTheExactModelKeepsItsTiles) {
   const Camera camera = testing::CentredCamera(600, 400, 540, 0.02);
   const CameraMotion motion = ConstantRate({0.25, 0.45, 0.1});
   const PhotoOptions o = Options(camera);
-  const KernelField field = BuildKernelField(motion, camera, o.exposure, o.kernels);
-  const KernelField restore = PhotoRestorationField(motion, field, o);
+  const auto [field, restore] = GridsOf(motion, o);
   const int tile = RestorationTilePx(field);
   EXPECT_EQ(restore.tiles_x(), std::min(field.tiles_x(), camera.width / tile));
   EXPECT_EQ(restore.tiles_y(), std::min(field.tiles_y(), camera.height / tile));
