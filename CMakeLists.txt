@@ -24,7 +24,9 @@ if(UNSHAKE_FUZZ)
   include(cmake/unshakeFuzz.cmake)
 endif()
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
-  add_compile_options(-O3)
+  # Complex products without C99's Inf/NaN recovery: the spectra's loops vectorize (finite
+  # values give the same bits; 0.25 MP photo 3-4% faster, docs/benchmarks.md).
+  add_compile_options(-O3 -fcx-limited-range)
   if(UNSHAKE_NATIVE)
     add_compile_options(-march=native)
   endif()

@@ -65,7 +65,7 @@ bench: build
 # The readers' fuzz targets and the reader stages' unit tests, under ASan + UBSan, in their own
 # build folder (docs/reliability.md, "Fuzzing").
 fuzz-configure: fuzz-deps
-	CC=clang CXX=clang++ cmake -S . -B $(FUZZ_BUILD) -DUNSHAKE_FUZZ=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo
+	CC=clang CXX=clang++ cmake -S . -B $(FUZZ_BUILD) -DUNSHAKE_FUZZ=ON -DUNSHAKE_FFT_WISDOM=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo
 
 # Every fuzz target for FUZZ_SECONDS (FUZZ_JOBS at once, FUZZ_TARGETS to pick some).
 fuzz: fuzz-configure

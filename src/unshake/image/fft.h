@@ -17,6 +17,10 @@ int FastFftSize(int n);
 // are odd sizes (a 3050×2187 window took 1.5× the time of 3200×2240).
 int EfficientFftSize(int n);
 
+// Whether this build measured FFTW plans for the common sizes (fft_wisdom_shapes.h; CMake's
+// UNSHAKE_FFT_WISDOM).
+bool FftWisdomBuilt();
+
 // Aligned for SIMD; blocks of several MB are also 2 MB-aligned and advised as transparent
 // huge pages, so first touching an FFT window costs a few faults instead of thousands.
 void* FftMalloc(std::size_t bytes);
@@ -48,6 +52,9 @@ class RealFft2d {
   int cols() const { return cols_; }
   int spectrum_cols() const { return cols_ / 2 + 1; }
   std::size_t spectrum_size() const { return static_cast<std::size_t>(rows_) * spectrum_cols(); }
+  // Whether the plans are the build's measured ones (fft_wisdom_shapes.h) rather than
+  // FFTW's estimate.
+  bool measured() const { return measured_; }
 
   // `in` and `out` must be FFT-aligned (RealBuffer/ComplexBuffer data).
   void Forward(const float* in, Complex* out) const;
@@ -61,8 +68,9 @@ class RealFft2d {
 
  private:
   int rows_, cols_;
-  void* forward_;
-  void* inverse_;
+  void* forward_ = nullptr;
+  void* inverse_ = nullptr;
+  bool measured_ = false;
 };
 
 }  // namespace unshake

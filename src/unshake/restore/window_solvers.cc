@@ -279,6 +279,7 @@ void SolveHyperLaplacian(const WindowSetup& s, float* y, const Complex* Y, float
   Complex* KtY = scratch.spectrum[1].data();
   Complex* W = scratch.spectrum[2].data();
   Complex* tmp = scratch.spectrum[3].data();
+  Complex* latent = scratch.spectrum[4].data();  // x's spectrum over N, kept for the refill
   float* div = scratch.real[1].data();
   float* blur = scratch.real[2].data();
   const float weight = static_cast<float>(s.hl_weight);
@@ -291,12 +292,13 @@ void SolveHyperLaplacian(const WindowSetup& s, float* y, const Complex* Y, float
   // (from the gauss start they matter little, docs/restore.md).
   const int steps = s.iterations > 0 ? s.iterations : 8;
   double beta = std::pow(2 * std::numbers::sqrt2, 7 - (steps - 1));
+  const bool refill = s.mask != nullptr && s.hl_refill;
   for (int step = 0; step < steps; ++step, beta *= 2 * std::numbers::sqrt2) {
-    if (s.mask != nullptr && s.hl_refill && step > 0) {
+    if (refill && step > 0) {
       // The unobserved data follow the latent: y = M d + (1 − M) k⊛x (an exact u-step of
-      // the masked model with the observed pixels held fixed).
-      fft.Forward(x, tmp);
-      for (std::size_t i = 0; i < n; ++i) tmp[i] *= K[i] * scale;
+      // the masked model with the observed pixels held fixed); k⊛x from the spectrum the
+      // last x-step made x from.
+      for (std::size_t i = 0; i < n; ++i) tmp[i] = latent[i] * K[i];
       fft.Inverse(tmp, blur);
       for (std::size_t i = 0; i < npix; ++i) y[i] = s.mask[i] * y[i] + (1 - s.mask[i]) * blur[i];
       fft.Forward(y, KtY);
@@ -310,6 +312,7 @@ void SolveHyperLaplacian(const WindowSetup& s, float* y, const Complex* Y, float
     for (std::size_t i = 0; i < n; ++i) {
       W[i] = (KtY[i] + b * W[i]) * (scale / (weight * std::norm(K[i]) + b * G[i]));
     }
+    if (refill) std::copy(W, W + n, latent);  // the inverse transform overwrites W
     fft.Inverse(W, x);
   }
 }
