@@ -4,6 +4,7 @@
 #include <omp.h>
 #include <sys/mman.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <map>
 #include <memory>
@@ -11,6 +12,7 @@
 #include <new>
 #include <tuple>
 
+#include "unshake/image/fft_wisdom_shapes.h"
 #include "unshake/util/errors.h"
 
 namespace unshake {
@@ -30,15 +32,11 @@ int FastFftSize(int n) {
 
 int EfficientFftSize(int n) {
   Require(n > 0, "FFT size must be positive");
+  if (n > kWisdomSmallMaxFftSize && n <= kWisdomLargeFftSizes.back()) {
+    return *std::lower_bound(kWisdomLargeFftSizes.begin(), kWisdomLargeFftSizes.end(), n);
+  }
   for (int m = n + n % 2;; m += 2) {
-    int r = m, sevens = 0;
-    for (int p : {2, 3, 5, 7}) {
-      while (r % p == 0) {
-        r /= p;
-        sevens += p == 7;
-      }
-    }
-    if (r == 1 && sevens <= 1) return m;
+    if (IsSmoothEvenFftSize(m)) return m;
   }
 }
 

@@ -14,7 +14,8 @@ using Complex = std::complex<float>;
 int FastFftSize(int n);
 // The same, even and with at most one factor 7: FFTW's size-7 codelets are slower (7² sizes
 // measured ~1.7× slower per pixel than nearby 2·3·5 ones: 1176×2016 vs 1152×2000), and so
-// are odd sizes (a 3050×2187 window took 1.5× the time of 3200×2240).
+// are odd sizes (a 3050×2187 window took 1.5× the time of 3200×2240). From 257 to 640 px, the
+// next of fft_wisdom_shapes.h's large sizes, whose plans the build measures.
 int EfficientFftSize(int n);
 
 // Whether this build measured FFTW plans for the common sizes (fft_wisdom_shapes.h; CMake's
