@@ -112,6 +112,42 @@ ShrinkTable::ShrinkTable(double alpha, double beta)
 }
 
 namespace {
+// shrink(∇x) of row r: along x (into gx, periodic) and down (into gy).
+void ShrunkGradientRow(const float* x, int rows, int cols, int r, const ShrinkTable& shrink,
+                       float* gx, float* gy) {
+  const float* xr = x + static_cast<std::size_t>(r) * cols;
+  const float* xd = x + static_cast<std::size_t>((r + 1) % rows) * cols;
+  for (int c = 0; c + 1 < cols; ++c) gx[c] = shrink(xr[c + 1] - xr[c]);
+  gx[cols - 1] = shrink(xr[0] - xr[cols - 1]);
+  for (int c = 0; c < cols; ++c) gy[c] = shrink(xd[c] - xr[c]);
+}
+}  // namespace
+
+void ShrunkDivergence(const float* x, int rows, int cols, const ShrinkTable& shrink, float* div) {
+  // Row by row, from the shrunk gradients of the row and the one above, so that no sum waits
+  // on the one before it. The sums keep the order of the scatter this replaced
+  // (w(p − ey) + w(p − ex) − (wx + wy), the wrapped neighbours last): the same bits.
+  thread_local std::vector<float> buffer;
+  buffer.resize(3 * static_cast<std::size_t>(cols));
+  float* up = buffer.data();  // shrink(∇y) of the row above: the last row's for row 0
+  float* gx = up + cols;
+  float* gy = gx + cols;
+  ShrunkGradientRow(x, rows, cols, rows - 1, shrink, gx, up);
+  for (int r = 0; r < rows; ++r) {
+    ShrunkGradientRow(x, rows, cols, r, shrink, gx, gy);
+    float* d = div + static_cast<std::size_t>(r) * cols;
+    if (r == 0) {  // the row above wraps: its terms come last
+      d[0] = ((0.0f - (gx[0] + gy[0])) + gx[cols - 1]) + up[0];
+      for (int c = 1; c < cols; ++c) d[c] = (gx[c - 1] - (gx[c] + gy[c])) + up[c];
+    } else {
+      d[0] = (up[0] - (gx[0] + gy[0])) + gx[cols - 1];
+      for (int c = 1; c < cols; ++c) d[c] = (up[c] + gx[c - 1]) - (gx[c] + gy[c]);
+    }
+    std::swap(up, gy);
+  }
+}
+
+namespace {
 
 // ⟨x, y⟩ of two real images from their half spectra (up to the factor 1/N): the columns
 // other than 0 and cols/2 stand for their mirror images too.

@@ -119,25 +119,7 @@ class ShrinkTable {
 // div = Dxᵀ wx + Dyᵀ wy with w = shrink(∇x): forward differences, periodic, and
 // Dᵀ w (p) = w(p − e) − w(p). The half-quadratic step's gradient term, shared by the hl window
 // solve and the coded canvas's sparse refinement (linear_sparse.h).
-// (Inline: the hl window solve inlined this loop before it was shared, and keeps its code.)
-inline void ShrunkDivergence(const float* x, int rows, int cols, const ShrinkTable& shrink,
-                             float* div) {
-  std::fill(div, div + static_cast<std::size_t>(rows) * cols, 0.0f);
-  for (int r = 0; r < rows; ++r) {
-    const float* xr = x + static_cast<std::size_t>(r) * cols;
-    const float* xd = x + static_cast<std::size_t>((r + 1) % rows) * cols;
-    float* dr = div + static_cast<std::size_t>(r) * cols;
-    float* dd = div + static_cast<std::size_t>((r + 1) % rows) * cols;
-    for (int c = 0; c < cols; ++c) {
-      const int c1 = c + 1 == cols ? 0 : c + 1;
-      const float wx = shrink(xr[c1] - xr[c]);
-      const float wy = shrink(xd[c] - xr[c]);
-      dr[c] -= wx + wy;
-      dr[c1] += wx;
-      dd[c] += wy;
-    }
-  }
-}
+void ShrunkDivergence(const float* x, int rows, int cols, const ShrinkTable& shrink, float* div);
 
 // The hyper-Laplacian energy the hl solver decreases, of a periodic rows x cols image x with
 // blurred data y and transfer function otf: weight/2 ‖k⊛x − y‖² + Σ |∇x|^α.
