@@ -4,8 +4,10 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <opencv2/imgproc.hpp>
 #include <string>
+#include <vector>
 
 #include "unshake/image/color.h"
 #include "unshake/image/convolve.h"
@@ -93,6 +95,33 @@ void MakeWindow(Window& w, int rows, int cols, const cv::Mat& kernel, DeconvMeth
   cv::RNG rng(7);
   for (float& v : buf) v += static_cast<float>(rng.gaussian(noise));
   w.blurred = buf;
+}
+
+// The four-lane shrink gives operator()'s bits, in place and not, past the table's range
+// (exact there) and in a tail shorter than four; a NaN comes out 0, without reading outside
+// the table.
+TEST(WindowSolverTest, ShrinkApplyMatchesTheScalarShrinkBitForBit) {
+  const ShrinkTable& shrink = ShrinkTable::Get(2.0 / 3.0, 181.0);
+  cv::RNG rng(3);
+  std::vector<float> in(1027), out(in.size());
+  for (float& v : in) v = static_cast<float>(rng.uniform(-1.5, 1.5));
+  in[5] = 0.0f, in[6] = -0.0f, in[7] = 1.0f, in[8] = -2.5f, in[1026] = 3.0f;
+  shrink.Apply(in.data(), out.data(), static_cast<int>(in.size()));
+  std::vector<float> in_place = in;
+  shrink.Apply(in_place.data(), in_place.data(), static_cast<int>(in_place.size()));
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    const float expected = shrink(in[i]);
+    EXPECT_EQ(std::memcmp(&out[i], &expected, sizeof(float)), 0) << i << ": " << in[i];
+    EXPECT_EQ(std::memcmp(&in_place[i], &expected, sizeof(float)), 0) << i;
+  }
+  EXPECT_NEAR(out[8], -HyperLaplacianShrink(2.5, 2.0 / 3.0, 181.0), 1e-6);
+  const float nan = std::nanf("");
+  float result = 1;
+  shrink.Apply(&nan, &result, 1);  // the scalar tail
+  EXPECT_EQ(result, 0.0f);
+  std::vector<float> nans(4, nan);
+  shrink.Apply(nans.data(), nans.data(), 4);  // the four lanes
+  for (float v : nans) EXPECT_EQ(v, 0.0f);
 }
 
 TEST(WindowSolverTest, RichardsonLucyKeepsFluxAndIsNonNegative) {

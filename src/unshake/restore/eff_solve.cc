@@ -43,10 +43,12 @@ constexpr int kEffRlIterations = 10;
 // 3.5-4× of the tiled CPU time stays a few seconds).
 constexpr double kEffAutoPixels = 0.5e6;
 
-// Element-wise passes below this size run on one thread: they are memory-bound, and on a
-// loaded machine a parallel region per pass costs more than it saves (the 320×240 solve of
-// eff_test.cc: 0.4 s on one thread, 2-4 s on two at load average 9).
-constexpr std::size_t kParallelPixels = 1 << 20;
+// Element-wise passes below this size run on one thread: on a loaded machine a parallel region
+// per pass costs more than it saves (the 320×240 solve of eff_test.cc: 0.4 s on one thread,
+// 2-4 s on two at load average 9 with no threshold). A 0.25 MP photo's padded frame (~0.3 M
+// pixels) runs on both cores: 3% less time, quiet (docs/benchmarks.md, "FFT plans"). The sums
+// are per row and then in row order, so the results do not depend on it.
+constexpr std::size_t kParallelPixels = 1 << 16;
 
 // Σ a·b, summed per row and then in row order: the same for any thread count.
 double Dot(const cv::Mat& a, const cv::Mat& b) {

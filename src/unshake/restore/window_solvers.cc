@@ -1,5 +1,9 @@
 #include "unshake/restore/window_solvers.h"
 
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -111,15 +115,53 @@ ShrinkTable::ShrinkTable(double alpha, double beta)
   }
 }
 
+void ShrinkTable::Apply(const float* in, float* out, int n) const {
+  int i = 0;
+#ifdef __SSE2__
+  // The compiler cannot vectorize the table lookups without AVX2's gathers, so the arithmetic
+  // runs on four lanes and the lookups as scalar loads, in operator()'s order of operations.
+  const float* table = table_.data();
+  const __m128 scale = _mm_set1_ps(static_cast<float>(kSteps / kRange));
+  const __m128 last = _mm_set1_ps(static_cast<float>(kSteps)), sign = _mm_set1_ps(-0.0f);
+  alignas(16) int k[4];
+  alignas(16) float values[4];
+  for (; i + 4 <= n; i += 4) {
+    const __m128 v = _mm_loadu_ps(in + i);
+    const __m128 steps = _mm_mul_ps(_mm_andnot_ps(sign, v), scale);  // |v| in table steps
+    // Beyond the table (and NaN): computed exactly below, from v (in may be out).
+    const int beyond = _mm_movemask_ps(_mm_cmpnlt_ps(steps, last));
+    const __m128 a = _mm_min_ps(steps, last);
+    const __m128i ka = _mm_cvttps_epi32(a);
+    _mm_store_si128(reinterpret_cast<__m128i*>(k), ka);
+    const __m128 t = _mm_sub_ps(a, _mm_cvtepi32_ps(ka));
+    const __m128 lo = _mm_setr_ps(table[k[0]], table[k[1]], table[k[2]], table[k[3]]);
+    const __m128 hi =
+        _mm_setr_ps(table[k[0] + 1], table[k[1] + 1], table[k[2] + 1], table[k[3] + 1]);
+    const __m128 w = _mm_add_ps(lo, _mm_mul_ps(t, _mm_sub_ps(hi, lo)));
+    const __m128 negative = _mm_cmplt_ps(v, _mm_setzero_ps());
+    _mm_storeu_ps(out + i, _mm_xor_ps(w, _mm_and_ps(negative, sign)));
+    if (beyond != 0) {
+      _mm_store_ps(values, v);
+      for (int l = 0; l < 4; ++l) {
+        if ((beyond >> l) & 1) out[i + l] = (*this)(values[l]);
+      }
+    }
+  }
+#endif
+  for (; i < n; ++i) out[i] = (*this)(in[i]);
+}
+
 namespace {
 // shrink(∇x) of row r: along x (into gx, periodic) and down (into gy).
 void ShrunkGradientRow(const float* x, int rows, int cols, int r, const ShrinkTable& shrink,
                        float* gx, float* gy) {
   const float* xr = x + static_cast<std::size_t>(r) * cols;
   const float* xd = x + static_cast<std::size_t>((r + 1) % rows) * cols;
-  for (int c = 0; c + 1 < cols; ++c) gx[c] = shrink(xr[c + 1] - xr[c]);
-  gx[cols - 1] = shrink(xr[0] - xr[cols - 1]);
-  for (int c = 0; c < cols; ++c) gy[c] = shrink(xd[c] - xr[c]);
+  for (int c = 0; c + 1 < cols; ++c) gx[c] = xr[c + 1] - xr[c];
+  gx[cols - 1] = xr[0] - xr[cols - 1];
+  for (int c = 0; c < cols; ++c) gy[c] = xd[c] - xr[c];
+  shrink.Apply(gx, gx, cols);
+  shrink.Apply(gy, gy, cols);
 }
 }  // namespace
 

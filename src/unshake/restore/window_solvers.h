@@ -102,12 +102,14 @@ class ShrinkTable {
 
   float operator()(float v) const {
     const float a = std::fabs(v) * static_cast<float>(kSteps / kRange);
-    if (a >= kSteps) return static_cast<float>(HyperLaplacianShrink(v, alpha_, beta_));
+    if (!(a < kSteps)) return static_cast<float>(HyperLaplacianShrink(v, alpha_, beta_));
     const int i = static_cast<int>(a);
     const float t = a - i;
     const float w = table_[i] + t * (table_[i + 1] - table_[i]);
     return v < 0 ? -w : w;
   }
+  // out[i] = (*this)(in[i]) for n values (in may be out), four at a time: the same bits.
+  void Apply(const float* in, float* out, int n) const;
 
  private:
   static constexpr double kRange = 1.0;
