@@ -76,12 +76,22 @@ void Compare(EstimatedPlans& e, const RealFft2d& built, int repeats) {
 int main(int argc, char** argv) {
   std::string sizes = "96x96,100x100,108x120,140x140,160x160,180x168,216x216,256x256,360x360";
   int repeats = 5;
-  for (int i = 1; i + 1 < argc; i += 2) {
+  for (int i = 1; i < argc; i += 2) {
     const std::string flag = argv[i];
+    if (i + 1 >= argc) {
+      std::fprintf(stderr, "fft_plan_bench: %s needs a value\n", flag.c_str());
+      return 2;
+    }
     if (flag == "--sizes") {
       sizes = argv[i + 1];
     } else if (flag == "--repeats") {
-      repeats = std::atoi(argv[i + 1]);
+      char* end = nullptr;
+      const long value = std::strtol(argv[i + 1], &end, 10);
+      if (end == argv[i + 1] || *end != '\0' || value < 1 || value > 1000) {
+        std::fprintf(stderr, "fft_plan_bench: --repeats must be an integer in [1, 1000]\n");
+        return 2;
+      }
+      repeats = static_cast<int>(value);
     } else {
       std::fprintf(stderr, "fft_plan_bench: unknown flag %s\n", flag.c_str());
       return 2;

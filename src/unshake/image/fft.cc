@@ -68,7 +68,7 @@ void InitFftw() {
     fftwf_init_threads();
     // An empty string (a build without measured plans) imports nothing; wisdom measured on
     // another CPU imports, and plans whose codelets this CPU lacks are simply not found.
-    if (*kFftWisdom != '\0') fftwf_import_wisdom_from_string(kFftWisdom);
+    if (FftWisdomBuilt()) fftwf_import_wisdom_from_string(kFftWisdom);
     return true;
   }();
   (void)ready;

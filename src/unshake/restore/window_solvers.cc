@@ -170,13 +170,21 @@ void ShrunkDivergence(const float* x, int rows, int cols, const ShrinkTable& shr
   // on the one before it. The sums keep the order of the scatter this replaced
   // (w(p − ey) + w(p − ex) − (wx + wy), the wrapped neighbours last): the same bits.
   thread_local std::vector<float> buffer;
-  buffer.resize(3 * static_cast<std::size_t>(cols));
-  float* up = buffer.data();  // shrink(∇y) of the row above: the last row's for row 0
-  float* gx = up + cols;
+  buffer.resize(5 * static_cast<std::size_t>(cols));
+  // The last row's, first: its shrink(∇y) is row 0's upper neighbour.
+  float* last_gx = buffer.data();
+  float* last_gy = last_gx + cols;
+  float* gx = last_gy + cols;
   float* gy = gx + cols;
-  ShrunkGradientRow(x, rows, cols, rows - 1, shrink, gx, up);
+  float* spare = gy + cols;
+  ShrunkGradientRow(x, rows, cols, rows - 1, shrink, last_gx, last_gy);
+  const float* up = last_gy;  // shrink(∇y) of the row above
   for (int r = 0; r < rows; ++r) {
-    ShrunkGradientRow(x, rows, cols, r, shrink, gx, gy);
+    if (r == rows - 1) {
+      gx = last_gx, gy = last_gy;
+    } else {
+      ShrunkGradientRow(x, rows, cols, r, shrink, gx, gy);
+    }
     float* d = div + static_cast<std::size_t>(r) * cols;
     if (r == 0) {  // the row above wraps: its terms come last
       d[0] = ((0.0f - (gx[0] + gy[0])) + gx[cols - 1]) + up[0];
@@ -185,7 +193,8 @@ void ShrunkDivergence(const float* x, int rows, int cols, const ShrinkTable& shr
       d[0] = (up[0] - (gx[0] + gy[0])) + gx[cols - 1];
       for (int c = 1; c < cols; ++c) d[c] = (up[c] + gx[c - 1]) - (gx[c] + gy[c]);
     }
-    std::swap(up, gy);
+    up = gy;
+    std::swap(gy, spare);  // the next row's goes where `up` is not
   }
 }
 
@@ -390,7 +399,8 @@ void SolveHyperLaplacian(const WindowSetup& s, float* y, const Complex* Y, float
     for (std::size_t i = 0; i < n; ++i) {
       W[i] = (KtY[i] + b * W[i]) * (scale / (weight * std::norm(K[i]) + b * G[i]));
     }
-    if (refill) std::copy(W, W + n, latent);  // the inverse transform overwrites W
+    // The inverse transform overwrites W; the next step's refill needs it.
+    if (refill && step + 1 < steps) std::copy(W, W + n, latent);
     fft.Inverse(W, x);
   }
 }
