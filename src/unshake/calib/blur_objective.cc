@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "unshake/calib/edge_patches.h"
+#include "unshake/calib/spectral_fit.h"
 #include "unshake/image/convolve.h"
 #include "unshake/image/fft.h"
 #include "unshake/kernel/blur_limits.h"
@@ -52,10 +53,10 @@ void BlurObjectiveOptions::Validate() const {
 }
 
 struct BlurPatch {
-  cv::Rect rect;             // at the working scale
-  Eigen::Vector2d centre;    // working-scale pixel coordinates
-  std::vector<float> power;  // spectral: |FFT(w ∇x B)|² + |FFT(w ∇y B)|²
-  ComplexBuffer spectrum;    // deconvolution measures: FFT of the tapered patch
+  cv::Rect rect;              // at the working scale
+  Eigen::Vector2d centre;     // working-scale pixel coordinates
+  std::vector<double> power;  // spectral: |FFT(w ∇x B)|² + |FFT(w ∇y B)|², in the bands' order
+  ComplexBuffer spectrum;     // deconvolution measures: FFT of the tapered patch
   double texture = 0;
 };
 
@@ -93,12 +94,13 @@ struct BlurObjective::Impl {
   std::vector<float> d2;  // |D(ω)|² of the forward differences, on the half spectrum
   std::vector<int> band;  // radial band of each frequency
   double window_energy = 0;
+  std::optional<SpectralBands> spectral;  // the spectral measure's frequencies, by band
 
   // `sharp_levels`, when given (spectral measure only), receives the fitted sharp gradient
   // spectrum's level per band.
   double PatchCost(const BlurPatch& patch, const cv::Mat& kernel,
                    std::vector<double>* sharp_levels = nullptr) const;
-  void InitSpectra();  // d2, band, window_energy for the patch side n
+  void InitSpectra();  // d2, band, window_energy (and `spectral`) for the patch side n and sigma
   void PreparePatch(const cv::Mat& work, const cv::Mat& gx, const cv::Mat& gy, BlurPatch& p) const;
 };
 
@@ -204,6 +206,12 @@ void BlurObjective::Impl::InitSpectra() {
   }
   const cv::Mat hann = Window(n, 0.0);
   window_energy = cv::sum(hann.mul(hann))[0];
+  if (options.measure == BlurMeasure::kSpectralLikelihood) {
+    const double noise = sigma * sigma * window_energy;
+    std::vector<double> noise_power(d2.size());
+    for (std::size_t i = 0; i < d2.size(); ++i) noise_power[i] = noise * d2[i];
+    spectral.emplace(band, options.spectrum_bands, noise_power);
+  }
 }
 
 void BlurObjective::Impl::PreparePatch(const cv::Mat& work, const cv::Mat& gx, const cv::Mat& gy,
@@ -215,8 +223,9 @@ void BlurObjective::Impl::PreparePatch(const cv::Mat& work, const cv::Mat& gx, c
     const cv::Mat hann = Window(n, 0.0);
     ForwardFft(fft, cv::Mat(gx(p.rect).mul(hann)), scratch, sx);
     ForwardFft(fft, cv::Mat(gy(p.rect).mul(hann)), scratch, sy);
-    p.power.resize(sx.size());
-    for (std::size_t i = 0; i < sx.size(); ++i) p.power[i] = std::norm(sx[i]) + std::norm(sy[i]);
+    std::vector<double> power(sx.size());
+    for (std::size_t i = 0; i < sx.size(); ++i) power[i] = std::norm(sx[i]) + std::norm(sy[i]);
+    p.power = spectral->Gather(power);
   } else {
     const cv::Mat tukey = Window(n, 0.5);
     cv::Mat patch = work(p.rect).clone();
@@ -258,7 +267,6 @@ double BlurObjective::Impl::PatchCost(const BlurPatch& patch, const cv::Mat& ker
   const ComplexBuffer k = KernelSpectrum(kernel, n, n);
   const std::size_t size = k.size();
   if (options.measure == BlurMeasure::kSpectralLikelihood) {
-    const double noise = sigma * sigma * window_energy;
     // The Hann window smooths the power spectrum by its own: taps [1, 4, 1] / 6 per axis.
     const int hc = n / 2 + 1;
     std::vector<double> raw(size), across(size), k2(size);
@@ -277,39 +285,7 @@ double BlurObjective::Impl::PatchCost(const BlurPatch& patch, const cv::Mat& ker
         k2[v * hc + u] = (across[up * hc + u] + 4 * across[v * hc + u] + across[down * hc + u]) / 6;
       }
     }
-    // The sharp image's gradient spectrum: flat within each radial band (options.bands), its
-    // level per band fitted by maximum likelihood (fixed point; EM-like, monotone).
-    const int bands = options.spectrum_bands;
-    std::vector<double> s2(bands, 0.0), sum_p(bands, 0.0), sum_k2(bands, 0.0), sum_n(bands, 0.0);
-    for (std::size_t i = 1; i < size; ++i) {
-      sum_p[band[i]] += patch.power[i];
-      sum_k2[band[i]] += k2[i];
-      sum_n[band[i]] += noise * d2[i];
-    }
-    for (int b = 0; b < bands; ++b)
-      s2[b] = std::max(1e-12, (sum_p[b] - sum_n[b]) / std::max(1e-12, sum_k2[b]));
-    std::vector<double> num(bands), den(bands);
-    for (int iteration = 0; iteration < 6; ++iteration) {
-      std::fill(num.begin(), num.end(), 0.0);
-      std::fill(den.begin(), den.end(), 0.0);
-      for (std::size_t i = 1; i < size; ++i) {
-        const int b = band[i];
-        const double d = s2[b] * k2[i] + noise * d2[i];
-        num[b] += k2[i] * patch.power[i] / (d * d);
-        den[b] += k2[i] / d;
-      }
-      for (int b = 0; b < bands; ++b)
-        s2[b] = std::max(1e-12, s2[b] * num[b] / std::max(1e-300, den[b]));
-    }
-    if (sharp_levels) *sharp_levels = s2;
-    double nll = 0, total_p = 0;
-    for (std::size_t i = 1; i < size; ++i) {
-      const double d = s2[band[i]] * k2[i] + noise * d2[i];
-      nll += patch.power[i] / d + std::log(d);
-      total_p += patch.power[i];
-    }
-    // Relative to the data's own scale so that patches of different contrast weigh alike.
-    return nll / static_cast<double>(size - 1) - std::log(total_p / static_cast<double>(size - 1));
+    return SpectralNegLogLikelihood(*spectral, patch.power, spectral->Gather(k2), sharp_levels);
   }
   // Wiener deconvolution with a gradient prior, then a measure over the central half.
   const double lambda = std::max(2e-3, 30 * sigma * sigma);
