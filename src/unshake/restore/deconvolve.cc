@@ -340,6 +340,8 @@ class TiledSolve {
     return constants;
   }
 
+  int HlSteps() const { return options_.iterations > 0 ? options_.iterations : set_.hl_steps; }
+
   // The solver's inputs for one channel of one tile.
   WindowSetup Setup(const TileConstants& tc, int c, const RealFft2d& fft) const {
     WindowSetup setup;
@@ -353,7 +355,7 @@ class TiledSolve {
         chroma && summary_.method != DeconvMethod::kWiener ? DeconvMethod::kGauss : summary_.method;
     setup.regularization = set_.lambda * (chroma ? options_.chroma_regularization_scale : 1.0);
     setup.hl_weight = set_.hl_weight;
-    setup.iterations = options_.iterations > 0 ? options_.iterations : set_.hl_steps;
+    setup.iterations = HlSteps();
     setup.hl_alpha = options_.hl_alpha;
     setup.cg_iterations = set_.cg_iterations;
     setup.rl_tv = options_.rl_tv;
@@ -373,6 +375,9 @@ class TiledSolve {
     const int fft_threads = large ? std::max(1, threads_ / std::max(items, 1)) : 1;
     while (static_cast<int>(results_.size()) < items) {
       results_.push_back(std::make_unique<ScratchBuffer<float>>());
+    }
+    if (summary_.method == DeconvMethod::kHl) {
+      ShrinkTable::Prepare(options_.hl_alpha, HlSteps());
     }
 #pragma omp parallel for schedule(dynamic) if (items > 1)
     for (int item = 0; item < items; ++item) {

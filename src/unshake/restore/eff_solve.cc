@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <vector>
@@ -49,6 +48,32 @@ constexpr double kEffAutoPixels = 0.5e6;
 // pixels) runs on both cores: 3% less time, quiet (docs/benchmarks.md, "FFT plans"). The sums
 // are per row and then in row order, so the results do not depend on it.
 constexpr std::size_t kParallelPixels = 1 << 16;
+
+// f(y) for every row y of an image like `like`, on both cores where it is large. The
+// element-wise passes below run through it: OpenCV's arithmetic runs on one core.
+template <class RowFunction>
+void ForEachRow(const cv::Mat& like, const RowFunction& f) {
+#pragma omp parallel for schedule(static) if (like.total() > kParallelPixels)
+  for (int y = 0; y < like.rows; ++y) f(y);
+}
+
+// y += a·x.
+void AddScaled(cv::Mat& y, float a, const cv::Mat& x) {
+  ForEachRow(y, [&](int row) {
+    float* py = y.ptr<float>(row);
+    const float* px = x.ptr<float>(row);
+    for (int c = 0; c < y.cols; ++c) py[c] += a * px[c];
+  });
+}
+
+// y = x + b·y.
+void ScaleAndAdd(cv::Mat& y, float b, const cv::Mat& x) {
+  ForEachRow(y, [&](int row) {
+    float* py = y.ptr<float>(row);
+    const float* px = x.ptr<float>(row);
+    for (int c = 0; c < y.cols; ++c) py[c] = px[c] + b * py[c];
+  });
+}
 
 // Σ a·b, summed per row and then in row order: the same for any thread count.
 double Dot(const cv::Mat& a, const cv::Mat& b) {
@@ -150,8 +175,27 @@ cv::Mat Shrink(const ShrinkTable& shrink, const cv::Mat& g) {
   for (int y = 0; y < g.rows; ++y) {
     const float* s = g.ptr<float>(y);
     float* d = out.ptr<float>(y);
-    for (int c = 0; c < g.cols; ++c) d[c] = shrink(s[c]);
+    shrink.Apply(s, d, g.cols);
   }
+  return out;
+}
+
+// data + β·(Dxᵀgx + Dyᵀgy) in one pass: the hl x-step's right-hand side (the adjoints as DxT
+// and DyT above).
+cv::Mat DataPlusDivergence(const cv::Mat& data, float beta, const cv::Mat& gx, const cv::Mat& gy) {
+  cv::Mat out(data.size(), CV_32F);
+  ForEachRow(out, [&](int y) {
+    const float* sx = gx.ptr<float>(y);
+    const float* up = y > 0 ? gy.ptr<float>(y - 1) : nullptr;
+    const float* sy = y + 1 < gy.rows ? gy.ptr<float>(y) : nullptr;
+    const float* d = data.ptr<float>(y);
+    float* o = out.ptr<float>(y);
+    for (int c = 0; c < out.cols; ++c) {
+      const float dxt = (c > 0 ? sx[c - 1] : 0.0f) - (c + 1 < out.cols ? sx[c] : 0.0f);
+      const float dyt = (up ? up[c] : 0.0f) - (sy ? sy[c] : 0.0f);
+      o[c] = d[c] + beta * (dxt + dyt);
+    }
+  });
   return out;
 }
 
@@ -166,14 +210,22 @@ struct Problem {
   // AᵀMA x: the data part of the normal operator (2 EFF passes).
   cv::Mat DataNormal(const cv::Mat& x) const {
     cv::Mat ax = op.Apply(x);
-    ax = ax.mul(mask);
+    ForEachRow(ax, [&](int y) {
+      float* a = ax.ptr<float>(y);
+      const float* m = mask.ptr<float>(y);
+      for (int c = 0; c < ax.cols; ++c) a[c] *= m[c];
+    });
     return op.ApplyAdjoint(ax);
   }
   // data_weight · `data_normal` + prior_weight · the prior's normal operator of x.
   cv::Mat Combine(const cv::Mat& data_normal, const cv::Mat& x) const {
     cv::Mat out = PriorNormal(x, curvature);
-    out *= prior_weight;
-    cv::scaleAdd(data_normal, data_weight, out, out);
+    const float dw = static_cast<float>(data_weight), pw = static_cast<float>(prior_weight);
+    ForEachRow(out, [&](int y) {
+      float* o = out.ptr<float>(y);
+      const float* dn = data_normal.ptr<float>(y);
+      for (int c = 0; c < out.cols; ++c) o[c] = pw * o[c] + dw * dn[c];
+    });
     return out;
   }
 };
@@ -183,7 +235,8 @@ struct Problem {
 // right-hand side needs no EFF pass to restart); empty: computed here.
 int Pcg(const Problem& p, const cv::Mat& rhs, cv::Mat& x, int iterations, cv::Mat& data_normal) {
   if (data_normal.empty()) data_normal = p.DataNormal(x);
-  cv::Mat r = rhs - p.Combine(data_normal, x);
+  cv::Mat r = p.Combine(data_normal, x);
+  ScaleAndAdd(r, -1.0f, rhs);  // rhs − Normal(x)
   cv::Mat z = p.op.ApplyInverse(r, p.inverse());
   cv::Mat d = z.clone();
   double rz = Dot(r, z);
@@ -193,13 +246,13 @@ int Pcg(const Problem& p, const cv::Mat& rhs, cv::Mat& x, int iterations, cv::Ma
     const cv::Mat q = p.Combine(qd, d);
     const double dq = Dot(d, q);
     if (!(dq > 0)) break;
-    const double a = rz / dq;
-    cv::scaleAdd(d, a, x, x);
-    cv::scaleAdd(qd, a, data_normal, data_normal);
-    cv::scaleAdd(q, -a, r, r);
+    const float a = static_cast<float>(rz / dq);
+    AddScaled(x, a, d);
+    AddScaled(data_normal, a, qd);
+    AddScaled(r, -a, q);
     z = p.op.ApplyInverse(r, p.inverse());
     const double rz_new = Dot(r, z);
-    cv::scaleAdd(d, rz_new / rz, z, d);
+    ScaleAndAdd(d, static_cast<float>(rz_new / rz), z);
     rz = rz_new;
   }
   return it;
@@ -246,11 +299,11 @@ cv::Mat SolveOnEff(const EffOperator& op, const cv::Mat& blurred, const cv::Mat&
       const cv::Mat data_rhs = s.hl_weight * op.ApplyAdjoint(my);
       cv::Mat data_normal;  // AᵀMA x, carried from step to step
       for (int step = 0; step < s.outer_steps; ++step) {
-        const double beta = std::pow(2 * std::numbers::sqrt2, 7 - (s.outer_steps - 1 - step));
+        const double beta = HlBeta(step, s.outer_steps);
         const Problem p{op, mask, s.hl_weight, beta, false};
         const ShrinkTable& shrink = ShrinkTable::Get(s.hl_alpha, beta);
-        const cv::Mat rhs =
-            data_rhs + beta * (DxT(Shrink(shrink, Dx(x))) + DyT(Shrink(shrink, Dy(x))));
+        const cv::Mat rhs = DataPlusDivergence(data_rhs, static_cast<float>(beta),
+                                               Shrink(shrink, Dx(x)), Shrink(shrink, Dy(x)));
         st.cg_iterations += Pcg(p, rhs, x, s.cg_iterations, data_normal);
       }
       break;
@@ -268,7 +321,12 @@ cv::Mat SolveOnEff(const EffOperator& op, const cv::Mat& blurred, const cv::Mat&
       const cv::Mat norm = op.ApplyAdjoint(mask);
       x = cv::max(x, 1e-4f);
       for (int it = 0; it < s.outer_steps; ++it) {
-        cv::Mat ratio = my / cv::max(op.Apply(x), 1e-6f);
+        cv::Mat ratio = op.Apply(x);  // → My / Ax
+        ForEachRow(ratio, [&](int y) {
+          float* r = ratio.ptr<float>(y);
+          const float* m = my.ptr<float>(y);
+          for (int c = 0; c < ratio.cols; ++c) r[c] = m[c] / std::max(r[c], 1e-6f);
+        });
         const cv::Mat up = op.ApplyAdjoint(ratio);
 #pragma omp parallel for schedule(static) if (x.total() > kParallelPixels)
         for (int y = 0; y < x.rows; ++y) {

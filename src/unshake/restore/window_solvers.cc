@@ -4,6 +4,8 @@
 #include <emmintrin.h>
 #endif
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -108,8 +110,17 @@ const ShrinkTable& ShrinkTable::Get(double alpha, double beta) {
   return *slot;
 }
 
+double HlBeta(int step, int steps) {
+  return std::pow(2 * std::numbers::sqrt2, 7 - (steps - 1 - step));
+}
+
+void ShrinkTable::Prepare(double alpha, int steps) {
+  for (int step = 0; step < steps; ++step) Get(alpha, HlBeta(step, steps));
+}
+
 ShrinkTable::ShrinkTable(double alpha, double beta)
     : alpha_(alpha), beta_(beta), table_(kSteps + 2) {
+#pragma omp parallel for schedule(static) if (!omp_in_parallel())
   for (int i = 0; i <= kSteps + 1; ++i) {
     table_[i] = static_cast<float>(HyperLaplacianShrink(i * kRange / kSteps, alpha, beta));
   }
@@ -378,9 +389,9 @@ void SolveHyperLaplacian(const WindowSetup& s, float* y, const Complex* Y, float
   // The continuation always ends at β = (2√2)⁷ ≈ 1448; fewer steps skip the first, small β
   // (from the gauss start they matter little, docs/restore.md).
   const int steps = s.iterations > 0 ? s.iterations : 8;
-  double beta = std::pow(2 * std::numbers::sqrt2, 7 - (steps - 1));
   const bool refill = s.mask != nullptr && s.hl_refill;
-  for (int step = 0; step < steps; ++step, beta *= 2 * std::numbers::sqrt2) {
+  for (int step = 0; step < steps; ++step) {
+    const double beta = HlBeta(step, steps);
     if (refill && step > 0) {
       // The unobserved data follow the latent: y = M d + (1 − M) k⊛x (an exact u-step of
       // the masked model with the observed pixels held fixed); k⊛x from the spectrum the

@@ -93,12 +93,19 @@ ComplexBuffer ForwardDifferenceY(int rows, int cols);
 // stationarity condition, then the comparison with w = 0).
 double HyperLaplacianShrink(double v, double alpha, double beta);
 
+// The half-quadratic continuation's β at `step` of `steps` (0-based): ×2√2 per step, ending at
+// (2√2)⁷ ≈ 1448. The tiled windows and the EFF solve share it, and so their shrink tables.
+double HlBeta(int step, int steps);
+
 // A lookup table of HyperLaplacianShrink over v ∈ [−1, 1] (gradients in linear light; beyond
 // it the exact shrink), one per (α, β), cached and shared by every window and the EFF solve.
 class ShrinkTable {
  public:
   static const ShrinkTable& Get(double alpha, double beta);
-  ShrinkTable(double alpha, double beta);
+  // Builds the tables of the continuation's `steps` β (HlBeta) ahead of a parallel solve, each
+  // on all cores, so that no window waits on another's build.
+  static void Prepare(double alpha, int steps);
+  ShrinkTable(double alpha, double beta);  // on all cores outside a parallel region
 
   float operator()(float v) const {
     const float a = std::fabs(v) * static_cast<float>(kSteps / kRange);
