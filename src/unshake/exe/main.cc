@@ -9,6 +9,7 @@
 #include "unshake/exe/commands.h"
 #include "unshake/exe/common.h"
 #include "unshake/exe/error_line.h"
+#include "unshake/image/fft.h"
 #include "unshake/image/mat_allocator.h"
 
 static bool IsCommand(const CLI::App& app, const std::string& name) {
@@ -53,6 +54,7 @@ int main(int argc, char** argv) {
                  unshake::cli::PrintableErrorLine(argv[1]).c_str());
     return 2;
   }
+  if (argc > 1 && argv[1][0] != '-') unshake::LoadFftPlansInBackground();  // while it reads
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

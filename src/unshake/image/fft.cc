@@ -10,6 +10,7 @@
 #include <memory>
 #include <mutex>
 #include <new>
+#include <thread>
 #include <tuple>
 
 #include "unshake/image/fft_wisdom_shapes.h"
@@ -74,6 +75,10 @@ void InitFftw() {
   (void)ready;
 }
 }  // namespace
+
+void LoadFftPlansInBackground() {
+  static std::jthread loading([] { InitFftw(); });
+}
 
 RealFft2d::RealFft2d(int rows, int cols, int threads) : rows_(rows), cols_(cols) {
   Require(rows > 0 && cols > 0, "FFT size must be positive");

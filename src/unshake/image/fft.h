@@ -41,6 +41,11 @@ struct FftAllocator {
 using RealBuffer = std::vector<float, FftAllocator<float>>;
 using ComplexBuffer = std::vector<Complex, FftAllocator<Complex>>;
 
+// Starts loading the build's measured plans (FFTW wisdom: ~20 ms) on a thread of its own, so
+// that a command does it while it reads its inputs; the first plan waits for it. Optional: the
+// first plan loads them otherwise. The thread is joined at exit.
+void LoadFftPlansInBackground();
+
 // Real-to-complex transforms of a rows x cols row-major array; the spectrum is
 // rows x (cols / 2 + 1). Inverse is unnormalized (divide by rows * cols).
 class RealFft2d {
