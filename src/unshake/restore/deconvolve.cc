@@ -9,6 +9,7 @@
 #include <numeric>
 #include <opencv2/imgproc.hpp>
 
+#include "unshake/image/channels.h"
 #include "unshake/image/convolve.h"
 #include "unshake/restore/eff_solve.h"
 #include "unshake/restore/noise.h"
@@ -454,12 +455,11 @@ DeconvResult DeconvolveField(const cv::Mat& blurred, const KernelField& field,
   const SolverSettings set = ResolveSettings(blurred, field, options, summary);
   const cv::Mat clipped = FindClipped(blurred, options.saturation_level, summary);
 
-  std::vector<cv::Mat> channels;
-  cv::split(blurred, channels);
+  std::vector<cv::Mat> channels = SplitChannels(blurred);
   summary.luma_chroma = channels.size() == 3 && options.colour == DeconvColour::kLumaChroma;
   if (summary.luma_chroma) OpponentTransform(channels, false);
   std::vector<cv::Mat> outputs(channels.size());
-  for (auto& o : outputs) o = cv::Mat::zeros(blurred.size(), CV_32F);
+  for (auto& o : outputs) o = ZerosOnAllCores(blurred.size(), CV_32F);
 
   TiledSolve tiled(channels, clipped, field, options, set, summary);
   tiled.Run(outputs);
@@ -470,7 +470,7 @@ DeconvResult DeconvolveField(const cv::Mat& blurred, const KernelField& field,
   }
   if (summary.luma_chroma) OpponentTransform(outputs, true);
   DeconvResult result;
-  cv::merge(outputs, result.latent);
+  result.latent = MergeChannels(outputs);
   result.summary = summary;
   return result;
 }
