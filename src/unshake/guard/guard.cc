@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include "unshake/kernel/psf.h"
 #include "unshake/util/errors.h"
@@ -48,8 +49,11 @@ double KernelBlurPx(const cv::Mat& kernel) {
 }
 
 double PredictedBlurPx(const KernelField& field) {
-  double blur = 0;
-  for (const cv::Mat& k : field.kernels()) blur = std::max(blur, KernelBlurPx(k));
+  const std::vector<cv::Mat>& kernels = field.kernels();
+  const int count = static_cast<int>(kernels.size());
+  double blur = 0;  // (a maximum: the same for any schedule)
+#pragma omp parallel for schedule(static) reduction(max : blur) if (count > 16)
+  for (int i = 0; i < count; ++i) blur = std::max(blur, KernelBlurPx(kernels[i]));
   return blur;
 }
 
@@ -104,12 +108,13 @@ nlohmann::json SkippedReport(const KernelField& field, const GuardOptions& optio
 }
 
 nlohmann::json KeptInputReport(const KernelField& field, const LogConsistency& log) {
+  const double blur = PredictedBlurPx(field);
   return {{"decision", "kept-input"},
           {"reason",
            "other moments of the log explain the photo's blur better than the given one "
            "(another moment's log, or a wrong offset?): the input is the output"},
-          {"predicted_blur_px", PredictedBlurPx(field)},
-          {"blur_category", BlurCategory(PredictedBlurPx(field))},
+          {"predicted_blur_px", blur},
+          {"blur_category", BlurCategory(blur)},
           {"log_consistency", Describe(log)}};
 }
 

@@ -24,13 +24,12 @@ constexpr int kBinShift = 16;  // 65536 bins of the top 16 bits
 // more than they save.
 constexpr std::size_t kParallelValues = 1 << 18;
 
-// The sum of the `keep` smallest |response| values of the interior (rows and columns 1 ..
-// size − 2), selected exactly: a histogram of their top bits finds the bin that holds the
-// keep-th, every value below it is summed, and that bin's values are selected one by one.
-// Rows run in parallel; sums are per row and then in row order, so the result does not
-// depend on the thread count.
+// The sum of the `keep` smallest |response| values, selected exactly: a histogram of their top bits
+// finds the bin that holds the keep-th, every value below it is summed, and that bin's values are
+// selected one by one. Rows run in parallel; sums are per row and then in row order, so the result
+// does not depend on the thread count.
 double SumOfSmallest(const cv::Mat& response, std::size_t keep) {
-  const int rows = response.rows - 2, cols = response.cols - 2;
+  const int rows = response.rows, cols = response.cols;
   const bool parallel = static_cast<std::size_t>(rows) * cols > kParallelValues;
   std::vector<std::size_t> histogram(std::size_t{1} << (32 - kBinShift), 0);
 #pragma omp parallel if (parallel)
@@ -38,7 +37,7 @@ double SumOfSmallest(const cv::Mat& response, std::size_t keep) {
     std::vector<std::size_t> mine(histogram.size(), 0);
 #pragma omp for schedule(static) nowait
     for (int y = 0; y < rows; ++y) {
-      const float* r = response.ptr<float>(y + 1) + 1;
+      const float* r = response.ptr<float>(y);
       for (int x = 0; x < cols; ++x) ++mine[Bits(std::fabs(r[x])) >> kBinShift];
     }
 #pragma omp critical(unshake_noise_histogram)
@@ -50,7 +49,7 @@ double SumOfSmallest(const cv::Mat& response, std::size_t keep) {
   std::vector<std::vector<float>> in_bin(rows);
 #pragma omp parallel for schedule(static) if (parallel)
   for (int y = 0; y < rows; ++y) {
-    const float* r = response.ptr<float>(y + 1) + 1;
+    const float* r = response.ptr<float>(y);
     double s = 0;
     for (int x = 0; x < cols; ++x) {
       const float v = std::fabs(r[x]);
@@ -70,6 +69,28 @@ double SumOfSmallest(const cv::Mat& response, std::size_t keep) {
   return sum;
 }
 
+// The mask [1 −2 1; −2 4 −2; 1 −2 1] (the outer product of [1 −2 1] with itself) on the
+// interior (rows and columns 1 .. size − 2), where it needs no border: an image 2 px smaller.
+// Rows in parallel (filter2D runs on one core).
+cv::Mat InteriorResponse(const cv::Mat& grey) {
+  cv::Mat response(grey.rows - 2, grey.cols - 2, CV_32F);
+  const bool parallel = grey.total() > kParallelValues;
+#pragma omp parallel for schedule(static) if (parallel)
+  for (int y = 1; y < grey.rows - 1; ++y) {
+    const float* up = grey.ptr<float>(y - 1);
+    const float* row = grey.ptr<float>(y);
+    const float* down = grey.ptr<float>(y + 1);
+    float* r = response.ptr<float>(y - 1);
+    for (int x = 1; x < grey.cols - 1; ++x) {
+      const float a = up[x - 1] - 2 * up[x] + up[x + 1];
+      const float b = row[x - 1] - 2 * row[x] + row[x + 1];
+      const float c = down[x - 1] - 2 * down[x] + down[x + 1];
+      r[x - 1] = a - 2 * b + c;
+    }
+  }
+  return response;
+}
+
 }  // namespace
 
 double EstimateNoiseSigma(const cv::Mat& image) {
@@ -80,9 +101,7 @@ double EstimateNoiseSigma(const cv::Mat& image) {
     cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
   else
     gray = image;
-  const cv::Mat mask = (cv::Mat_<float>(3, 3) << 1, -2, 1, -2, 4, -2, 1, -2, 1);
-  cv::Mat response;
-  cv::filter2D(gray, response, CV_32F, mask, cv::Point(-1, -1), 0, cv::BORDER_REFLECT);
+  const cv::Mat response = InteriorResponse(gray);
   // Mean of |response| over the quietest 90%: for Gaussian noise the mask's response has
   // std 6σ, so E|r| = 6σ·sqrt(2/π); trimming the top 10% scales that by a known factor.
   const std::size_t values = static_cast<std::size_t>(gray.rows - 2) * (gray.cols - 2);

@@ -45,7 +45,9 @@ TEST(NoiseSigma, MatchesItsDefinitionOnOneThreadAndOnAll) {
   for (const cv::Size size : {cv::Size(40, 30), cv::Size(1200, 900)}) {  // below and above
     const cv::Mat grey = Scene(size.height, size.width, 0.01);
     const double expected = Definition(grey);
-    EXPECT_NEAR(EstimateNoiseSigma(grey), expected, 1e-12 * expected) << size;
+    // The response is computed in float in another order of the nine products than
+    // filter2D's: ~1e-7 of each, averaged over the pixels.
+    EXPECT_NEAR(EstimateNoiseSigma(grey), expected, 1e-6 * expected) << size;
     cv::Mat bgr;
     cv::merge(std::vector<cv::Mat>{grey, grey, grey}, bgr);
     EXPECT_NEAR(EstimateNoiseSigma(bgr), expected, 1e-5 * expected) << size;  // via cvtColor
