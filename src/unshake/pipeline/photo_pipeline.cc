@@ -167,33 +167,49 @@ KernelField PhotoRestorationField(const CameraMotion& motion, const KernelField&
   return RestorationField(motion, field, options, CoarseRestorationTolerance(field, options));
 }
 
+namespace {
+// A kernel's support (values above 1% of its peak) as its bounding box's width and height.
+cv::Size KernelSupportPx(const cv::Mat& k) {
+  double peak;
+  cv::minMaxLoc(k, nullptr, &peak);
+  int x0 = k.cols, x1 = -1, y0 = k.rows, y1 = -1;
+  for (int y = 0; y < k.rows; ++y) {
+    for (int x = 0; x < k.cols; ++x) {
+      if (k.at<float>(y, x) > 0.01 * peak) {
+        x0 = std::min(x0, x);
+        x1 = std::max(x1, x);
+        y0 = std::min(y0, y);
+        y1 = std::max(y1, y);
+      }
+    }
+  }
+  return {x1 - x0 + 1, y1 - y0 + 1};
+}
+}  // namespace
+
 nlohmann::json DescribeKernelField(const KernelField& field) {
+  // Measured on both cores (a 6 MP photo's field has hundreds of kernels), reported in order.
+  const int count = field.size();
+  std::vector<cv::Size> support(count);
+  std::vector<Eigen::Vector2d> centroid(count);
+#pragma omp parallel for schedule(static) if (count > 16)
+  for (int i = 0; i < count; ++i) {
+    const cv::Mat& k = field.kernel(i % field.tiles_x(), i / field.tiles_x());
+    support[i] = KernelSupportPx(k);
+    centroid[i] = KernelCentroid(k);
+  }
   nlohmann::json tiles = nlohmann::json::array();
   double max_extent = 0;
   for (int ty = 0; ty < field.tiles_y(); ++ty) {
     for (int tx = 0; tx < field.tiles_x(); ++tx) {
+      const int i = ty * field.tiles_x() + tx;
       const cv::Mat& k = field.kernel(tx, ty);
-      // Extent: the bounding box of the kernel's support (values above 1% of its peak).
-      double peak;
-      cv::minMaxLoc(k, nullptr, &peak);
-      int x0 = k.cols, x1 = -1, y0 = k.rows, y1 = -1;
-      for (int y = 0; y < k.rows; ++y) {
-        for (int x = 0; x < k.cols; ++x) {
-          if (k.at<float>(y, x) > 0.01 * peak) {
-            x0 = std::min(x0, x);
-            x1 = std::max(x1, x);
-            y0 = std::min(y0, y);
-            y1 = std::max(y1, y);
-          }
-        }
-      }
-      const double extent = std::max(x1 - x0 + 1, y1 - y0 + 1);
-      max_extent = std::max(max_extent, extent);
-      const Eigen::Vector2d c = field.TileCentre(tx, ty), m = KernelCentroid(k);
+      max_extent = std::max<double>(max_extent, std::max(support[i].width, support[i].height));
+      const Eigen::Vector2d c = field.TileCentre(tx, ty), m = centroid[i];
       tiles.push_back({{"tile", {tx, ty}},
                        {"centre_px", {c.x(), c.y()}},
                        {"size", {k.cols, k.rows}},
-                       {"extent_px", {x1 - x0 + 1, y1 - y0 + 1}},
+                       {"extent_px", {support[i].width, support[i].height}},
                        {"centroid_px", {m.x(), m.y()}}});
     }
   }
