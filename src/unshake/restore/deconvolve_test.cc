@@ -187,6 +187,28 @@ TEST(WindowSolverTest, ShrinkIsTheMinimizer) {
   }
 }
 
+TEST(WindowSolverTest, ShrinkIsAStationaryPointOfTheObjective) {
+  // Where the shrink is not 0 it is the root of f'(w) = α w^{α−1} + β (w − |v|) (to rounding),
+  // and it lies in (0, |v|).
+  int nonzero = 0;
+  for (double alpha : {0.5, 2.0 / 3.0, 0.8}) {
+    for (int step = 0; step < 8; ++step) {
+      const double beta = HlBeta(step, 8);
+      for (double v = 1e-4; v < 3; v *= 1.37) {
+        const double w = HyperLaplacianShrink(v, alpha, beta);
+        if (w == 0) continue;
+        ++nonzero;
+        EXPECT_GT(w, 0);
+        EXPECT_LT(w, v);
+        const double df = alpha * std::pow(w, alpha - 1) + beta * (w - v);
+        EXPECT_NEAR(df, 0, 1e-10 * beta * v) << alpha << " " << beta << " " << v;
+        EXPECT_EQ(HyperLaplacianShrink(-v, alpha, beta), -w);
+      }
+    }
+  }
+  EXPECT_GT(nonzero, 200);  // 255 of the 24 × 33 are not shrunk to 0
+}
+
 // The masked (unknown-boundary) solve against reflect-and-taper on a crop whose blur came
 // from outside the frame: the border band must be much better.
 TEST(DeconvolveTest, UnknownBoundaryBeatsTaperAtTheBorder) {

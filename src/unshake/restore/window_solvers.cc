@@ -91,12 +91,17 @@ double HyperLaplacianShrink(double v, double alpha, double beta) {
   const double wc = std::pow(alpha * (1 - alpha) / beta, 1 / (2 - alpha));
   auto df = [&](double w) { return alpha * std::pow(w, alpha - 1) + beta * (w - a); };
   if (wc >= a || df(wc) >= 0) return 0;
-  double lo = wc, hi = a;
-  for (int i = 0; i < 36; ++i) {  // to 2^-36 of a
-    const double mid = 0.5 * (lo + hi);
-    (df(mid) < 0 ? lo : hi) = mid;
+  // Right of w_c f' is also convex (its second derivative is positive for α < 1) and it is
+  // positive at a, so Newton's method from a descends to the root without overshooting it,
+  // quadratically near it: ~6 steps, each one pow, where bisection to 2^-36 of a took 36.
+  double w = a;
+  for (int i = 0; i < 100; ++i) {
+    const double p = std::pow(w, alpha - 2);
+    const double step = (alpha * p * w + beta * (w - a)) / (alpha * (alpha - 1) * p + beta);
+    w -= step;
+    if (!(step > 1e-15 * a)) break;  // converged to rounding
   }
-  const double w = 0.5 * (lo + hi);
+  w = std::max(w, wc);
   const double fw = std::pow(w, alpha) + 0.5 * beta * (w - a) * (w - a);
   return fw < 0.5 * beta * a * a ? std::copysign(w, v) : 0.0;
 }
