@@ -122,11 +122,12 @@ cv::Mat EffOperator::Run(const cv::Mat& in, Pass pass, const EffInverseWeights& 
   }
   // Deterministic blend: every output row sums its tiles in tile order, rows in parallel.
   const bool forward = pass == Pass::kForward;
-  cv::Mat out = cv::Mat::zeros(forward ? frame_ : latent_, CV_32F);
+  cv::Mat out(forward ? frame_ : latent_, CV_32F);  // each row zeroed by its thread below
   const cv::Point shift = forward ? cv::Point(pad_.width, pad_.height) : cv::Point(0, 0);
 #pragma omp parallel for schedule(static)
   for (int y = 0; y < out.rows; ++y) {
     float* dst = out.ptr<float>(y);
+    std::fill(dst, dst + out.cols, 0.0f);
     const int ly = y + shift.y;  // latent row
     for (int i = 0; i < ntiles; ++i) {
       const Tile& t = tiles_[i];

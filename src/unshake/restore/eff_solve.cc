@@ -94,22 +94,27 @@ double Dot(const cv::Mat& a, const cv::Mat& b) {
 // Forward differences with no difference across the last column/row (the latent ends there),
 // and their adjoints.
 cv::Mat Dx(const cv::Mat& x) {
-  cv::Mat g = cv::Mat::zeros(x.size(), CV_32F);
+  cv::Mat g(x.size(), CV_32F);
 #pragma omp parallel for schedule(static) if (x.total() > kParallelPixels)
   for (int y = 0; y < x.rows; ++y) {
     const float* s = x.ptr<float>(y);
     float* d = g.ptr<float>(y);
     for (int c = 0; c + 1 < x.cols; ++c) d[c] = s[c + 1] - s[c];
+    d[x.cols - 1] = 0;
   }
   return g;
 }
 cv::Mat Dy(const cv::Mat& x) {
-  cv::Mat g = cv::Mat::zeros(x.size(), CV_32F);
+  cv::Mat g(x.size(), CV_32F);
 #pragma omp parallel for schedule(static) if (x.total() > kParallelPixels)
-  for (int y = 0; y < x.rows - 1; ++y) {
+  for (int y = 0; y < x.rows; ++y) {
     const float* s = x.ptr<float>(y);
-    const float* s1 = x.ptr<float>(y + 1);
     float* d = g.ptr<float>(y);
+    if (y + 1 == x.rows) {
+      std::fill(d, d + x.cols, 0.0f);
+      continue;
+    }
+    const float* s1 = x.ptr<float>(y + 1);
     for (int c = 0; c < x.cols; ++c) d[c] = s1[c] - s[c];
   }
   return g;
