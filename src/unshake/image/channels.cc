@@ -7,8 +7,8 @@
 namespace unshake {
 namespace {
 
-// Row bands of about 64 rows, at least one per 2 MB of the image's rows: f(first, end) per band,
-// bands in parallel where the image is large enough to pay for it.
+// f(first, end) for bands of 64 rows, in parallel where the image holds over 4 MB (below, the
+// parallel region costs more than it saves).
 template <class BandFunction>
 void ForEachBand(const cv::Size& size, std::size_t bytes_per_row, const BandFunction& f) {
   constexpr int kRows = 64;

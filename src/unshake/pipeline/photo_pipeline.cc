@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <future>
 #include <optional>
 #include <sstream>
@@ -192,12 +193,19 @@ nlohmann::json DescribeKernelField(const KernelField& field) {
   const int count = field.size();
   std::vector<cv::Size> support(count);
   std::vector<Eigen::Vector2d> centroid(count);
+  std::exception_ptr failure;  // (a kernel summing to 0): rethrown after the OpenMP loop
 #pragma omp parallel for schedule(static) if (count > 16)
   for (int i = 0; i < count; ++i) {
     const cv::Mat& k = field.kernel(i % field.tiles_x(), i / field.tiles_x());
     support[i] = KernelSupportPx(k);
-    centroid[i] = KernelCentroid(k);
+    try {
+      centroid[i] = KernelCentroid(k);
+    } catch (...) {
+#pragma omp critical(unshake_describe_kernel_field)
+      if (!failure) failure = std::current_exception();
+    }
   }
+  if (failure) std::rethrow_exception(failure);
   nlohmann::json tiles = nlohmann::json::array();
   double max_extent = 0;
   for (int ty = 0; ty < field.tiles_y(); ++ty) {

@@ -94,8 +94,9 @@ cv::Mat InteriorResponse(const cv::Mat& grey) {
 }  // namespace
 
 double EstimateNoiseSigma(const cv::Mat& image) {
-  Require(image.depth() == CV_32F && image.rows >= 3 && image.cols >= 3,
-          "noise estimate needs a CV_32F image of at least 3x3");
+  Require(image.depth() == CV_32F && (image.channels() == 1 || image.channels() == 3) &&
+              image.rows >= 3 && image.cols >= 3,
+          "noise estimate needs a CV_32F grey or BGR image of at least 3x3");
   cv::Mat gray;
   if (image.channels() == 3)
     cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);

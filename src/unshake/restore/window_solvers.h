@@ -89,8 +89,8 @@ struct PriorSpectra {
 ComplexBuffer ForwardDifferenceX(int rows, int cols);
 ComplexBuffer ForwardDifferenceY(int rows, int cols);
 
-// The hyper-Laplacian shrinkage w* = argmin_w |w|^α + β/2 (w − v)², exact (bisection on the
-// stationarity condition, then the comparison with w = 0).
+// The hyper-Laplacian shrinkage w* = argmin_w |w|^α + β/2 (w − v)², exact (Newton's method on
+// the stationarity condition, then the comparison with w = 0).
 double HyperLaplacianShrink(double v, double alpha, double beta);
 
 // The half-quadratic continuation's β at `step` of `steps` (0-based): ×2√2 per step, ending at
