@@ -46,8 +46,9 @@ Double2 Load(const double* p) {
 Double2 Splat(double v) { return Double2{v, v}; }
 double Sum(Double2 v) { return v[0] + v[1]; }
 
-// log x from x's mantissa and exponent: the product of a few likelihood terms stays far inside
-// the double range (each term is a power within about 1e±40), so one log serves 8 of them.
+// log x from x's mantissa and exponent. One log serves a product of 8 terms d: each is a power
+// between the noise floor (σ ≥ 1e-4 gives ≥ ~1e-13) and the patch's total gradient power (≤ ~1e12
+// for linear light), so the product stays within 1e±104, far inside the double range.
 double LogOfProduct(double x) {
   int exponent = 0;
   const double mantissa = std::frexp(x, &exponent);
