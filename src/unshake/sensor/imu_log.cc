@@ -50,13 +50,12 @@ ImuLog::ImuLog(SensorSeries gyro, SensorSeries accel, SensorSeries mag, std::str
   Validate(accel_, "accelerometer", source_, 0, kMaxAccelMPerS2, "m/s^2");
   // Earth's field is ~50 uT; a magnet on the phone saturates the sensor near 5000 uT.
   Validate(mag_, "magnetometer", source_, 0, 1e5, "uT");
-}
-
-int64_t ImuLog::median_interval_ns() const {
+  // Once: every exposure's coverage check asks for it (the guard's log check 56 times a photo,
+  // each a selection over the whole log).
   std::vector<int64_t> d(gyro_.size() - 1);
   for (std::size_t i = 1; i < gyro_.size(); ++i) d[i - 1] = gyro_.t_ns[i] - gyro_.t_ns[i - 1];
   std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
-  return d[d.size() / 2];
+  median_interval_ns_ = d[d.size() / 2];
 }
 
 static std::string Seconds(int64_t t_ns) {

@@ -40,7 +40,7 @@ class ImuLog {
   int64_t begin_ns() const { return gyro_.t_ns.front(); }
   int64_t end_ns() const { return gyro_.t_ns.back(); }
   // The median gyro sample interval.
-  int64_t median_interval_ns() const;
+  int64_t median_interval_ns() const { return median_interval_ns_; }
 
   // Throws std::invalid_argument (naming the source) unless the gyro covers
   // [begin_ns, end_ns] on the IMU clock without a gap longer than `max_gap_intervals`
@@ -59,6 +59,7 @@ class ImuLog {
   SensorSeries gyro_, accel_, mag_;
   std::string source_;
   std::optional<int64_t> frame_readout_ns_;
+  int64_t median_interval_ns_ = 0;
 };
 
 }  // namespace unshake
