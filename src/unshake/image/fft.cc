@@ -63,7 +63,8 @@ std::mutex& PlannerMutex() {
   return m;
 }
 
-// FFTW with its threads and the build's measured plans; the caller holds PlannerMutex.
+// FFTW with its threads and the build's measured plans, once: a function-local static, so a
+// plan made while LoadFftPlansInBackground's thread runs this waits for it.
 void InitFftw() {
   static const bool ready = [] {
     fftwf_init_threads();

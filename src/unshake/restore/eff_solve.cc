@@ -78,14 +78,13 @@ void ScaleAndAdd(cv::Mat& y, float b, const cv::Mat& x) {
 // Σ a·b, summed per row and then in row order: the same for any thread count.
 double Dot(const cv::Mat& a, const cv::Mat& b) {
   std::vector<double> rows(a.rows);
-#pragma omp parallel for schedule(static) if (a.total() > kParallelPixels)
-  for (int y = 0; y < a.rows; ++y) {
+  ForEachRow(a, [&](int y) {
     const float* pa = a.ptr<float>(y);
     const float* pb = b.ptr<float>(y);
     double s = 0;
     for (int x = 0; x < a.cols; ++x) s += static_cast<double>(pa[x]) * pb[x];
     rows[y] = s;
-  }
+  });
   double total = 0;
   for (double r : rows) total += r;
   return total;
@@ -95,51 +94,58 @@ double Dot(const cv::Mat& a, const cv::Mat& b) {
 // and their adjoints.
 cv::Mat Dx(const cv::Mat& x) {
   cv::Mat g(x.size(), CV_32F);
-#pragma omp parallel for schedule(static) if (x.total() > kParallelPixels)
-  for (int y = 0; y < x.rows; ++y) {
+  ForEachRow(x, [&](int y) {
     const float* s = x.ptr<float>(y);
     float* d = g.ptr<float>(y);
     for (int c = 0; c + 1 < x.cols; ++c) d[c] = s[c + 1] - s[c];
     d[x.cols - 1] = 0;
-  }
+  });
   return g;
 }
 cv::Mat Dy(const cv::Mat& x) {
   cv::Mat g(x.size(), CV_32F);
-#pragma omp parallel for schedule(static) if (x.total() > kParallelPixels)
-  for (int y = 0; y < x.rows; ++y) {
+  ForEachRow(x, [&](int y) {
     const float* s = x.ptr<float>(y);
     float* d = g.ptr<float>(y);
     if (y + 1 == x.rows) {
       std::fill(d, d + x.cols, 0.0f);
-      continue;
+      return;
     }
     const float* s1 = x.ptr<float>(y + 1);
     for (int c = 0; c < x.cols; ++c) d[c] = s1[c] - s[c];
-  }
+  });
   return g;
 }
-cv::Mat DxT(const cv::Mat& g) {  // (Dxᵀg)(c) = g(c − 1) − g(c), g zero in the last column
+// (Dxᵀg)(c) = g(c − 1) − g(c), g zero in the last column, for row `g` of `cols`.
+float DxTAt(const float* g, int c, int cols) {
+  return (c > 0 ? g[c - 1] : 0.0f) - (c + 1 < cols ? g[c] : 0.0f);
+}
+// (Dyᵀg) from the row above (null in the first row) and this row (null in the last: g is zero
+// there).
+float DyTAt(const float* up, const float* g, int c) {
+  return (up ? up[c] : 0.0f) - (g ? g[c] : 0.0f);
+}
+const float* RowAbove(const cv::Mat& g, int y) { return y > 0 ? g.ptr<float>(y - 1) : nullptr; }
+const float* RowUnlessLast(const cv::Mat& g, int y) {
+  return y + 1 < g.rows ? g.ptr<float>(y) : nullptr;
+}
+cv::Mat DxT(const cv::Mat& g) {
   cv::Mat x(g.size(), CV_32F);
-#pragma omp parallel for schedule(static) if (g.total() > kParallelPixels)
-  for (int y = 0; y < g.rows; ++y) {
+  ForEachRow(g, [&](int y) {
     const float* s = g.ptr<float>(y);
     float* d = x.ptr<float>(y);
-    for (int c = 0; c < g.cols; ++c) {
-      d[c] = (c > 0 ? s[c - 1] : 0.0f) - (c + 1 < g.cols ? s[c] : 0.0f);
-    }
-  }
+    for (int c = 0; c < g.cols; ++c) d[c] = DxTAt(s, c, g.cols);
+  });
   return x;
 }
 cv::Mat DyT(const cv::Mat& g) {
   cv::Mat x(g.size(), CV_32F);
-#pragma omp parallel for schedule(static) if (g.total() > kParallelPixels)
-  for (int y = 0; y < g.rows; ++y) {
-    const float* up = y > 0 ? g.ptr<float>(y - 1) : nullptr;
-    const float* s = y + 1 < g.rows ? g.ptr<float>(y) : nullptr;
+  ForEachRow(g, [&](int y) {
+    const float* up = RowAbove(g, y);
+    const float* s = RowUnlessLast(g, y);
     float* d = x.ptr<float>(y);
-    for (int c = 0; c < g.cols; ++c) d[c] = (up ? up[c] : 0.0f) - (s ? s[c] : 0.0f);
-  }
+    for (int c = 0; c < g.cols; ++c) d[c] = DyTAt(up, s, c);
+  });
   return x;
 }
 
@@ -149,8 +155,7 @@ cv::Mat PriorNormal(const cv::Mat& x, bool curvature) {
   // ∇ᵀ∇ x in one pass: Σ over the pixel's neighbours inside the latent of x(p) − x(q).
   cv::Mat out(x.size(), CV_32F);
   const int rows = x.rows, cols = x.cols;
-#pragma omp parallel for schedule(static) if (out.total() > kParallelPixels)
-  for (int y = 0; y < rows; ++y) {
+  ForEachRow(out, [&](int y) {
     const float* up = y > 0 ? x.ptr<float>(y - 1) : nullptr;
     const float* row = x.ptr<float>(y);
     const float* down = y + 1 < rows ? x.ptr<float>(y + 1) : nullptr;
@@ -164,7 +169,7 @@ cv::Mat PriorNormal(const cv::Mat& x, bool curvature) {
       if (down) s += v - down[c];
       o[c] = s;
     }
-  }
+  });
   if (curvature) {
     const cv::Mat gx = Dx(x), gy = Dy(x);
     const cv::Mat xx = DxT(DxT(Dx(gx))), yy = DyT(DyT(Dy(gy))), xy = DxT(DyT(Dy(gx)));
@@ -176,12 +181,7 @@ cv::Mat PriorNormal(const cv::Mat& x, bool curvature) {
 // The shrink applied to every pixel of a gradient image.
 cv::Mat Shrink(const ShrinkTable& shrink, const cv::Mat& g) {
   cv::Mat out(g.size(), CV_32F);
-#pragma omp parallel for schedule(static) if (g.total() > kParallelPixels)
-  for (int y = 0; y < g.rows; ++y) {
-    const float* s = g.ptr<float>(y);
-    float* d = out.ptr<float>(y);
-    shrink.Apply(s, d, g.cols);
-  }
+  ForEachRow(g, [&](int y) { shrink.Apply(g.ptr<float>(y), out.ptr<float>(y), g.cols); });
   return out;
 }
 
@@ -191,14 +191,12 @@ cv::Mat DataPlusDivergence(const cv::Mat& data, float beta, const cv::Mat& gx, c
   cv::Mat out(data.size(), CV_32F);
   ForEachRow(out, [&](int y) {
     const float* sx = gx.ptr<float>(y);
-    const float* up = y > 0 ? gy.ptr<float>(y - 1) : nullptr;
-    const float* sy = y + 1 < gy.rows ? gy.ptr<float>(y) : nullptr;
+    const float* up = RowAbove(gy, y);
+    const float* sy = RowUnlessLast(gy, y);
     const float* d = data.ptr<float>(y);
     float* o = out.ptr<float>(y);
     for (int c = 0; c < out.cols; ++c) {
-      const float dxt = (c > 0 ? sx[c - 1] : 0.0f) - (c + 1 < out.cols ? sx[c] : 0.0f);
-      const float dyt = (up ? up[c] : 0.0f) - (sy ? sy[c] : 0.0f);
-      o[c] = d[c] + beta * (dxt + dyt);
+      o[c] = d[c] + beta * (DxTAt(sx, c, out.cols) + DyTAt(up, sy, c));
     }
   });
   return out;
@@ -333,15 +331,14 @@ cv::Mat SolveOnEff(const EffOperator& op, const cv::Mat& blurred, const cv::Mat&
           for (int c = 0; c < ratio.cols; ++c) r[c] = m[c] / std::max(r[c], 1e-6f);
         });
         const cv::Mat up = op.ApplyAdjoint(ratio);
-#pragma omp parallel for schedule(static) if (x.total() > kParallelPixels)
-        for (int y = 0; y < x.rows; ++y) {
+        ForEachRow(x, [&](int y) {
           float* px = x.ptr<float>(y);
           const float* pu = up.ptr<float>(y);
           const float* pn = norm.ptr<float>(y);
           for (int c = 0; c < x.cols; ++c) {
             if (pn[c] > 1e-3f) px[c] *= std::max(pu[c], 0.0f) / pn[c];
           }
-        }
+        });
       }
       break;
     }
