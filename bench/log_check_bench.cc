@@ -6,18 +6,24 @@
 //
 //   build/bench/log_check_bench [--set kodak24|bsd68] [--photos 01,02,...] [--windows N]
 //                               [--wrong-shifts 3.1,7.3,...] [--patches 16] [--long-side 1024]
+//                               [--restore 1]
+// --restore 1 also deblurs (photo pipeline, log check off) every other moment's log that the rule
+// accepts and appends its PSNR change against the blurred input (dB): what such a miss costs.
 // --photos names kodak24's kodimNN or bsd68's testNNN; the default is all of the set.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "unshake/calib/blur_objective.h"
 #include "unshake/guard/log_consistency.h"
 #include "unshake/image/image_io.h"
+#include "unshake/image/metrics.h"
+#include "unshake/pipeline/photo_pipeline.h"
 #include "unshake/sensor/imu_readers.h"
 #include "unshake/sim/simulate.h"
 
@@ -28,6 +34,7 @@ struct Flags {
   std::string set = "kodak24";
   std::vector<std::string> photos;
   int windows = 2;
+  bool restore = false;
   std::vector<double> wrong_shifts_s = {3.1, 7.3, 13.9, 29.3};
   BlurObjectiveOptions objective = LogConsistencyOptions{}.objective;  // the guard's
 };
@@ -51,6 +58,8 @@ Flags Parse(int argc, char** argv) {
       f.windows = std::stoi(v);
     } else if (a == "--patches") {
       f.objective.patches = std::stoi(v);
+    } else if (a == "--restore") {
+      f.restore = v == "1";
     } else if (a == "--long-side") {
       f.objective.max_long_side_px = std::stoi(v);
     } else if (a == "--wrong-shifts") {
@@ -163,6 +172,19 @@ int Main(int argc, char** argv) {
                     (s.given - s.median_far) / std::max(1e-12, s.mad_far),
                     rule.consistent ? "consistent" : "inconsistent");
         for (double c : s.near) std::printf(",%.5f", c);
+        if (f.restore && shift_s != 0 && rule.consistent) {
+          PhotoOptions o;
+          o.camera = camera;
+          o.exposure = given;
+          o.guard.check_log = false;
+          try {
+            const PhotoResult r = DeblurPhoto(blurred, log, o);
+            std::printf(",restored %+.2f dB",
+                        Psnr(sharp, QuantizeLikeFile(r.latent)) - Psnr(sharp, blurred));
+          } catch (const std::invalid_argument&) {
+            std::printf(",not restored (the log does not cover the exposure)");
+          }
+        }
         std::printf("\n");
         std::fflush(stdout);
       }

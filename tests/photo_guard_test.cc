@@ -63,5 +63,30 @@ TEST(PhotoGuard, AnotherMomentsLogKeepsTheInput) {
   EXPECT_GT(Psnr(g.sharp, right.latent), Psnr(g.sharp, g.blurred) + 5);
 }
 
+// The right log 20 ms late: another moment does not explain the blur better, but the log 20 ms
+// earlier does, and deblurring at the given time would lose 1.6 dB (log_check_bench --restore 1
+// --wrong-shifts 0.02 on this case): the input is kept, and the report says where the log fits.
+TEST(PhotoGuard, ALateOffsetKeepsTheInputAndSaysWhereTheLogFits) {
+  UNSHAKE_REQUIRE_DATA(gyro, "phone_gyro/gyro_train.txt");
+  UNSHAKE_REQUIRE_DATA(photo, "kodak24/kodim02.png");
+  const ImuLog log = ReadImuLog(gyro);
+  const int64_t at = log.begin_ns() + SecondsToNs(105.0);
+  const testing::GyroCase g =
+      testing::MakeGyroCase("kodim02", ReadImage(photo), log, at, 0.06, 600, 0.02, 0.003, 8);
+  PhotoOptions late = OptionsFor(g);
+  late.exposure.start_ns += SecondsToNs(0.02);
+  const PhotoResult kept = DeblurPhoto(g.blurred, log, late);
+  const nlohmann::json& guard = kept.report["guard"];
+  EXPECT_EQ(guard["decision"], "kept-input") << guard.dump();
+  EXPECT_EQ(cv::norm(kept.latent, g.blurred, cv::NORM_INF), 0);
+  // A start given 20 ms late needs an offset 20 ms larger (camera time = IMU time + offset).
+  EXPECT_EQ(guard["log_consistency"]["best_shift_ms"].get<double>(), 20) << guard.dump();
+  EXPECT_NE(guard["reason"].get<std::string>().find("wrong time offset"), std::string::npos);
+  // On time, the same photo deblurs.
+  const PhotoResult right = DeblurPhoto(g.blurred, log, OptionsFor(g));
+  EXPECT_EQ(right.report["guard"]["decision"], "deblurred") << right.report["guard"].dump();
+  EXPECT_GT(Psnr(g.sharp, right.latent), Psnr(g.sharp, g.blurred) + 3);
+}
+
 }  // namespace
 }  // namespace unshake

@@ -15,6 +15,8 @@ void GuardOptions::Validate() const {
           "guard: skip threshold must be in [0, 1000) px");
   Require(skip_max_shift_px >= 0, "guard: skip shift must not be negative");
   Require(log.tolerance >= 0 && log.tolerance < 10, "guard: log tolerance must be in [0, 10)");
+  Require(log.near_tolerance >= 0 && log.near_tolerance < 10,
+          "guard: log near tolerance must be in [0, 10)");
   Require(log.far_shift_ms > 0 && log.far_span_ms < 1e5 && log.far_shift_ms <= log.far_span_ms,
           "guard: other moments must lie in (0, 1e5) ms, the nearest first");
   Require(log.far_step_ms >= 1 && (log.far_span_ms - log.far_shift_ms) / log.far_step_ms < 1000,
@@ -74,6 +76,12 @@ std::string Px(double v) {
   return s;
 }
 
+std::string Ms(double v) {
+  char s[32];
+  std::snprintf(s, sizeof s, "%+.0f ms", v);
+  return s;
+}
+
 nlohmann::json Describe(const LogConsistency& log) {
   if (!log.measured) return {{"measured", false}};
   return {{"measured", true},
@@ -82,6 +90,9 @@ nlohmann::json Describe(const LogConsistency& log) {
           {"best_cost", log.best_cost},
           {"best_shift_ms", log.best_shift_ms},
           {"best_other_moment_cost", log.best_far_cost},
+          {"best_near_offset_cost", std::isfinite(log.best_near_cost)
+                                        ? nlohmann::json(log.best_near_cost)
+                                        : nlohmann::json(nullptr)},
           {"median_cost", log.median_cost},
           {"worst_cost", log.worst_cost}};
 }
@@ -109,10 +120,14 @@ nlohmann::json SkippedReport(const KernelField& field, const GuardOptions& optio
 
 nlohmann::json KeptInputReport(const KernelField& field, const LogConsistency& log) {
   const double blur = PredictedBlurPx(field);
+  const std::string why =
+      log.far_refused
+          ? "other moments of the log explain the photo's blur better than the given one "
+            "(another moment's log, or a wrong offset?)"
+          : "the log explains the photo's blur better with the time offset changed by " +
+                Ms(log.best_shift_ms) + " (a wrong time offset? --calibrate estimates it)";
   return {{"decision", "kept-input"},
-          {"reason",
-           "other moments of the log explain the photo's blur better than the given one "
-           "(another moment's log, or a wrong offset?): the input is the output"},
+          {"reason", why + ": the input is the output"},
           {"predicted_blur_px", blur},
           {"blur_category", BlurCategory(blur)},
           {"log_consistency", Describe(log)}};

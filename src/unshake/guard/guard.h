@@ -4,7 +4,8 @@
 //  1. skip: where the predicted blur is below `skip_below_px`, nothing is restored and the
 //     output is the input, pixel for pixel;
 //  2. the log (photo): the log must explain the photo's blur better at the given time than at
-//     other moments (log_consistency.h); where it does not, the input is kept.
+//     other moments, and nearly as well as at offsets tens of milliseconds away
+//     (log_consistency.h); where it does not, the input is kept.
 #pragma once
 
 #include <limits>

@@ -42,7 +42,7 @@ LogConsistency CheckLogConsistency(const cv::Mat& blurred, const ImuLog& log, co
   r.cost_at_given = objective.Cost(p);
   if (!std::isfinite(r.cost_at_given)) return r;
   r.best_cost = r.worst_cost = r.cost_at_given;
-  r.best_far_cost = std::numeric_limits<double>::infinity();
+  r.best_far_cost = r.best_near_cost = std::numeric_limits<double>::infinity();
   // The shifts the log covers, scored in parallel (each score is independent; the reduction
   // below runs in their order, so the result does not depend on the schedule).
   std::vector<double> shifts_ms;
@@ -73,8 +73,9 @@ LogConsistency CheckLogConsistency(const cv::Mat& blurred, const ImuLog& log, co
     const double cost = shifted[i], shift_ms = shifts_ms[i];
     if (!std::isfinite(cost)) continue;
     costs.push_back(cost);
-    if (std::fabs(shift_ms) >= options.far_shift_ms)
-      r.best_far_cost = std::min(r.best_far_cost, cost);
+    double& best_of_kind =
+        std::fabs(shift_ms) >= options.far_shift_ms ? r.best_far_cost : r.best_near_cost;
+    best_of_kind = std::min(best_of_kind, cost);
     if (cost < r.best_cost) r.best_cost = cost, r.best_shift_ms = shift_ms;
     r.worst_cost = std::max(r.worst_cost, cost);
   }
@@ -82,9 +83,10 @@ LogConsistency CheckLogConsistency(const cv::Mat& blurred, const ImuLog& log, co
   std::nth_element(costs.begin(), costs.begin() + costs.size() / 2, costs.end());
   r.median_cost = costs[costs.size() / 2];
   r.measured = true;
-  r.consistent =
-      r.cost_at_given <=
-      r.best_far_cost + options.tolerance * std::max(0.0, r.median_cost - r.best_far_cost);
+  const double spread = std::max(0.0, r.median_cost - r.best_far_cost);
+  r.far_refused = r.cost_at_given > r.best_far_cost + options.tolerance * spread;
+  r.near_refused = r.cost_at_given > r.best_near_cost + options.near_tolerance * spread;
+  r.consistent = !r.far_refused && !r.near_refused;
   return r;
 }
 

@@ -16,8 +16,8 @@
 namespace unshake {
 
 struct LogConsistencyOptions {
-  // Near offsets, ms, where the motion is similar and a small calibration error can win: only
-  // reported.
+  // Near offsets, ms: the right log's given time sits at the bottom of its basin, so none of
+  // them may explain the photo better by more than near_tolerance (below).
   std::vector<double> near_shifts_ms = {-80, -40, -20, -10, 10, 20, 40, 80};
   // Other moments of the same log: every far_step_ms from far_shift_ms to far_span_ms either
   // side (those the log covers), 46 of them.
@@ -29,6 +29,12 @@ struct LogConsistencyOptions {
   // rule before: 2 of 24 and 17 of 139). A right log refused costs a photo its whole gain, and
   // photos outnumber the logs of other moments.
   double tolerance = 0.1;
+  // And the given cost must be at most the best near offset's plus this fraction of the same
+  // distance. bench/log_check_bench (docs/guard.md): the 36 right logs' given cost is within
+  // 0.12 of their best near offset; this refuses 2 of the 7 other moments' logs the rule above
+  // accepts (-12.0 and -0.95 dB deblurred) and, of the right log 10-40 ms late, only cases
+  // that deblurring made worse (-1.3 to -1.7 dB).
+  double near_tolerance = 0.25;
   // The objective scored: 16 patches, where calibration uses 8. bench/log_check_bench
   // (docs/guard.md): right logs refused 2 of 36 with 8, 1 of 36 with 16; other moments' logs
   // accepted 9 and 10 of 132; and a 4 MP mosaic's right log that 8 refused is accepted.
@@ -46,7 +52,12 @@ struct LogConsistency {
   bool consistent = true;
   bool measured = false;  // false where the photo had no patches to score or the log too short
   double cost_at_given = 0, best_cost = 0, best_far_cost = 0, median_cost = 0, worst_cost = 0;
-  double best_shift_ms = 0;
+  double best_near_cost = 0;  // +infinity where the log covers no near offset
+  double best_shift_ms = 0;   // the time offset change (ms) that scored best_cost
+  // Which rule refused the given time, when consistent is false: another moment explains the
+  // blur better (far), or an offset tens of milliseconds away does (near: a wrong time offset,
+  // or another moment's log whose costs only happened to be low).
+  bool far_refused = false, near_refused = false;
 };
 
 LogConsistency CheckLogConsistency(const cv::Mat& blurred, const ImuLog& log, const Camera& camera,
