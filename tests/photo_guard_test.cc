@@ -63,9 +63,10 @@ TEST(PhotoGuard, AnotherMomentsLogKeepsTheInput) {
   EXPECT_GT(Psnr(g.sharp, right.latent), Psnr(g.sharp, g.blurred) + 5);
 }
 
-// The right log 20 ms late: another moment does not explain the blur better, but the log 20 ms
-// earlier does, and deblurring at the given time would lose 1.6 dB (log_check_bench --restore 1
-// --wrong-shifts 0.02 on this case): the input is kept, and the report says where the log fits.
+// The right log with the exposure given 20 ms late: no other moment explains the blur better,
+// but the log with its offset 20 ms larger does, and deblurring as given would lose 1.6 dB
+// (log_check_bench --restore 1 --wrong-shifts 0.02 on this case): the input is kept, and the
+// report says where the log fits.
 TEST(PhotoGuard, ALateOffsetKeepsTheInputAndSaysWhereTheLogFits) {
   UNSHAKE_REQUIRE_DATA(gyro, "phone_gyro/gyro_train.txt");
   UNSHAKE_REQUIRE_DATA(photo, "kodak24/kodim02.png");

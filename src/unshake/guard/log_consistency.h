@@ -30,10 +30,10 @@ struct LogConsistencyOptions {
   // photos outnumber the logs of other moments.
   double tolerance = 0.1;
   // And the given cost must be at most the best near offset's plus this fraction of the same
-  // distance. bench/log_check_bench (docs/guard.md): the 36 right logs' given cost is within
-  // 0.12 of their best near offset; this refuses 2 of the 7 other moments' logs the rule above
-  // accepts (-12.0 and -0.95 dB deblurred) and, of the right log 10-40 ms late, only cases
-  // that deblurring made worse (-1.3 to -1.7 dB).
+  // distance. bench/log_check_bench --restore 1 (docs/guard.md): of 36 right logs it refuses
+  // none the rule above accepts; of the 7 other moments' logs the rule above accepts it
+  // refuses 2 (-11.97 and -0.95 dB deblurred), and of the right log 10-40 ms late 7, each of
+  // which deblurring made worse (-0.78 to -2.83 dB).
   double near_tolerance = 0.25;
   // The objective scored: 16 patches, where calibration uses 8. bench/log_check_bench
   // (docs/guard.md): right logs refused 2 of 36 with 8, 1 of 36 with 16; other moments' logs
