@@ -108,6 +108,38 @@ TEST(VideoCommand, DeblursAFramePatternAndReportsEachFrame) {
   fs::remove_all(dir);
 }
 
+// --noise sets every frame's noise (compressed frames read low; docs/video.md), and a noise
+// beyond sense is one error line, exit 2, with nothing written.
+TEST(VideoCommand, NoiseFlagSetsEveryFramesNoise) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("unshake_video_noise_" + std::to_string(::getpid()));
+  WriteClip(dir);
+  fs::create_directories(dir / "out");
+  const std::string d = dir.string();
+  const std::string inputs = "video " + d + "/frame%03d.png --imu " + d + "/gyro.csv --camera " +
+                             d + "/camera.json --frame-times " + d + "/times.csv";
+  const ToolRun r =
+      RunTool(inputs + " -o " + d + "/out/n%03d.png --noise 0.01 --report " + d + "/n.json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json report = nlohmann::json::parse(Slurp(dir / "n.json"));
+  int deblurred = 0;
+  for (const auto& frame : report["frames"]) {
+    if (frame["guard"]["decision"] != "deblurred") continue;
+    EXPECT_EQ(frame["noise_sigma"], 0.01);
+    ++deblurred;
+  }
+  EXPECT_EQ(deblurred, 4);
+  for (const std::string bad : {"nan", "0.7", "inf"}) {
+    const ToolRun refused = RunTool(inputs + " -o " + d + "/out/b%03d.png --noise " + bad +
+                                    " --report " + d + "/b.json");
+    EXPECT_EQ(refused.status, 2) << bad;
+    EXPECT_NE(refused.err.find("--noise"), std::string::npos) << refused.err;
+    EXPECT_FALSE(fs::exists(dir / "out" / "b000.png")) << bad;
+    EXPECT_FALSE(fs::exists(dir / "b.json")) << bad;
+  }
+  fs::remove_all(dir);
+}
+
 TEST(VideoCommand, GoProMp4UsesItsOwnGyroAndKeepsEveryFrame) {
   UNSHAKE_REQUIRE_DATA(karma, "gopro_gpmf/karma.mp4");
   const fs::path dir = fs::temp_directory_path() / ("unshake_karma_" + std::to_string(::getpid()));

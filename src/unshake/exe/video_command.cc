@@ -26,6 +26,7 @@ struct VideoArgs {
   std::string input, output, report, imu, imu_format = "auto", camera, frame_times, frames;
   std::string exposure;  // seconds or a fraction such as 1/50
   double readout_s = NAN, time_offset_s = NAN;
+  double noise = -1;  // < 0: estimated per frame
   std::vector<double> gyro_bias;
   bool no_translation = false, no_guard = false;
   int crf = 18;
@@ -196,6 +197,11 @@ void RunVideo(const VideoArgs& a) {
   std::tie(options.first_frame, options.last_frame) = ParseFrameRange(a.frames);
   options.translation_from_flow = !a.no_translation;
   options.guard.enabled = !a.no_guard;
+  if (!(a.noise < 0)) {  // NaN too: refused below
+    Require(std::isfinite(a.noise) && a.noise < 0.5,
+            "--noise must be a noise sigma in linear light, in [0, 0.5)");
+    options.deconv.noise_sigma = a.noise;
+  }
   options.progress = VideoProgress(source->frame_count());
   Require(output_is_pattern || !input_is_pattern,
           "a frame pattern's output must be a frame pattern too (such as out%03d.png)");
@@ -266,6 +272,9 @@ void AddVideoCommand(CLI::App& app) {
                   "write a JSON report (per frame: blur, translation, guard, time)");
   cmd->add_option("--crf", args->crf, "video output quality (x264 CRF; 18 is visually lossless)")
       ->check(CLI::Range(0, 51));
+  cmd->add_option("--noise", args->noise,
+                  "noise sigma in linear light for every frame (default: estimated per frame; "
+                  "compressed frames read low)");
   cmd->add_flag("--no-translation", args->no_translation, "rotation only: no flow translation");
   cmd->add_flag("--no-guard", args->no_guard,
                 "restore every frame, even where the kernels look wrong");
