@@ -70,17 +70,14 @@ bool GuardSkips(const KernelField& field, const GuardOptions& options) {
 
 namespace {
 
-std::string Px(double v) {
+// One number with its unit, for the reasons' text.
+std::string Formatted(const char* format, double v) {
   char s[32];
-  std::snprintf(s, sizeof s, "%.2f px", v);
+  std::snprintf(s, sizeof s, format, v);
   return s;
 }
-
-std::string Ms(double v) {
-  char s[32];
-  std::snprintf(s, sizeof s, "%+.0f ms", v);
-  return s;
-}
+std::string Px(double v) { return Formatted("%.2f px", v); }
+std::string Ms(double v) { return Formatted("%+.0f ms", v); }
 
 nlohmann::json Describe(const LogConsistency& log) {
   if (!log.measured) return {{"measured", false}};
