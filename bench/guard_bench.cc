@@ -1,9 +1,10 @@
 // The guard on photos (docs/guard.md): real kodak photos blurred by real phone-gyro windows
-// (sim/simulate.h), restored by the photo pipeline with the guard off (plain) and on, in the
+// (sim/simulate.h), restored by the photo pipeline with the guard's log and ghost checks off
+// (plain; the skip rule on) and with the guard on, in the
 // same run, against the input. Cases: the right log; another moment's log (the window moved by
 // --wrong-shift seconds); a still camera; a huge blur; a very noisy photo.
 //
-//   build/bench/guard_bench [--photos 01,05,...] [--wrong-shift S] [--tolerance T]
+//   build/bench/guard_bench [--photos 01,05,...] [--only 05] [--wrong-shift S] [--tolerance T]
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -23,6 +24,7 @@ namespace {
 struct Flags {
   std::vector<std::string> photos = {"01", "03", "05", "08", "11", "14"};
   double wrong_shift_s = 7.3, tolerance = -1;
+  std::string only;  // run this photo of --photos alone, with its window in the list
 };
 
 Flags Parse(int argc, char** argv) {
@@ -38,6 +40,8 @@ Flags Parse(int argc, char** argv) {
       f.wrong_shift_s = std::stod(v);
     } else if (a == "--tolerance") {
       f.tolerance = std::stod(v);
+    } else if (a == "--only") {
+      f.only = v;
     } else {
       std::fprintf(stderr, "unknown flag %s\n", a.c_str());
       std::exit(2);
@@ -71,6 +75,7 @@ int Main(int argc, char** argv) {
   double worst_guarded = 1e9, right_plain = 0, right_guarded = 0;
   int rights = 0;
   for (std::size_t k = 0; k < f.photos.size(); ++k) {
+    if (!f.only.empty() && f.photos[k] != f.only) continue;
     const cv::Mat sharp = ReadImage(data + "/kodak24/kodim" + f.photos[k] + ".png");
     const double at = 20 + std::fmod(23.7 * k, 150.0);
     const std::vector<Case> cases = {{"right", at, 0.06, 0.003},
@@ -97,6 +102,7 @@ int Main(int argc, char** argv) {
       if (f.tolerance >= 0) o.guard.log.tolerance = f.tolerance;
       PhotoOptions plain = o;
       plain.guard.check_log = false;
+      plain.guard.ghosts.enabled = false;
       const PhotoResult guarded = DeblurPhoto(blurred, motion_log, o);
       const PhotoResult unguarded = DeblurPhoto(blurred, motion_log, plain);
       const double input = Psnr(sharp, blurred);
@@ -105,6 +111,16 @@ int Main(int argc, char** argv) {
       std::printf("kodim%-3s %-10s %5.1fpx %8.2f %+8.2f %+8.2f  %s\n", f.photos[k].c_str(),
                   c.name.c_str(), guarded.report["guard"]["predicted_blur_px"].get<double>(), input,
                   p, g, guarded.report["guard"]["decision"].get<std::string>().c_str());
+      const auto& ghosts = guarded.report["guard"]["ghost_check"];
+      if (ghosts.is_object() && ghosts["measured"].get<bool>())
+        std::printf("    ghosts: %d of %d regions kept the input, largest excess %.3f\n",
+                    ghosts["regions_kept"].get<int>(), ghosts["regions"].get<int>(),
+                    ghosts["largest_excess"].get<double>());
+      if (ghosts.is_object() && ghosts["measured"].get<bool>())
+        for (const auto& k : ghosts["kept"])
+          std::printf("      kept %s: input %.3f, output %.3f, contrast %.1f\n",
+                      k["rect"].dump().c_str(), k["input_correlation"].get<double>(),
+                      k["output_correlation"].get<double>(), k["input_contrast"].get<double>());
       if (guarded.report["guard"].contains("log_consistency") &&
           guarded.report["guard"]["log_consistency"]["measured"].get<bool>()) {
         const auto& l = guarded.report["guard"]["log_consistency"];

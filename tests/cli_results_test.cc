@@ -179,6 +179,34 @@ TEST_F(CliResults, PhotoQualityAndItsOptions) {
   EXPECT_LT(Psnr(ReadImage(blurred), middle), 30);
 }
 
+// docs/guard.md's example: the demo's log is ~1 s long, so a photo at 0.75 s has few other
+// moments to compare and its near offsets are most of the costs. The near rule's allowance
+// comes from the other moments alone: the right time deblurs (measured +6.39 dB; with the
+// median over all costs the rule refused it, because -10 ms scored 0.014 lower), and the
+// log given at 0.2 s keeps the input.
+TEST_F(CliResults, AShortLogsRightMomentDeblursAndItsWrongMomentKeepsTheInput) {
+  const std::string d = DemoDir().string();
+  const std::string log =
+      " --imu " + d + "/hero6.raw --camera " + d + "/camera.json --exposure 0.1";
+  const std::string sharp = d + "/coffee.png", blurred = Path("b.png");
+  ASSERT_EQ(RunTool("simulate " + sharp + " -o " + blurred + log +
+                    " --exposure-start 0.75 --noise 0.002 --seed 1")
+                .status,
+            0);
+  const ToolRun right = RunTool("photo " + blurred + log + " --exposure-start 0.75 -o " +
+                                Path("right.png") + " --report " + Path("right.json"));
+  ASSERT_EQ(right.status, 0) << right.err;
+  const ToolRun wrong = RunTool("photo " + blurred + log + " --exposure-start 0.2 -o " +
+                                Path("wrong.png") + " --report " + Path("wrong.json"));
+  ASSERT_EQ(wrong.status, 0) << wrong.err;
+  EXPECT_EQ(ReadJson(Path("right.json"))["guard"]["decision"], "deblurred");
+  EXPECT_EQ(ReadJson(Path("wrong.json"))["guard"]["decision"], "kept-input");
+  const std::vector<double> psnr = EvalPsnr(sharp, {blurred, Path("right.png"), Path("wrong.png")});
+  ASSERT_EQ(psnr.size(), 3u);
+  EXPECT_GT(psnr[1] - psnr[0], 5.5);
+  EXPECT_NEAR(psnr[2], psnr[0], 1e-9);
+}
+
 // `kernels`: the drawing over a photo, the report of the field `photo` restores with, and the
 // timing flags it reports taking.
 TEST_F(CliResults, KernelsOptions) {

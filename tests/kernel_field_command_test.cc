@@ -37,12 +37,14 @@ TEST_F(KernelFieldCommand, FieldFileRestoresAsThePhotoPipeline) {
   const ToolRun deconv = RunTool("deconvolve " + Path("blurred.png") + " --kernel-field " +
                                  Path("field.ukf") + " --method gauss -o " + Path("deconv.png"));
   ASSERT_EQ(deconv.status, 0) << deconv.err;
-  const ToolRun photo = RunTool("photo " + Path("blurred.png") + " " + DemoMotion() +
-                                " --method gauss --forward-model tiles -o " + Path("photo.png"));
+  const ToolRun photo =
+      RunTool("photo " + Path("blurred.png") + " " + DemoMotion() +
+              " --method gauss --forward-model tiles --no-guard -o " + Path("photo.png"));
   ASSERT_EQ(photo.status, 0) << photo.err;
   const cv::Mat by_field = ReadImage(Path("deconv.png")), by_photo = ReadImage(Path("photo.png"));
   const cv::Mat blurred = ReadImage(Path("blurred.png"));
-  // The same field and the same restore: equal but for rounding (measured: identical files).
+  // The same field and the same restore (the guard, which deconvolve does not run, off):
+  // equal but for rounding (measured: identical files).
   EXPECT_GT(Psnr(by_photo, by_field), 60);
   EXPECT_LT(Psnr(by_photo, blurred), 40);  // and the restore did change the photo
 }

@@ -205,5 +205,40 @@ TEST(DeepGyroCapture, DeblurringRaisesSharpness) {
   }
 }
 
+// docs/photo.md's command on frame 3 at full resolution (one depth, 2.32 m, for the whole room):
+// the near bookcase on the left blurs longer than its kernels, and deblurring leaves its edges
+// repeated a kernel length apart across the wall beside it. The guard keeps the input there
+// (rule 3, docs/guard.md) and the rest deblurred: "partial", every kept region in the left
+// half, and the output there the input.
+TEST(DeepGyroCapture, GuardKeepsTheInputWhereTheNearBookcaseGhosts) {
+  UNSHAKE_REQUIRE_DATA(dir, "deepgyro/raw_shield_tablet");
+  const Capture c = LoadCapture(dir);
+  const DeepGyroFrame& f = c.frames[2];
+  const cv::Mat blurred = ReadFrame(c, 2);
+  PhotoOptions o;
+  o.camera = c.camera;
+  o.exposure = Exposure{f.start_ns, f.exposure_ns, c.camera.readout_ns};
+  o.translation.source = TranslationOptions::Source::kRotationCentre;
+  o.translation.rotation_centre_cam_m = Eigen::Vector3d(0, 0, -0.5);
+  o.translation.depth = SceneDepth::Constant(2.32);
+  o.deconv.noise_sigma = 0.01;
+  const PhotoResult r = DeblurPhoto(blurred, c.log, o);
+  const nlohmann::json& guard = r.report["guard"];
+  ASSERT_EQ(guard["decision"], "partial") << guard.dump();
+  const nlohmann::json& kept = guard["ghost_check"]["kept"];
+  ASSERT_GE(kept.size(), 1u);
+  for (const nlohmann::json& region : kept) {
+    const cv::Rect rect(region["rect"][0], region["rect"][1], region["rect"][2], region["rect"][3]);
+    EXPECT_LT(rect.x + rect.width / 2, blurred.cols / 2) << region.dump();
+    // The middle of a kept region (the weights fade over an eighth of a region at its edges).
+    const cv::Rect middle(rect.x + rect.width * 3 / 8, rect.y + rect.height * 3 / 8, rect.width / 4,
+                          rect.height / 4);
+    EXPECT_LT(cv::norm(r.latent(middle), blurred(middle), cv::NORM_INF), 0.02) << region.dump();
+  }
+  EXPECT_TRUE(r.restored);
+  const cv::Rect right_half(blurred.cols * 3 / 4, 0, blurred.cols / 4, blurred.rows);
+  EXPECT_GT(cv::norm(r.latent(right_half), blurred(right_half), cv::NORM_INF), 0.1);
+}
+
 }  // namespace
 }  // namespace unshake

@@ -67,13 +67,18 @@ def test_srgb_flag_decodes_and_encodes(blurred, kernel_csv):
 
 
 def test_deblur_photo_matches_the_cli(cli, blurred, tmp_path):
-    cli("photo", blurred, *MOTION, "--method", "gauss", "-o", tmp_path / "cli.png")
+    cli("photo", blurred, *MOTION, "--method", "gauss", "-o", tmp_path / "cli.png",
+        "--report", tmp_path / "cli.json")
     log = unshake.read_imu(str(DEMO / "hero6.raw"))
     camera = unshake.read_camera(str(DEMO / "camera.json"))
     assert camera.width == 600 and log.end_s > 0.3
     image = unshake.read_image(str(blurred))
     out, report = unshake.deblur_photo(image, log, camera, 0.2, 0.1, method="gauss")
-    assert report["guard"]["decision"] == "deblurred"
+    # The same guard decision as the CLI's (gauss rings at the kernels' near-zeros, and the
+    # ghost check keeps the input in a region of this photo: "partial").
+    cli_report = json.loads((tmp_path / "cli.json").read_text())
+    assert report["guard"]["decision"] == cli_report["guard"]["decision"]
+    assert report["guard"]["decision"] in ("deblurred", "partial")
     assert report["method"] == "gauss"
     assert psnr_vs_file(tmp_path / "cli.png", out) >= 45
     gray = np.ascontiguousarray(image[:, :, 1])  # H×W in, H×W out

@@ -156,7 +156,8 @@ void AddPhotoCommand(CLI::App& app) {
                 "refine the gyro's kernels from the photo (Hu et al. 2016; report: refinement)");
   cmd->add_flag(
       "--no-guard", args->no_guard,
-      "restore even where the blur is under 1.5 px or the log does not explain the photo");
+      "restore even where the blur is under 1.5 px or the log does not explain the photo, and "
+      "keep every region deblurred");
   cmd->add_flag(
       "--no-faces", args->no_faces,
       "no face-adaptive choice between the full and a gentle restoration (report: faces)");

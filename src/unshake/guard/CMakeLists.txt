@@ -1,2 +1,2 @@
 unshake_add_stage(guard DEPS unshake_util unshake_image unshake_sensor unshake_kernel
-                  unshake_calib)
+                  unshake_restore unshake_calib)

@@ -24,6 +24,7 @@ void GuardOptions::Validate() const {
   for (double s : log.near_shifts_ms)
     Require(std::isfinite(s) && std::fabs(s) < log.far_shift_ms,
             "guard: near shifts must be nearer than the other moments");
+  ghosts.Validate();
 }
 
 double KernelBlurPx(const cv::Mat& kernel) {
@@ -91,6 +92,7 @@ nlohmann::json Describe(const LogConsistency& log) {
                                         ? nlohmann::json(log.best_near_cost)
                                         : nlohmann::json(nullptr)},
           {"median_cost", log.median_cost},
+          {"median_other_moment_cost", log.median_far_cost},
           {"worst_cost", log.worst_cost}};
 }
 
@@ -147,6 +149,24 @@ nlohmann::json DeblurredReport(const KernelField& field, const LogConsistency& l
                       {"blur_category", BlurCategory(blur)}};
   if (options.check_log) j["log_consistency"] = Describe(log);
   return j;
+}
+
+void AddGhostCheck(const GhostCheck& check, const GhostCheckOptions& options,
+                   nlohmann::json& guard) {
+  guard["ghost_check"] = DescribeGhostCheck(check, options);
+  if (!check.measured || check.regions_kept == 0) return;
+  const std::string why =
+      "deblurring left copies of edges a kernel length apart (kernels too short there: a near "
+      "object's parallax, or a wrong kernel)";
+  if (check.AllKept()) {
+    guard["decision"] = "kept-input";
+    guard["reason"] = "in every region " + why + ": the input is the output";
+    return;
+  }
+  guard["decision"] = "partial";
+  guard["reason"] = "in " + std::to_string(check.regions_kept) + " of " +
+                    std::to_string(check.regions.size()) + " regions " + why +
+                    ": those keep the input, blended, and the rest is deblurred";
 }
 
 }  // namespace unshake

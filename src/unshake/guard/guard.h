@@ -1,11 +1,13 @@
 // The guard: never a result worse than the input where the kernels cannot be trusted.
 //
-// Two rules, both decided before restoring (docs/guard.md has the measurements behind each):
+// Three rules, two decided before restoring (docs/guard.md has the measurements behind each):
 //  1. skip: where the predicted blur is below `skip_below_px`, nothing is restored and the
 //     output is the input, pixel for pixel;
 //  2. the log (photo): the log must explain the photo's blur better at the given time than at
 //     other moments, and nearly as well as at offsets tens of milliseconds away
-//     (log_consistency.h); where it does not, the input is kept.
+//     (log_consistency.h); where it does not, the input is kept;
+//  3. ghosts (photo), after restoring: regions where deblurring left copies of edges a kernel
+//     length apart keep the input, blended without seams (ghost_check.h): "partial".
 #pragma once
 
 #include <limits>
@@ -13,6 +15,7 @@
 #include <opencv2/core.hpp>
 #include <string>
 
+#include "unshake/guard/ghost_check.h"
 #include "unshake/guard/log_consistency.h"
 #include "unshake/kernel/kernel_field.h"
 
@@ -26,6 +29,7 @@ struct GuardOptions {
   double skip_max_shift_px = std::numeric_limits<double>::infinity();
   bool check_log = true;  // rule 2
   LogConsistencyOptions log;
+  GhostCheckOptions ghosts;  // rule 3
 
   void Validate() const;
 };
@@ -48,5 +52,9 @@ nlohmann::json SkippedReport(const KernelField& field, const GuardOptions& optio
 nlohmann::json KeptInputReport(const KernelField& field, const LogConsistency& log);
 nlohmann::json DeblurredReport(const KernelField& field, const LogConsistency& log,
                                const GuardOptions& options);
+// Rule 3's verdict on a "deblurred" entry: "partial" where some regions keep the input,
+// "kept-input" where all do, with the check's measures under "ghost_check".
+void AddGhostCheck(const GhostCheck& check, const GhostCheckOptions& options,
+                   nlohmann::json& guard);
 
 }  // namespace unshake

@@ -68,13 +68,14 @@ LogConsistency CheckLogConsistency(const cv::Mat& blurred, const ImuLog& log, co
     }
   }
   if (failure) std::rethrow_exception(failure);
-  std::vector<double> costs = {r.cost_at_given};
+  std::vector<double> costs = {r.cost_at_given}, far_costs;
   for (std::size_t i = 0; i < shifts_ms.size(); ++i) {
     const double cost = shifted[i], shift_ms = shifts_ms[i];
     if (!std::isfinite(cost)) continue;
     costs.push_back(cost);
-    double& best_of_kind =
-        std::fabs(shift_ms) >= options.far_shift_ms ? r.best_far_cost : r.best_near_cost;
+    const bool far = std::fabs(shift_ms) >= options.far_shift_ms;
+    if (far) far_costs.push_back(cost);
+    double& best_of_kind = far ? r.best_far_cost : r.best_near_cost;
     best_of_kind = std::min(best_of_kind, cost);
     if (cost < r.best_cost) r.best_cost = cost, r.best_shift_ms = shift_ms;
     r.worst_cost = std::max(r.worst_cost, cost);
@@ -83,9 +84,15 @@ LogConsistency CheckLogConsistency(const cv::Mat& blurred, const ImuLog& log, co
   std::nth_element(costs.begin(), costs.begin() + costs.size() / 2, costs.end());
   r.median_cost = costs[costs.size() / 2];
   r.measured = true;
+  std::nth_element(far_costs.begin(), far_costs.begin() + far_costs.size() / 2, far_costs.end());
+  r.median_far_cost = far_costs[far_costs.size() / 2];
   const double spread = std::max(0.0, r.median_cost - r.best_far_cost);
   r.far_refused = r.cost_at_given > r.best_far_cost + options.tolerance * spread;
-  r.near_refused = r.cost_at_given > r.best_near_cost + options.near_tolerance * spread;
+  // The near rule's allowance from the other moments alone: where the log is short (a second
+  // or two), the near offsets are most of the costs, their median sits below every other
+  // moment's, and any near offset a hair better would refuse the right log.
+  const double far_spread = std::max(0.0, r.median_far_cost - r.best_far_cost);
+  r.near_refused = r.cost_at_given > r.best_near_cost + options.near_tolerance * far_spread;
   r.consistent = !r.far_refused && !r.near_refused;
   return r;
 }

@@ -29,11 +29,11 @@ struct LogConsistencyOptions {
   // rule before: 2 of 24 and 17 of 139). A right log refused costs a photo its whole gain, and
   // photos outnumber the logs of other moments.
   double tolerance = 0.1;
-  // And the given cost must be at most the best near offset's plus this fraction of the same
-  // distance. bench/log_check_bench --restore 1 (docs/guard.md): of 36 right logs it refuses
-  // none the rule above accepts; of the 7 other moments' logs the rule above accepts it
-  // refuses 2 (-11.97 and -0.95 dB deblurred), and of the right log 10-40 ms late 7, each of
-  // which deblurring made worse (-0.78 to -2.83 dB).
+  // And the given cost must be at most the best near offset's plus this fraction of the other
+  // moments' median distance above their best. bench/log_check_bench --restore 1 (docs/guard.md):
+  // of 36 right logs it refuses none the rule above accepts; of the 7 other moments' logs the rule
+  // above accepts it refuses 2 (-11.97 and -0.95 dB deblurred), and of the right log 10-40 ms late
+  // 7, each of which deblurring made worse (-0.78 to -2.83 dB).
   double near_tolerance = 0.25;
   // The objective scored: 16 patches, where calibration uses 8. bench/log_check_bench
   // (docs/guard.md): right logs refused 2 of 36 with 8, 1 of 36 with 16; other moments' logs
@@ -52,8 +52,9 @@ struct LogConsistency {
   bool consistent = true;
   bool measured = false;  // false where the photo had no patches to score or the log too short
   double cost_at_given = 0, best_cost = 0, best_far_cost = 0, median_cost = 0, worst_cost = 0;
-  double best_near_cost = 0;  // +infinity where the log covers no near offset
-  double best_shift_ms = 0;   // the time offset change (ms) that scored best_cost
+  double best_near_cost = 0;   // +infinity where the log covers no near offset
+  double median_far_cost = 0;  // the median of the other moments' costs alone
+  double best_shift_ms = 0;    // the time offset change (ms) that scored best_cost
   // Which rule refused the given time, when consistent is false: another moment explains the
   // blur better (far), or an offset tens of milliseconds away does (near: a wrong time offset,
   // or another moment's log whose costs only happened to be low).

@@ -463,6 +463,20 @@ Restoration Restore(const cv::Mat& blurred, const KernelField& restore_field,
                  {"strength", low_light.strength}};
   return r;
 }
+
+// Rule 3 (guard/ghost_check.h): the regions where the restoration ghosts keep the input.
+void KeepInputWhereGhosts(const cv::Mat& blurred, const PhotoOptions& options, StageTimer& timer,
+                          PhotoResult& result, nlohmann::json& guard) {
+  timer.Start("ghost_check");
+  const GhostCheck check = CheckGhosts(blurred, result.latent, result.field, options.guard.ghosts);
+  AddGhostCheck(check, options.guard.ghosts, guard);
+  if (check.AllKept()) {
+    result.latent = blurred.clone();
+    result.restored = false;
+  } else if (check.regions_kept > 0) {
+    result.latent = BlendWithInput(blurred, result.latent, check.deblurred_weight);
+  }
+}
 }  // namespace
 
 PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOptions& options) {
@@ -488,14 +502,16 @@ PhotoResult DeblurPhoto(const cv::Mat& blurred, const ImuLog& log, const PhotoOp
     refinement = RefineRestorationField(blurred, motion, options, restore_field, result.warnings);
   }
   bool restore = false;
-  const nlohmann::json guard = DecideGuard(blurred, log, options, result.field, timer, &restore);
+  nlohmann::json guard = DecideGuard(blurred, log, options, result.field, timer, &restore);
   Restoration restoration;
   result.restored = restore;
-  if (restore)
+  if (restore) {
     restoration = Restore(blurred, restore_field, RestorationModelErrorSigma(coarse, options),
                           options, timer, result);
-  else
+    if (options.guard.enabled) KeepInputWhereGhosts(blurred, options, timer, result, guard);
+  } else {
     result.latent = blurred.clone();
+  }
   timer.Stop();
   const DeconvSummary& d = result.deconv;
   result.report = {{"kernels", DescribeKernelField(result.field)},

@@ -150,16 +150,38 @@ class FrameRestorer {
     deconv.noise_sigma =
         deconv.noise_sigma >= 0 ? deconv.noise_sigma : EstimateNoiseSigma(self.frame.linear);
     DeconvResult restored = DeconvolveField(self.frame.linear, field, deconv);
-    self.frame.linear = std::move(restored.latent);
-    ++totals.restored;
     report["method"] = MethodName(restored.summary.method);
     report["noise_sigma"] = deconv.noise_sigma;
     report["guard"] = DeblurredReport(field, {}, options_.guard);
+    KeepInputWhereGhosts(self, field, restored.latent, totals, report["guard"]);
     report["seconds"] = SecondsSince(start);
     return report;
   }
 
  private:
+  // Rule 3 (guard/ghost_check.h): `latent` becomes the frame's output, with the input kept in
+  // the regions where it ghosts; where all do, the stored frame passes through.
+  void KeepInputWhereGhosts(WindowFrame& self, const KernelField& field, cv::Mat& latent,
+                            VideoResult& totals, nlohmann::json& guard) const {
+    const GhostCheckOptions& ghosts = options_.guard.ghosts;
+    const GhostCheck check = options_.guard.enabled
+                                 ? CheckGhosts(self.frame.linear, latent, field, ghosts)
+                                 : GhostCheck{};
+    if (check.measured) AddGhostCheck(check, ghosts, guard);
+    if (check.AllKept()) {
+      self.frame.linear.release();
+      ++totals.skipped;
+      return;
+    }
+    ++totals.restored;
+    if (check.regions_kept > 0) {
+      ++totals.partial;
+      self.frame.linear = BlendWithInput(self.frame.linear, latent, check.deblurred_weight);
+    } else {
+      self.frame.linear = std::move(latent);
+    }
+  }
+
   // The stored frame goes out bit for bit.
   static nlohmann::json PassThrough(WindowFrame& self, VideoResult& totals, Clock::time_point start,
                                     const std::string& reason) {
@@ -235,6 +257,19 @@ FrameTiming TimingFromTable(std::vector<FrameTime> times) {
   };
 }
 
+namespace {
+// The report's "summary": the counts and the speed.
+nlohmann::json Summary(const VideoResult& result, int not_covered) {
+  return {{"frames", result.frames},
+          {"restored", result.restored},
+          {"partial", result.partial},
+          {"skipped", result.skipped},
+          {"not_covered_by_the_log", not_covered},
+          {"seconds", result.seconds},
+          {"frames_per_s", result.frames / std::max(result.seconds, 1e-9)}};
+}
+}  // namespace
+
 VideoResult DeblurVideo(FrameSource& source, const FrameTiming& timing, const ImuLog& log,
                         const VideoOptions& options, FrameSink& sink) {
   options.camera.Validate();
@@ -307,12 +342,7 @@ VideoResult DeblurVideo(FrameSource& source, const FrameTiming& timing, const Im
               " to " + std::to_string(restorer.log_end_ns() * 1e-9) +
               " s) covers none of the frames' exposures (a clock or time-offset mismatch?)");
   result.seconds = SecondsSince(start);
-  result.report["summary"] = {{"frames", result.frames},
-                              {"restored", result.restored},
-                              {"skipped", result.skipped},
-                              {"not_covered_by_the_log", restorer.uncovered()},
-                              {"seconds", result.seconds},
-                              {"frames_per_s", result.frames / std::max(result.seconds, 1e-9)}};
+  result.report["summary"] = Summary(result, restorer.uncovered());
   return result;
 }
 

@@ -40,12 +40,13 @@ struct VideoOptions {
 
   // The restoration the video job uses by default: measured in docs/video.md.
   static DeconvOptions FastVideoDeconv();
-  // The guard for video: the skip rule (docs/guard.md).
+  // The guard for video: the skip rule and the ghost check after restoring (docs/guard.md).
   static GuardOptions VideoGuard();
 };
 
 struct VideoResult {
   int frames = 0, restored = 0, skipped = 0;
+  int partial = 0;  // of the restored, those where some regions kept the input (the guard's rule 3)
   double seconds = 0;
   nlohmann::json report;  // {"frames": [...per frame...], "summary": {...}}
 };

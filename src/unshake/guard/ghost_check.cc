@@ -1,0 +1,194 @@
+#include "unshake/guard/ghost_check.h"
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+
+#include "unshake/guard/guard.h"
+#include "unshake/restore/noise.h"
+#include "unshake/util/errors.h"
+
+namespace unshake {
+
+void GhostCheckOptions::Validate() const {
+  Require(limit > 0 && limit <= 2, "guard: the ghost limit must be in (0, 2]");
+  Require(min_contrast >= 0 && min_contrast < 1e3, "guard: the ghost contrast must be in [0, 1e3)");
+}
+
+cv::Point2d KernelLinePx(const cv::Mat& kernel) {
+  const cv::Moments m = cv::moments(kernel);
+  if (!(m.m00 > 0)) return {0, 0};
+  const double xx = m.mu20 / m.m00, yy = m.mu02 / m.m00, xy = m.mu11 / m.m00;
+  const double largest = (xx + yy) / 2 + std::sqrt((xx - yy) * (xx - yy) / 4 + xy * xy);
+  // The main axis: (λ − yy, xy), or the coordinate axis of the larger variance when xy = 0.
+  cv::Point2d axis = std::fabs(xy) > 1e-12 ? cv::Point2d(largest - yy, xy)
+                     : xx >= yy            ? cv::Point2d(1, 0)
+                                           : cv::Point2d(0, 1);
+  axis /= std::hypot(axis.x, axis.y);
+  constexpr double kSplatVariance = 1.0 / 6;  // as KernelBlurPx
+  return axis * std::sqrt(12 * std::max(0.0, largest - kSplatVariance));
+}
+
+namespace {
+
+constexpr double kShortestLinePx = 4;  // shorter ghosts sit on the edges themselves
+constexpr double kWorkingSizePx = 1024;
+
+// The derivative of `grey` along the unit vector `axis`.
+cv::Mat DerivativeAlong(const cv::Mat& grey, const cv::Point2d& axis) {
+  cv::Mat gx, gy;
+  cv::Sobel(grey, gx, CV_32F, 1, 0, 3);
+  cv::Sobel(grey, gy, CV_32F, 0, 1, 3);
+  return axis.x * gx + axis.y * gy;
+}
+
+// The first corners of half-overlapping regions of `size` over `extent`, the last flush with
+// its end.
+std::vector<int> RegionStarts(int extent, int size) {
+  std::vector<int> starts;
+  for (int s = 0; s + size <= extent; s += size / 2) starts.push_back(s);
+  if (starts.empty() || starts.back() + size < extent) starts.push_back(extent - size);
+  return starts;
+}
+
+cv::Mat WorkingGrey(const cv::Mat& image, double scale) {
+  cv::Mat grey, work;
+  if (image.channels() == 3)
+    cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
+  else
+    grey = image;
+  cv::resize(grey, work, cv::Size(), scale, scale, cv::INTER_AREA);
+  return work;
+}
+
+// The kernel line (full-resolution px) of the field's tile that holds point (x, y).
+cv::Point2d FieldLineAt(const KernelField& field, double x, double y) {
+  const int tx =
+      std::clamp(static_cast<int>(x * field.tiles_x() / field.width()), 0, field.tiles_x() - 1);
+  const int ty =
+      std::clamp(static_cast<int>(y * field.tiles_y() / field.height()), 0, field.tiles_y() - 1);
+  return KernelLinePx(field.kernel(tx, ty));
+}
+
+// Where regions keep the input: 0 there, 1 elsewhere, smoothed over an eighth of a region so
+// that no seam shows, at the photo's size.
+cv::Mat DeblurredWeight(const std::vector<GhostRegion>& regions, double scale, cv::Size work,
+                        int region_px, cv::Size photo) {
+  cv::Mat weight(work, CV_32F, cv::Scalar(1));
+  for (const GhostRegion& r : regions) {
+    if (!r.keeps_input) continue;
+    const cv::Rect w(cvRound(r.rect.x * scale), cvRound(r.rect.y * scale),
+                     cvRound(r.rect.width * scale), cvRound(r.rect.height * scale));
+    weight(w & cv::Rect(cv::Point(), work)).setTo(0);
+  }
+  cv::GaussianBlur(weight, weight, cv::Size(), region_px / 8.0, 0, cv::BORDER_REPLICATE);
+  cv::Mat full;
+  cv::resize(weight, full, photo, 0, 0, cv::INTER_LINEAR);
+  return full;
+}
+
+// The RMS of `grey`'s derivative along `line` over that of white noise of σ `noise` (a Sobel
+// derivative of white noise has σ·sqrt(12)).
+double ContrastOverNoise(const cv::Mat& grey, const cv::Point2d& line, double noise) {
+  const double length = std::hypot(line.x, line.y);
+  if (length <= 0) return 0;
+  const cv::Mat d = DerivativeAlong(grey, line / length);
+  return std::sqrt(d.dot(d) / d.total()) / (std::sqrt(12.0) * std::max(noise, 1e-6));
+}
+
+}  // namespace
+
+double Excess(const GhostRegion& region) {
+  return region.output_correlation - std::max(0.0, region.input_correlation);
+}
+
+double GhostCorrelation(const cv::Mat& grey, const cv::Point2d& line) {
+  const double length = std::hypot(line.x, line.y);
+  if (length < kShortestLinePx) return 0;
+  const cv::Mat d = DerivativeAlong(grey, line / length);
+  double best = -1;
+  for (double s = 0.85; s <= 1.15 + 1e-9; s += 0.05) {
+    const int dx = cvRound(line.x * s), dy = cvRound(line.y * s);
+    const cv::Rect a(std::max(0, -dx), std::max(0, -dy), d.cols - std::abs(dx),
+                     d.rows - std::abs(dy));
+    if (a.width < 8 || a.height < 8) continue;
+    const cv::Mat p = d(a), q = d(a + cv::Point(dx, dy));
+    best = std::max(best, p.dot(q) / std::sqrt(p.dot(p) * q.dot(q) + 1e-30));
+  }
+  return std::max(best, -1.0);
+}
+
+GhostCheck CheckGhosts(const cv::Mat& blurred, const cv::Mat& latent, const KernelField& field,
+                       const GhostCheckOptions& options) {
+  options.Validate();
+  Require(blurred.size() == latent.size() && blurred.type() == latent.type(),
+          "ghost check: the input and the output differ in size or type");
+  GhostCheck check;
+  const double scale = std::min(1.0, kWorkingSizePx / std::max(blurred.cols, blurred.rows));
+  const double blur_px = PredictedBlurPx(field) * scale;
+  const cv::Mat in = WorkingGrey(blurred, scale), out = WorkingGrey(latent, scale);
+  // Regions 2.5 kernel lengths wide, so that a ghost lies inside its edge's region.
+  const int region_px = std::min(
+      {256, std::max(128, 2 * static_cast<int>(std::ceil(1.25 * blur_px))), in.cols, in.rows});
+  if (!options.enabled || blur_px < kShortestLinePx || region_px < 32) return check;
+  for (int y : RegionStarts(in.rows, region_px)) {
+    for (int x : RegionStarts(in.cols, region_px)) {
+      const cv::Rect full = cv::Rect(cvRound(x / scale), cvRound(y / scale),
+                                     cvRound(region_px / scale), cvRound(region_px / scale)) &
+                            cv::Rect(0, 0, blurred.cols, blurred.rows);
+      check.regions.push_back({full, 0, 0, 0, false});
+    }
+  }
+  const double noise = EstimateNoiseSigma(in);
+  const int count = static_cast<int>(check.regions.size());
+#pragma omp parallel for schedule(dynamic)
+  for (int i = 0; i < count; ++i) {
+    GhostRegion& r = check.regions[i];
+    const cv::Point2d line =
+        FieldLineAt(field, r.rect.x + r.rect.width / 2.0, r.rect.y + r.rect.height / 2.0) * scale;
+    const cv::Rect w(cvRound(r.rect.x * scale), cvRound(r.rect.y * scale), region_px, region_px);
+    const cv::Rect inside = w & cv::Rect(cv::Point(), in.size());
+    r.input_correlation = GhostCorrelation(in(inside), line);
+    r.output_correlation = GhostCorrelation(out(inside), line);
+    r.input_contrast = ContrastOverNoise(in(inside), line, noise);
+    r.keeps_input = r.input_contrast >= options.min_contrast && Excess(r) > options.limit;
+  }
+  for (const GhostRegion& r : check.regions) check.regions_kept += r.keeps_input;
+  check.measured = true;
+  if (check.regions_kept > 0)
+    check.deblurred_weight =
+        DeblurredWeight(check.regions, scale, in.size(), region_px, blurred.size());
+  return check;
+}
+
+cv::Mat BlendWithInput(const cv::Mat& blurred, const cv::Mat& latent, const cv::Mat& weight) {
+  Require(weight.size() == blurred.size() && weight.type() == CV_32F,
+          "ghost check: the weights differ from the photo in size");
+  cv::Mat w, blended;
+  cv::Mat channels[] = {weight, weight, weight};
+  cv::merge(channels, blurred.channels(), w);
+  blended = latent.mul(w) + blurred.mul(cv::Scalar::all(1) - w);
+  return blended;
+}
+
+nlohmann::json DescribeGhostCheck(const GhostCheck& check, const GhostCheckOptions& options) {
+  if (!check.measured) return {{"measured", false}};
+  double largest = -2;
+  nlohmann::json kept = nlohmann::json::array();
+  for (const GhostRegion& r : check.regions) {
+    largest = std::max(largest, Excess(r));
+    if (r.keeps_input)
+      kept.push_back({{"rect", {r.rect.x, r.rect.y, r.rect.width, r.rect.height}},
+                      {"input_correlation", r.input_correlation},
+                      {"output_correlation", r.output_correlation},
+                      {"input_contrast", r.input_contrast}});
+  }
+  return {{"measured", true},
+          {"limit", options.limit},
+          {"regions", check.regions.size()},
+          {"regions_kept", check.regions_kept},
+          {"largest_excess", largest},
+          {"kept", kept}};
+}
+
+}  // namespace unshake
