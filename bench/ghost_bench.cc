@@ -9,7 +9,7 @@
 // no truth, so no gains).
 //
 //   build/bench/ghost_bench [--photos 01,02,...] [--exposure 0.08] [--noise 0.003] [--swing 0.4]
-//                           [--near-depth 0.5] [--shield]
+//                           [--near-depth 0.5] [--only 05] [--shield]
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdio>
@@ -33,6 +33,7 @@ struct Flags {
   std::vector<std::string> photos = {"01", "02", "03", "04", "05", "06",
                                      "07", "08", "09", "10", "11", "12"};
   double near_depth_m = 0.5, far_depth_m = 3.0, exposure_s = 0.08, swing_m = 0.4, noise = 0.003;
+  std::string only;  // run this photo of --photos alone, with its window in the list
 };
 
 Flags Parse(int argc, char** argv) {
@@ -54,6 +55,8 @@ Flags Parse(int argc, char** argv) {
       f.exposure_s = std::stod(v);
     } else if (a == "--noise") {
       f.noise = std::stod(v);
+    } else if (a == "--only") {
+      f.only = v;
     } else if (a == "--swing") {
       f.swing_m = std::stod(v);
     } else {
@@ -82,9 +85,10 @@ std::vector<Row> Regions(const std::string& run, bool right, const cv::Mat& blur
     const cv::Rect r = g.rect;
     const double gain =
         sharp.empty() ? NAN : Psnr(sharp(r), latent(r)) - Psnr(sharp(r), blurred(r));
-    std::printf("  %s [%d,%d,%d,%d] input %.3f output %.3f excess %.3f contrast %.1f gain %.2f\n",
-                run.c_str(), r.x, r.y, r.width, r.height, g.input_correlation, g.output_correlation,
-                Excess(g), g.input_contrast, gain);
+    std::printf(
+        "  %s [%d,%d,%d,%d] input %.3f output %.3f excess %.3f contrast %.1f -> %.1f gain %.2f\n",
+        run.c_str(), r.x, r.y, r.width, r.height, g.input_correlation, g.output_correlation,
+        Excess(g), g.input_contrast, g.output_contrast, gain);
     rows.push_back({right, g, gain});
   }
   return rows;
@@ -101,7 +105,7 @@ void Sweep(const std::vector<Row>& rows) {
         double change = 0;
         for (const Row& r : rows) {
           if (r.right != right) continue;
-          const bool keep = r.region.input_contrast >= min_contrast && Excess(r.region) > limit;
+          const bool keep = r.region.output_contrast >= min_contrast && Excess(r.region) > limit;
           ++all, kept += keep, losing += r.gain_db < 0, losing_kept += keep && r.gain_db < 0;
           if (keep) change -= r.gain_db;
         }
@@ -138,6 +142,7 @@ void Synthetic(const Flags& f) {
   std::vector<Row> all;
   double plain_sum = 0, guarded_sum = 0;
   for (std::size_t k = 0; k < f.photos.size(); ++k) {
+    if (!f.only.empty() && f.photos[k] != f.only) continue;
     const cv::Mat sharp =
         ReadImage(std::string(UNSHAKE_DATA_DIR) + "/kodak24/kodim" + f.photos[k] + ".png");
     PhotoOptions o;

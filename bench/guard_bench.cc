@@ -118,9 +118,10 @@ int Main(int argc, char** argv) {
                     ghosts["largest_excess"].get<double>());
       if (ghosts.is_object() && ghosts["measured"].get<bool>())
         for (const auto& k : ghosts["kept"])
-          std::printf("      kept %s: input %.3f, output %.3f, contrast %.1f\n",
+          std::printf("      kept %s: input %.3f, output %.3f, contrast %.1f -> %.1f\n",
                       k["rect"].dump().c_str(), k["input_correlation"].get<double>(),
-                      k["output_correlation"].get<double>(), k["input_contrast"].get<double>());
+                      k["output_correlation"].get<double>(), k["input_contrast"].get<double>(),
+                      k["output_contrast"].get<double>());
       if (guarded.report["guard"].contains("log_consistency") &&
           guarded.report["guard"]["log_consistency"]["measured"].get<bool>()) {
         const auto& l = guarded.report["guard"]["log_consistency"];

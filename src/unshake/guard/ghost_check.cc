@@ -61,6 +61,17 @@ cv::Mat WorkingGrey(const cv::Mat& image, double scale) {
   return work;
 }
 
+// The longest KernelBlurPx over at most 8×8 of the field's tiles, evenly spread: only the
+// regions' size follows from it, and every kernel of a fine field costs 0.2 s at 2 MP.
+double SampledBlurPx(const KernelField& field) {
+  const int step_x = std::max(1, field.tiles_x() / 8), step_y = std::max(1, field.tiles_y() / 8);
+  double blur = 0;
+  for (int ty = step_y / 2; ty < field.tiles_y(); ty += step_y)
+    for (int tx = step_x / 2; tx < field.tiles_x(); tx += step_x)
+      blur = std::max(blur, KernelBlurPx(field.kernel(tx, ty)));
+  return blur;
+}
+
 // The kernel line (full-resolution px) of the field's tile that holds point (x, y).
 cv::Point2d FieldLineAt(const KernelField& field, double x, double y) {
   const int tx =
@@ -71,28 +82,45 @@ cv::Point2d FieldLineAt(const KernelField& field, double x, double y) {
 }
 
 // Where regions keep the input: 0 there, 1 elsewhere, smoothed over an eighth of a region so
-// that no seam shows, at the photo's size.
-cv::Mat DeblurredWeight(const std::vector<GhostRegion>& regions, double scale, cv::Size work,
-                        int region_px, cv::Size photo) {
-  cv::Mat weight(work, CV_32F, cv::Scalar(1));
+// that no seam shows, at the photo's size. Drawn on cells of a sixteenth of a region (the
+// smoothing makes finer pointless) and scaled up: a full-size blur of that width cost 0.3 s
+// at 2 MP.
+cv::Mat DeblurredWeight(const std::vector<GhostRegion>& regions, cv::Size photo,
+                        int region_photo_px) {
+  const double cell = std::max(1.0, region_photo_px / 16.0);
+  const cv::Size cells(static_cast<int>(std::ceil(photo.width / cell)),
+                       static_cast<int>(std::ceil(photo.height / cell)));
+  cv::Mat weight(cells, CV_32F, cv::Scalar(1));
   for (const GhostRegion& r : regions) {
     if (!r.keeps_input) continue;
-    const cv::Rect w(cvRound(r.rect.x * scale), cvRound(r.rect.y * scale),
-                     cvRound(r.rect.width * scale), cvRound(r.rect.height * scale));
-    weight(w & cv::Rect(cv::Point(), work)).setTo(0);
+    const cv::Rect c(cvRound(r.rect.x / cell), cvRound(r.rect.y / cell),
+                     cvRound(r.rect.width / cell), cvRound(r.rect.height / cell));
+    weight(c & cv::Rect(cv::Point(), cells)).setTo(0);
   }
-  cv::GaussianBlur(weight, weight, cv::Size(), region_px / 8.0, 0, cv::BORDER_REPLICATE);
+  cv::GaussianBlur(weight, weight, cv::Size(), 2.0, 0, cv::BORDER_REPLICATE);
   cv::Mat full;
   cv::resize(weight, full, photo, 0, 0, cv::INTER_LINEAR);
   return full;
 }
 
-// The RMS of `grey`'s derivative along `line` over that of white noise of σ `noise` (a Sobel
-// derivative of white noise has σ·sqrt(12)).
-double ContrastOverNoise(const cv::Mat& grey, const cv::Point2d& line, double noise) {
-  const double length = std::hypot(line.x, line.y);
-  if (length <= 0) return 0;
-  const cv::Mat d = DerivativeAlong(grey, line / length);
+// The largest normalized correlation of the derivative `d` with itself displaced by 0.85–1.15
+// × `line`.
+double LagCorrelation(const cv::Mat& d, const cv::Point2d& line) {
+  double best = -1;
+  for (double s = 0.85; s <= 1.15 + 1e-9; s += 0.05) {
+    const int dx = cvRound(line.x * s), dy = cvRound(line.y * s);
+    const cv::Rect a(std::max(0, -dx), std::max(0, -dy), d.cols - std::abs(dx),
+                     d.rows - std::abs(dy));
+    if (a.width < 8 || a.height < 8) continue;
+    const cv::Mat p = d(a), q = d(a + cv::Point(dx, dy));
+    best = std::max(best, p.dot(q) / std::sqrt(p.dot(p) * q.dot(q) + 1e-30));
+  }
+  return best;
+}
+
+// The RMS of the derivative `d` over that of white noise of σ `noise` (a Sobel derivative of
+// white noise has σ·sqrt(12)).
+double ContrastOverNoise(const cv::Mat& d, double noise) {
   return std::sqrt(d.dot(d) / d.total()) / (std::sqrt(12.0) * std::max(noise, 1e-6));
 }
 
@@ -105,17 +133,7 @@ double Excess(const GhostRegion& region) {
 double GhostCorrelation(const cv::Mat& grey, const cv::Point2d& line) {
   const double length = std::hypot(line.x, line.y);
   if (length < kShortestLinePx) return 0;
-  const cv::Mat d = DerivativeAlong(grey, line / length);
-  double best = -1;
-  for (double s = 0.85; s <= 1.15 + 1e-9; s += 0.05) {
-    const int dx = cvRound(line.x * s), dy = cvRound(line.y * s);
-    const cv::Rect a(std::max(0, -dx), std::max(0, -dy), d.cols - std::abs(dx),
-                     d.rows - std::abs(dy));
-    if (a.width < 8 || a.height < 8) continue;
-    const cv::Mat p = d(a), q = d(a + cv::Point(dx, dy));
-    best = std::max(best, p.dot(q) / std::sqrt(p.dot(p) * q.dot(q) + 1e-30));
-  }
-  return std::max(best, -1.0);
+  return LagCorrelation(DerivativeAlong(grey, line / length), line);
 }
 
 GhostCheck CheckGhosts(const cv::Mat& blurred, const cv::Mat& latent, const KernelField& field,
@@ -125,7 +143,7 @@ GhostCheck CheckGhosts(const cv::Mat& blurred, const cv::Mat& latent, const Kern
           "ghost check: the input and the output differ in size or type");
   GhostCheck check;
   const double scale = std::min(1.0, kWorkingSizePx / std::max(blurred.cols, blurred.rows));
-  const double blur_px = PredictedBlurPx(field) * scale;
+  const double blur_px = SampledBlurPx(field) * scale;
   const cv::Mat in = WorkingGrey(blurred, scale), out = WorkingGrey(latent, scale);
   // Regions 2.5 kernel lengths wide, so that a ghost lies inside its edge's region.
   const int region_px = std::min(
@@ -136,7 +154,7 @@ GhostCheck CheckGhosts(const cv::Mat& blurred, const cv::Mat& latent, const Kern
       const cv::Rect full = cv::Rect(cvRound(x / scale), cvRound(y / scale),
                                      cvRound(region_px / scale), cvRound(region_px / scale)) &
                             cv::Rect(0, 0, blurred.cols, blurred.rows);
-      check.regions.push_back({full, 0, 0, 0, false});
+      check.regions.push_back({full, 0, 0, 0, 0, false});
     }
   }
   const double noise = EstimateNoiseSigma(in);
@@ -148,16 +166,21 @@ GhostCheck CheckGhosts(const cv::Mat& blurred, const cv::Mat& latent, const Kern
         FieldLineAt(field, r.rect.x + r.rect.width / 2.0, r.rect.y + r.rect.height / 2.0) * scale;
     const cv::Rect w(cvRound(r.rect.x * scale), cvRound(r.rect.y * scale), region_px, region_px);
     const cv::Rect inside = w & cv::Rect(cv::Point(), in.size());
-    r.input_correlation = GhostCorrelation(in(inside), line);
-    r.output_correlation = GhostCorrelation(out(inside), line);
-    r.input_contrast = ContrastOverNoise(in(inside), line, noise);
-    r.keeps_input = r.input_contrast >= options.min_contrast && Excess(r) > options.limit;
+    const double length = std::hypot(line.x, line.y);
+    if (length < kShortestLinePx) continue;  // this region's kernel is too short for ghosts
+    const cv::Mat d_in = DerivativeAlong(in(inside), line / length);
+    const cv::Mat d_out = DerivativeAlong(out(inside), line / length);
+    r.input_correlation = LagCorrelation(d_in, line);
+    r.output_correlation = LagCorrelation(d_out, line);
+    r.input_contrast = ContrastOverNoise(d_in, noise);
+    r.output_contrast = ContrastOverNoise(d_out, noise);
+    r.keeps_input = r.output_contrast >= options.min_contrast && Excess(r) > options.limit;
   }
   for (const GhostRegion& r : check.regions) check.regions_kept += r.keeps_input;
   check.measured = true;
   if (check.regions_kept > 0)
     check.deblurred_weight =
-        DeblurredWeight(check.regions, scale, in.size(), region_px, blurred.size());
+        DeblurredWeight(check.regions, blurred.size(), cvRound(region_px / scale));
   return check;
 }
 
@@ -181,7 +204,8 @@ nlohmann::json DescribeGhostCheck(const GhostCheck& check, const GhostCheckOptio
       kept.push_back({{"rect", {r.rect.x, r.rect.y, r.rect.width, r.rect.height}},
                       {"input_correlation", r.input_correlation},
                       {"output_correlation", r.output_correlation},
-                      {"input_contrast", r.input_contrast}});
+                      {"input_contrast", r.input_contrast},
+                      {"output_contrast", r.output_contrast}});
   }
   return {{"measured", true},
           {"limit", options.limit},

@@ -1,11 +1,11 @@
-// The guard's check after restoring (rule 3, photo): where the kernels are too short for what
-// blurred a region (a near object whose parallax they miss, docs/photo.md), deblurring leaves
-// copies of the region's edges a kernel length apart: ghosts. Per region, the derivative along
-// the kernel's line is correlated with itself displaced by about one kernel length, in the
-// output and in the input. Where the input has edges and the output's correlation exceeds the
+// The guard's check after restoring (rule 3, photo and video). Where the kernels are too short
+// for what blurred a region (a near object whose parallax they miss, docs/photo.md), deblurring
+// leaves copies of the region's edges a kernel length apart: ghosts. Per region, the derivative
+// along the kernel's line is correlated with itself displaced by about one kernel length, in
+// the output and in the input. Where the output has edges and its correlation exceeds the
 // input's (or 0, where the input's is negative: edges of opposite sign a kernel apart) by more
-// than `limit`, the region keeps the input; the weights are blended without seams. docs/guard.md
-// has the measurements that set the limit.
+// than `limit`, the region keeps the input; the weights are blended without seams.
+// docs/guard.md has the measurements that set the limits.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -19,9 +19,9 @@ namespace unshake {
 struct GhostCheckOptions {
   bool enabled = true;
   double limit = 0.3;  // Excess above which a region keeps the input
-  // Only regions whose input has edges: its derivative's RMS at least this times the noise's.
-  // In a flat region the output's structure is the noise the deconvolution amplifies at the
-  // kernel's near-zeros, periodic a kernel length apart too.
+  // Only regions whose output has edges: its derivative's RMS at least this times the input
+  // noise's. Where it has less, the copies are of noise (left by the deconvolution at the
+  // kernel's near-zeros, periodic a kernel length apart too), not of edges.
   double min_contrast = 2;
   void Validate() const;
 };
@@ -30,7 +30,8 @@ struct GhostRegion {
   cv::Rect rect;             // in the photo's pixels
   double input_correlation;  // the input's derivative against itself a kernel length along
   double output_correlation;
-  double input_contrast;  // the input's derivative along the line, RMS over the noise's
+  double input_contrast;   // the input's derivative along the line, RMS over the noise's
+  double output_contrast;  // the output's, over the same
   bool keeps_input;
 };
 
