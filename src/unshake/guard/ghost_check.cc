@@ -184,14 +184,25 @@ GhostCheck CheckGhosts(const cv::Mat& blurred, const cv::Mat& latent, const Kern
   return check;
 }
 
-cv::Mat BlendWithInput(const cv::Mat& blurred, const cv::Mat& latent, const cv::Mat& weight) {
-  Require(weight.size() == blurred.size() && weight.type() == CV_32F,
-          "ghost check: the weights differ from the photo in size");
-  cv::Mat w, blended;
-  cv::Mat channels[] = {weight, weight, weight};
-  cv::merge(channels, blurred.channels(), w);
-  blended = latent.mul(w) + blurred.mul(cv::Scalar::all(1) - w);
-  return blended;
+void BlendWithInput(const cv::Mat& blurred, const cv::Mat& weight, cv::Mat& latent) {
+  Require(weight.size() == blurred.size() && weight.type() == CV_32F &&
+              latent.size() == blurred.size() && latent.type() == blurred.type() &&
+              blurred.depth() == CV_32F,
+          "ghost check: the weights, the input and the output differ in size or type");
+  const int channels = blurred.channels();
+  // In place, row by row: a photo near the memory limit has no room for temporaries.
+#pragma omp parallel for schedule(static)
+  for (int y = 0; y < blurred.rows; ++y) {
+    const float* w = weight.ptr<float>(y);
+    const float* in = blurred.ptr<float>(y);
+    float* out = latent.ptr<float>(y);
+    for (int x = 0; x < blurred.cols; ++x) {
+      for (int c = 0; c < channels; ++c) {
+        const int i = x * channels + c;
+        out[i] = w[x] * out[i] + (1 - w[x]) * in[i];
+      }
+    }
+  }
 }
 
 nlohmann::json DescribeGhostCheck(const GhostCheck& check, const GhostCheckOptions& options) {

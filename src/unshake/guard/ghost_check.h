@@ -59,8 +59,8 @@ double GhostCorrelation(const cv::Mat& grey, const cv::Point2d& line);
 GhostCheck CheckGhosts(const cv::Mat& blurred, const cv::Mat& latent, const KernelField& field,
                        const GhostCheckOptions& options);
 
-// weight·latent + (1 − weight)·blurred.
-cv::Mat BlendWithInput(const cv::Mat& blurred, const cv::Mat& latent, const cv::Mat& weight);
+// `latent` becomes weight·latent + (1 − weight)·blurred, in place (CV_32F, any channels).
+void BlendWithInput(const cv::Mat& blurred, const cv::Mat& weight, cv::Mat& latent);
 
 // The report's "ghost_check" entry.
 nlohmann::json DescribeGhostCheck(const GhostCheck& check, const GhostCheckOptions& options);

@@ -87,7 +87,8 @@ TEST(GhostCheck, TooShortAKernelKeepsTheInputWhereTheRightOneDeblurs) {
     cv::minMaxLoc(check.deblurred_weight, &lowest, &highest);
     EXPECT_GE(lowest, 0);
     EXPECT_LE(highest, 1 + 1e-6);
-    const cv::Mat blended = BlendWithInput(blurred, latent, check.deblurred_weight);
+    cv::Mat blended = latent.clone();
+    BlendWithInput(blurred, check.deblurred_weight, blended);
     EXPECT_GT(cv::PSNR(sharp, blended, 1.0), cv::PSNR(sharp, latent, 1.0) + 0.1);
   }
 }

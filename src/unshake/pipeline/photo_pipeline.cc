@@ -474,7 +474,7 @@ void KeepInputWhereGhosts(const cv::Mat& blurred, const PhotoOptions& options, S
     result.latent = blurred.clone();
     result.restored = false;
   } else if (check.regions_kept > 0) {
-    result.latent = BlendWithInput(blurred, result.latent, check.deblurred_weight);
+    BlendWithInput(blurred, check.deblurred_weight, result.latent);
   }
 }
 }  // namespace

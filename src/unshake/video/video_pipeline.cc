@@ -176,10 +176,9 @@ class FrameRestorer {
     ++totals.restored;
     if (check.regions_kept > 0) {
       ++totals.partial;
-      self.frame.linear = BlendWithInput(self.frame.linear, latent, check.deblurred_weight);
-    } else {
-      self.frame.linear = std::move(latent);
+      BlendWithInput(self.frame.linear, check.deblurred_weight, latent);
     }
+    self.frame.linear = std::move(latent);
   }
 
   // The stored frame goes out bit for bit.
