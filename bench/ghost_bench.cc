@@ -11,6 +11,7 @@
 //   build/bench/ghost_bench [--photos 01,02,...] [--exposure 0.08] [--noise 0.003] [--swing 0.4]
 //                           [--near-depth 0.5] [--only 05] [--shield]
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -18,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "parallax_scenes.h"
 #include "unshake/guard/ghost_check.h"
 #include "unshake/image/image_io.h"
 #include "unshake/image/metrics.h"
@@ -117,23 +119,12 @@ void Sweep(const std::vector<Row>& rows) {
   }
 }
 
-// The DeepGyro Shield tablet's frame 3 as docs/photo.md restores it (calibration.txt's numbers).
+// The DeepGyro Shield tablet's frame 3 as docs/photo.md restores it.
 void Shield() {
-  const std::string d = std::string(UNSHAKE_DATA_DIR) + "/deepgyro/raw_shield_tablet";
-  const cv::Mat blurred = ReadImage(d + "/images/0003.jpg");
-  PhotoOptions o;
-  Camera& c = o.camera;
-  c.width = 1920, c.height = 1080, c.fx = c.fy = 1558.6899, c.cx = 939.6533, c.cy = 518.4131;
-  c.readout_ns = SecondsToNs(0.0244944), c.time_offset_ns = SecondsToNs(0.017552017);
-  c.cam_from_imu << 0, -1, 0, -1, 0, 0, 0, 0, -1;
-  o.exposure = Exposure{SecondsToNs(767.767659), SecondsToNs(0.02), c.readout_ns};
-  o.translation.source = TranslationOptions::Source::kRotationCentre;
-  o.translation.rotation_centre_cam_m = Eigen::Vector3d(0, 0, -0.5);
-  o.translation.depth = SceneDepth::Constant(2.32);
-  o.deconv.noise_sigma = 0.01;
+  const cv::Mat blurred = ReadShieldFrame3();
+  PhotoOptions o = ShieldFrame3Options();
   o.guard.ghosts.enabled = false;
-  Regions("shield frame 3", false, blurred, DeblurPhoto(blurred, ReadImuLog(d + "/imu/imu.txt"), o),
-          {});
+  Regions("shield frame 3", false, blurred, DeblurPhoto(blurred, ReadShieldLog(), o), {});
 }
 
 void Synthetic(const Flags& f) {
@@ -141,27 +132,18 @@ void Synthetic(const Flags& f) {
   const double t0 = log.gyro_rad_s().t_ns.front() * 1e-9;
   std::vector<Row> all;
   double plain_sum = 0, guarded_sum = 0;
+  int photos = 0;
   for (std::size_t k = 0; k < f.photos.size(); ++k) {
     if (!f.only.empty() && f.photos[k] != f.only) continue;
     const cv::Mat sharp =
         ReadImage(std::string(UNSHAKE_DATA_DIR) + "/kodak24/kodim" + f.photos[k] + ".png");
-    PhotoOptions o;
-    Camera& camera = o.camera;
-    camera.width = sharp.cols, camera.height = sharp.rows, camera.fx = camera.fy = 600;
-    camera.cx = (sharp.cols - 1) / 2.0, camera.cy = (sharp.rows - 1) / 2.0;
-    camera.readout_ns = SecondsToNs(0.02);
-    const double at = 20 + std::fmod(23.7 * k, 150.0);
-    o.exposure = Exposure{SecondsToNs(t0 + at), SecondsToNs(f.exposure_s), camera.readout_ns};
-    o.translation.source = TranslationOptions::Source::kRotationCentre;
-    o.translation.rotation_centre_cam_m = Eigen::Vector3d(0, 0, -f.swing_m);
-    o.translation.depth =
-        SceneDepth::Grid(4, 1, {f.near_depth_m, f.far_depth_m, f.far_depth_m, f.far_depth_m});
-    o.guard.check_log = false;  // the log is right; the kernels' depths are the question
+    const PhotoOptions o =
+        NearQuarterOptions(sharp, k, t0, f.exposure_s, f.swing_m, f.near_depth_m, f.far_depth_m);
     SimulateOptions so;
     so.noise_sigma = f.noise;
     so.seed = k;
     const cv::Mat blurred =
-        QuantizeLikeFile(SimulateBlur(sharp, PhotoMotion(log, o), camera, o.exposure, so));
+        QuantizeLikeFile(SimulateBlur(sharp, PhotoMotion(log, o), o.camera, o.exposure, so));
     PhotoOptions one_depth = o;
     one_depth.translation.depth = SceneDepth::Constant(f.far_depth_m);
     for (const auto& [right, options] : {std::pair{true, o}, std::pair{false, one_depth}}) {
@@ -175,13 +157,13 @@ void Synthetic(const Flags& f) {
       const std::string run = "kodim" + f.photos[k] + (right ? " right" : " one depth");
       std::printf("%s: plain %+.2f dB, guarded %+.2f dB (%s)\n", run.c_str(), p, g,
                   guarded.report["guard"]["decision"].get<std::string>().c_str());
-      if (!right) plain_sum += p, guarded_sum += g;
+      if (!right) plain_sum += p, guarded_sum += g, ++photos;
       const std::vector<Row> rows = Regions(run, right, blurred, plain, sharp);
       all.insert(all.end(), rows.begin(), rows.end());
     }
   }
-  std::printf("one depth, mean over %zu photos: plain %+.2f dB, guarded %+.2f dB\n",
-              f.photos.size(), plain_sum / f.photos.size(), guarded_sum / f.photos.size());
+  std::printf("one depth, mean over %d photos: plain %+.2f dB, guarded %+.2f dB\n", photos,
+              plain_sum / std::max(1, photos), guarded_sum / std::max(1, photos));
   Sweep(all);
 }
 

@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "parallax_scenes.h"
 #include "unshake/calib/blur_objective.h"
 #include "unshake/image/image_io.h"
 #include "unshake/image/metrics.h"
@@ -179,20 +180,11 @@ void Summary(const std::vector<Region>& regions) {
   }
 }
 
-// The DeepGyro Shield tablet's frame 3 as docs/photo.md restores it (calibration.txt's numbers).
+// The DeepGyro Shield tablet's frame 3 (its kernel field; nothing is restored).
 void Shield() {
-  const std::string d = std::string(UNSHAKE_DATA_DIR) + "/deepgyro/raw_shield_tablet";
-  const cv::Mat blurred = ReadImage(d + "/images/0003.jpg");
-  PhotoOptions o;
-  Camera& c = o.camera;
-  c.width = 1920, c.height = 1080, c.fx = c.fy = 1558.6899, c.cx = 939.6533, c.cy = 518.4131;
-  c.readout_ns = SecondsToNs(0.0244944), c.time_offset_ns = SecondsToNs(0.017552017);
-  c.cam_from_imu << 0, -1, 0, -1, 0, 0, 0, 0, -1;
-  o.exposure = Exposure{SecondsToNs(767.767659), SecondsToNs(0.02), c.readout_ns};
-  o.translation.source = TranslationOptions::Source::kRotationCentre;
-  o.translation.rotation_centre_cam_m = Eigen::Vector3d(0, 0, -0.5);
-  o.translation.depth = SceneDepth::Constant(2.32);
-  Regions("shield frame 3", blurred, PhotoKernelField(ReadImuLog(d + "/imu/imu.txt"), o), {}, {});
+  const cv::Mat blurred = ReadShieldFrame3();
+  Regions("shield frame 3", blurred, PhotoKernelField(ReadShieldLog(), ShieldFrame3Options()), {},
+          {});
 }
 
 void Synthetic(const Flags& f) {
@@ -202,23 +194,13 @@ void Synthetic(const Flags& f) {
   for (std::size_t k = 0; k < f.photos.size(); ++k) {
     const cv::Mat sharp =
         ReadImage(std::string(UNSHAKE_DATA_DIR) + "/kodak24/kodim" + f.photos[k] + ".png");
-    PhotoOptions o;
-    Camera& camera = o.camera;
-    camera.width = sharp.cols, camera.height = sharp.rows, camera.fx = camera.fy = 600;
-    camera.cx = (sharp.cols - 1) / 2.0, camera.cy = (sharp.rows - 1) / 2.0;
-    camera.readout_ns = SecondsToNs(0.02);
-    const double at = 20 + std::fmod(23.7 * k, 150.0);
-    o.exposure = Exposure{SecondsToNs(t0 + at), SecondsToNs(f.exposure_s), camera.readout_ns};
-    o.translation.source = TranslationOptions::Source::kRotationCentre;
-    o.translation.rotation_centre_cam_m = Eigen::Vector3d(0, 0, -f.swing_m);
-    o.translation.depth =
-        SceneDepth::Grid(4, 1, {f.near_depth_m, f.far_depth_m, f.far_depth_m, f.far_depth_m});
-    o.guard.check_log = false;  // the log is right; the kernels' depths are the question
+    const PhotoOptions o =
+        NearQuarterOptions(sharp, k, t0, f.exposure_s, f.swing_m, f.near_depth_m, f.far_depth_m);
     SimulateOptions so;
     so.noise_sigma = 0.003;
     so.seed = k;
     const cv::Mat blurred =
-        QuantizeLikeFile(SimulateBlur(sharp, PhotoMotion(log, o), camera, o.exposure, so));
+        QuantizeLikeFile(SimulateBlur(sharp, PhotoMotion(log, o), o.camera, o.exposure, so));
     PhotoOptions one_depth = o;
     one_depth.translation.depth = SceneDepth::Constant(f.far_depth_m);
     for (const auto& [run, options] : {std::pair{"right", o}, std::pair{"one depth", one_depth}}) {

@@ -15,20 +15,6 @@ void GhostCheckOptions::Validate() const {
   Require(min_contrast >= 0 && min_contrast < 1e3, "guard: the ghost contrast must be in [0, 1e3)");
 }
 
-cv::Point2d KernelLinePx(const cv::Mat& kernel) {
-  const cv::Moments m = cv::moments(kernel);
-  if (!(m.m00 > 0)) return {0, 0};
-  const double xx = m.mu20 / m.m00, yy = m.mu02 / m.m00, xy = m.mu11 / m.m00;
-  const double largest = (xx + yy) / 2 + std::sqrt((xx - yy) * (xx - yy) / 4 + xy * xy);
-  // The main axis: (λ − yy, xy), or the coordinate axis of the larger variance when xy = 0.
-  cv::Point2d axis = std::fabs(xy) > 1e-12 ? cv::Point2d(largest - yy, xy)
-                     : xx >= yy            ? cv::Point2d(1, 0)
-                                           : cv::Point2d(0, 1);
-  axis /= std::hypot(axis.x, axis.y);
-  constexpr double kSplatVariance = 1.0 / 6;  // as KernelBlurPx
-  return axis * std::sqrt(12 * std::max(0.0, largest - kSplatVariance));
-}
-
 namespace {
 
 constexpr double kShortestLinePx = 4;  // shorter ghosts sit on the edges themselves
@@ -142,19 +128,21 @@ GhostCheck CheckGhosts(const cv::Mat& blurred, const cv::Mat& latent, const Kern
   Require(blurred.size() == latent.size() && blurred.type() == latent.type(),
           "ghost check: the input and the output differ in size or type");
   GhostCheck check;
+  if (!options.enabled) return check;
   const double scale = std::min(1.0, kWorkingSizePx / std::max(blurred.cols, blurred.rows));
   const double blur_px = SampledBlurPx(field) * scale;
   const cv::Mat in = WorkingGrey(blurred, scale), out = WorkingGrey(latent, scale);
   // Regions 2.5 kernel lengths wide, so that a ghost lies inside its edge's region.
   const int region_px = std::min(
       {256, std::max(128, 2 * static_cast<int>(std::ceil(1.25 * blur_px))), in.cols, in.rows});
-  if (!options.enabled || blur_px < kShortestLinePx || region_px < 32) return check;
+  if (blur_px < kShortestLinePx || region_px < 32) return check;
   for (int y : RegionStarts(in.rows, region_px)) {
     for (int x : RegionStarts(in.cols, region_px)) {
-      const cv::Rect full = cv::Rect(cvRound(x / scale), cvRound(y / scale),
-                                     cvRound(region_px / scale), cvRound(region_px / scale)) &
-                            cv::Rect(0, 0, blurred.cols, blurred.rows);
-      check.regions.push_back({full, 0, 0, 0, 0, false});
+      GhostRegion r;
+      r.rect = cv::Rect(cvRound(x / scale), cvRound(y / scale), cvRound(region_px / scale),
+                        cvRound(region_px / scale)) &
+               cv::Rect(0, 0, blurred.cols, blurred.rows);
+      check.regions.push_back(r);
     }
   }
   const double noise = EstimateNoiseSigma(in);

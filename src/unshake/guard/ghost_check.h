@@ -27,12 +27,12 @@ struct GhostCheckOptions {
 };
 
 struct GhostRegion {
-  cv::Rect rect;             // in the photo's pixels
-  double input_correlation;  // the input's derivative against itself a kernel length along
-  double output_correlation;
-  double input_contrast;   // the input's derivative along the line, RMS over the noise's
-  double output_contrast;  // the output's, over the same
-  bool keeps_input;
+  cv::Rect rect;                 // in the photo's pixels
+  double input_correlation = 0;  // the input's derivative against itself a kernel length along
+  double output_correlation = 0;
+  double input_contrast = 0;   // the input's derivative along the line, RMS over the noise's
+  double output_contrast = 0;  // the output's, over the same
+  bool keeps_input = false;
 };
 
 // The output's correlation less the input's, or less 0 where the input's is negative.
@@ -46,10 +46,6 @@ struct GhostCheck {
 
   bool AllKept() const { return measured && regions_kept == static_cast<int>(regions.size()); }
 };
-
-// The kernel's equivalent line as a displacement in px: sqrt(12·(λmax − 1/6)) along the
-// covariance's main axis (the sign of the axis is arbitrary; correlations do not depend on it).
-cv::Point2d KernelLinePx(const cv::Mat& kernel);
 
 // The largest normalized correlation of `grey`'s derivative along `line` with itself displaced
 // by 0.85–1.15 × `line`. 0 for lines shorter than 4 px.

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
+#include "unshake/guard/guard.h"
 #include "unshake/restore/deconvolve.h"
 
 namespace unshake {

@@ -27,9 +27,15 @@ void GuardOptions::Validate() const {
   ghosts.Validate();
 }
 
-double KernelBlurPx(const cv::Mat& kernel) {
-  // The kernel's covariance; for a line of length L it is L²/12 along the line. Rasterizing
-  // splats each point bilinearly, which adds a(1 − a) per axis, 1/6 on average.
+namespace {
+// The kernel's covariance (weights normalized): for a line of length L it is L²/12 along the
+// line.
+struct KernelCovariance {
+  double xx = 0, yy = 0, xy = 0;
+  bool empty = true;  // no positive weight
+};
+
+KernelCovariance CovarianceOf(const cv::Mat& kernel) {
   double sum = 0, mx = 0, my = 0;
   for (int y = 0; y < kernel.rows; ++y) {
     for (int x = 0; x < kernel.cols; ++x) {
@@ -37,18 +43,47 @@ double KernelBlurPx(const cv::Mat& kernel) {
       sum += k, mx += k * x, my += k * y;
     }
   }
-  if (!(sum > 0)) return 0;
+  KernelCovariance c;
+  if (!(sum > 0)) return c;
   mx /= sum, my /= sum;
-  double xx = 0, yy = 0, xy = 0;
   for (int y = 0; y < kernel.rows; ++y) {
     for (int x = 0; x < kernel.cols; ++x) {
       const double k = kernel.at<float>(y, x) / sum;
-      xx += k * (x - mx) * (x - mx), yy += k * (y - my) * (y - my), xy += k * (x - mx) * (y - my);
+      c.xx += k * (x - mx) * (x - mx), c.yy += k * (y - my) * (y - my),
+          c.xy += k * (x - mx) * (y - my);
     }
   }
-  const double largest = (xx + yy) / 2 + std::sqrt((xx - yy) * (xx - yy) / 4 + xy * xy);
+  c.empty = false;
+  return c;
+}
+
+double LargestVariance(const KernelCovariance& c) {
+  return (c.xx + c.yy) / 2 + std::sqrt((c.xx - c.yy) * (c.xx - c.yy) / 4 + c.xy * c.xy);
+}
+
+// The equivalent line's length for the largest variance. Rasterizing splats each point
+// bilinearly, which adds a(1 − a) per axis, 1/6 on average.
+double LineLength(double largest_variance) {
   constexpr double kSplatVariance = 1.0 / 6;
-  return std::sqrt(12 * std::max(0.0, largest - kSplatVariance));
+  return std::sqrt(12 * std::max(0.0, largest_variance - kSplatVariance));
+}
+}  // namespace
+
+double KernelBlurPx(const cv::Mat& kernel) {
+  const KernelCovariance c = CovarianceOf(kernel);
+  return c.empty ? 0 : LineLength(LargestVariance(c));
+}
+
+cv::Point2d KernelLinePx(const cv::Mat& kernel) {
+  const KernelCovariance c = CovarianceOf(kernel);
+  if (c.empty) return {0, 0};
+  const double largest = LargestVariance(c);
+  // The main axis: (λ − yy, xy), or the coordinate axis of the larger variance when xy = 0.
+  cv::Point2d axis = std::fabs(c.xy) > 1e-12 ? cv::Point2d(largest - c.yy, c.xy)
+                     : c.xx >= c.yy          ? cv::Point2d(1, 0)
+                                             : cv::Point2d(0, 1);
+  axis /= std::hypot(axis.x, axis.y);
+  return axis * LineLength(largest);
 }
 
 double PredictedBlurPx(const KernelField& field) {

@@ -37,6 +37,8 @@ struct GuardOptions {
 // The length of the line blur with the same spread as `kernel` along its main axis:
 // sqrt(12·(λmax − 1/6)), λmax the covariance's largest eigenvalue less the bilinear splat's.
 double KernelBlurPx(const cv::Mat& kernel);
+// That line as a displacement in px, along the covariance's main axis (its sign is arbitrary).
+cv::Point2d KernelLinePx(const cv::Mat& kernel);
 // The largest KernelBlurPx over the field.
 double PredictedBlurPx(const KernelField& field);
 
